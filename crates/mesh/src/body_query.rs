@@ -1,0 +1,408 @@
+use std::sync::OnceLock;
+
+use rayon::prelude::*;
+
+use crate::closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
+use crate::face_geometry::safe_normalize;
+use crate::tri_mesh::bounding_box;
+use crate::{MeshError, TriMesh, Vec3, face_normals};
+
+/// The closest point of a body surface to a query point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosestPoint {
+    /// Closest point on the surface.
+    pub point: Vec3,
+    /// Face that holds it, and its barycentric weights there.
+    pub face: u32,
+    pub bary: [f64; 3],
+    /// Outward unit pseudo-normal of the feature (face, edge or vertex) the point lies on
+    /// (Bærentzen & Aanæs 2005): its sign test is exact on a closed, consistently oriented mesh.
+    pub normal: Vec3,
+    /// Distance to the surface, negative inside the body.
+    pub signed_distance: f64,
+}
+
+/// Closest-point, signed-distance and inside queries against one body mesh.
+///
+/// The fast path is an exact search over a uniform grid of triangle references, with
+/// angle-weighted pseudo-normals for the sign; points far outside the grid go to parry3d's BVH
+/// (built lazily). [`BodyQuery::closest_many_parry`] runs parry3d alone, as the reference.
+pub struct BodyQuery {
+    positions: Vec<Vec3>,
+    faces: Vec<[u32; 3]>,
+    face_normal: Vec<Vec3>,
+    /// Per face and edge k (opposite corner k): normalised sum of the normals of its faces.
+    edge_normal: Vec<[Vec3; 3]>,
+    vertex_normal: Vec<Vec3>,
+    /// Bounding sphere of each face (centre, radius), for cheap rejection.
+    face_sphere: Vec<(Vec3, f64)>,
+    grid: Grid,
+    parry: OnceLock<Option<parry3d::shape::TriMesh>>,
+}
+
+struct Grid {
+    origin: Vec3,
+    cell: f64,
+    dims: [usize; 3],
+    /// CSR over cells (x fastest): cell c holds faces cell_faces[start[c]..start[c+1]].
+    start: Vec<u32>,
+    cell_faces: Vec<u32>,
+}
+
+/// Points farther than this many cells outside the grid are answered by parry3d.
+const FAR_CELLS: f64 = 6.0;
+
+impl BodyQuery {
+    /// Precomputes normals and the grid. The body is validated; it should be closed and
+    /// consistently oriented for signs to be meaningful (see [`crate::manifold_report`]).
+    pub fn new(body: &TriMesh) -> Result<Self, MeshError> {
+        if body.positions.is_empty() || body.faces.is_empty() {
+            return Err(MeshError::EmptyBody);
+        }
+        body.validate()?;
+        let face_normal = face_normals(body);
+        let mut vertex_normal = vec![Vec3::zeros(); body.n_vertices()];
+        let mut edge_acc: std::collections::HashMap<(u32, u32), Vec3> = std::collections::HashMap::new();
+        for (f, t) in body.faces.iter().enumerate() {
+            let p = body.triangle(f);
+            for k in 0..3 {
+                let u = safe_normalize(p[(k + 1) % 3] - p[k]);
+                let v = safe_normalize(p[(k + 2) % 3] - p[k]);
+                let angle = u.dot(&v).clamp(-1.0, 1.0).acos();
+                vertex_normal[t[k] as usize] += face_normal[f] * angle;
+                let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                *edge_acc.entry((a.min(b), a.max(b))).or_insert_with(Vec3::zeros) += face_normal[f];
+            }
+        }
+        let vertex_normal: Vec<Vec3> = vertex_normal.into_iter().map(safe_normalize).collect();
+        let edge_normal = body
+            .faces
+            .iter()
+            .map(|t| {
+                std::array::from_fn(|k| {
+                    let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                    safe_normalize(edge_acc.get(&(a.min(b), a.max(b))).copied().unwrap_or_default())
+                })
+            })
+            .collect();
+        let face_sphere: Vec<(Vec3, f64)> = (0..body.n_faces())
+            .map(|f| {
+                let p = body.triangle(f);
+                let c = (p[0] + p[1] + p[2]) / 3.0;
+                (c, p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max))
+            })
+            .collect();
+        let grid = Grid::new(body);
+        Ok(Self {
+            positions: body.positions.clone(),
+            faces: body.faces.clone(),
+            face_normal,
+            edge_normal,
+            vertex_normal,
+            face_sphere,
+            grid,
+            parry: OnceLock::new(),
+        })
+    }
+
+    pub fn n_faces(&self) -> usize {
+        self.faces.len()
+    }
+
+    /// Closest point to `p` (which must be finite).
+    pub fn closest(&self, p: &Vec3) -> ClosestPoint {
+        let mut stamp = vec![0u32; self.faces.len()];
+        self.closest_with(p, &mut stamp, 1)
+    }
+
+    /// Closest points for many points, in parallel. Errors on a non-finite point.
+    pub fn closest_many(&self, points: &[Vec3]) -> Result<Vec<ClosestPoint>, MeshError> {
+        check_queries(points)?;
+        Ok(points
+            .par_iter()
+            .with_min_len(256)
+            .map_init(
+                || (vec![0u32; self.faces.len()], 0u32),
+                |(stamp, tick), p| {
+                    *tick = tick.wrapping_add(1);
+                    if *tick == 0 {
+                        stamp.iter_mut().for_each(|s| *s = 0);
+                        *tick = 1;
+                    }
+                    self.closest_with(p, stamp, *tick)
+                },
+            )
+            .collect())
+    }
+
+    /// Inside test (pseudo-normal sign of the closest feature).
+    pub fn is_inside(&self, p: &Vec3) -> bool {
+        self.closest(p).signed_distance < 0.0
+    }
+
+    /// The same answers through parry3d's BVH alone (reference path, and benchmark baseline).
+    /// Signs come from parry's pseudo-normal inside test; parry works in f32.
+    pub fn closest_many_parry(&self, points: &[Vec3]) -> Result<Vec<ClosestPoint>, MeshError> {
+        check_queries(points)?;
+        Ok(points.par_iter().with_min_len(256).map(|p| self.closest_parry(p)).collect())
+    }
+
+    fn parry_mesh(&self) -> Option<&parry3d::shape::TriMesh> {
+        self.parry
+            .get_or_init(|| {
+                let v = self.positions.iter().map(|p| parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32)).collect();
+                // ORIENTED gives pseudo-normals; it fails on non-manifold bodies, then parry is unused.
+                parry3d::shape::TriMesh::with_flags(v, self.faces.clone(), parry3d::shape::TriMeshFlags::ORIENTED).ok()
+            })
+            .as_ref()
+    }
+
+    fn closest_parry(&self, p: &Vec3) -> ClosestPoint {
+        use parry3d::query::PointQueryWithLocation;
+        let Some(mesh) = self.parry_mesh() else {
+            let mut stamp = vec![0u32; self.faces.len()];
+            return self.grid_search(p, &mut stamp, 1, f64::INFINITY);
+        };
+        let q = parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32);
+        let (proj, (face, _)) = mesh.project_local_point_and_get_location(q, false);
+        let face = face.min(self.faces.len() as u32 - 1);
+        // Exact f64 answer on the face parry found; parry's own inside flag gives the sign.
+        let mut cp = self.on_face(p, face as usize);
+        cp.signed_distance = if proj.is_inside { -cp.signed_distance.abs() } else { cp.signed_distance.abs() };
+        cp
+    }
+
+    fn closest_with(&self, p: &Vec3, stamp: &mut [u32], tick: u32) -> ClosestPoint {
+        if self.grid.distance_outside(p) > FAR_CELLS * self.grid.cell
+            && let Some(mesh) = self.parry_mesh()
+        {
+            use parry3d::query::PointQueryWithLocation;
+            let q = parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32);
+            let (_, (face, _)) = mesh.project_local_point_and_get_location(q, false);
+            return self.on_face(p, face.min(self.faces.len() as u32 - 1) as usize);
+        }
+        self.grid_search(p, stamp, tick, f64::INFINITY)
+    }
+
+    /// Exact closest point on face f with the feature's pseudo-normal sign.
+    fn on_face(&self, p: &Vec3, f: usize) -> ClosestPoint {
+        let t = self.faces[f];
+        let [a, b, c] = t.map(|i| self.positions[i as usize]);
+        let (bary, feature) = closest_point_on_triangle(p, &a, &b, &c);
+        let point = a * bary[0] + b * bary[1] + c * bary[2];
+        let normal = match feature {
+            TriangleFeature::Face => self.face_normal[f],
+            TriangleFeature::Edge(k) => self.edge_normal[f][k as usize],
+            TriangleFeature::Vertex(k) => self.vertex_normal[t[k as usize] as usize],
+        };
+        let d = p - point;
+        let dist = d.norm();
+        let signed_distance = if d.dot(&normal) < 0.0 { -dist } else { dist };
+        ClosestPoint { point, face: f as u32, bary, normal, signed_distance }
+    }
+
+    fn grid_search(&self, p: &Vec3, stamp: &mut [u32], tick: u32, mut best_d2: f64) -> ClosestPoint {
+        let g = &self.grid;
+        let mut best_face = usize::MAX;
+        let mut consider = |f: usize, best_d2: &mut f64, best_face: &mut usize| {
+            if stamp[f] == tick {
+                return;
+            }
+            stamp[f] = tick;
+            let (c, r) = self.face_sphere[f];
+            let lb = ((p - c).norm() - r).max(0.0);
+            if lb * lb >= *best_d2 {
+                return;
+            }
+            let [a, b, cc] = self.faces[f].map(|i| self.positions[i as usize]);
+            let (w, _) = closest_point_on_triangle(p, &a, &b, &cc);
+            let d2 = (a * w[0] + b * w[1] + cc * w[2] - p).norm_squared();
+            if d2 < *best_d2 || *best_face == usize::MAX {
+                *best_d2 = d2;
+                *best_face = f;
+            }
+        };
+        // Rings of cells around the (clamped) home cell until something is found.
+        let home = g.cell_of(p);
+        let max_ring = g.dims.iter().copied().max().unwrap_or(1);
+        let mut ring = 0usize;
+        while best_face == usize::MAX && ring <= max_ring {
+            g.for_ring(home, ring, |cell| {
+                for &f in g.faces_in(cell) {
+                    consider(f as usize, &mut best_d2, &mut best_face);
+                }
+            });
+            ring += 1;
+        }
+        // Then every cell that the ball of the best distance touches (exact answer).
+        let r = best_d2.sqrt();
+        let lo = g.cell_of(&(p - Vec3::repeat(r)));
+        let hi = g.cell_of(&(p + Vec3::repeat(r)));
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    for &f in g.faces_in([x, y, z]) {
+                        consider(f as usize, &mut best_d2, &mut best_face);
+                    }
+                }
+            }
+        }
+        self.on_face(p, best_face.min(self.faces.len() - 1))
+    }
+}
+
+fn check_queries(points: &[Vec3]) -> Result<(), MeshError> {
+    match points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        Some(index) => Err(MeshError::NonFiniteQuery { index }),
+        None => Ok(()),
+    }
+}
+
+impl Grid {
+    fn new(body: &TriMesh) -> Self {
+        let (lo, hi) = bounding_box(&body.positions);
+        let mut edge_sum = 0.0;
+        for f in 0..body.n_faces() {
+            let p = body.triangle(f);
+            edge_sum += (p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm();
+        }
+        let mean_edge = edge_sum / (3.0 * body.n_faces() as f64);
+        let extent = hi - lo;
+        // About one mean edge per cell, but never more than ~2M cells.
+        let min_cell = (extent.x * extent.y * extent.z / 2.0e6).cbrt();
+        let cell = mean_edge.max(min_cell).max(extent.max() / 512.0).max(1e-9);
+        let dims = std::array::from_fn(|k| ((extent[k] / cell).floor() as usize + 1).max(1));
+        let n_cells = dims[0] * dims[1] * dims[2];
+        let mut grid = Self { origin: lo, cell, dims, start: vec![0; n_cells + 1], cell_faces: Vec::new() };
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(body.n_faces() * 4);
+        for f in 0..body.n_faces() {
+            let tri = body.triangle(f);
+            let (a, b) = bounding_box(&tri);
+            let (ca, cb) = (grid.cell_of(&a), grid.cell_of(&b));
+            for z in ca[2]..=cb[2] {
+                for y in ca[1]..=cb[1] {
+                    for x in ca[0]..=cb[0] {
+                        pairs.push((grid.index([x, y, z]) as u32, f as u32));
+                    }
+                }
+            }
+        }
+        for &(c, _) in &pairs {
+            grid.start[c as usize + 1] += 1;
+        }
+        for c in 0..n_cells {
+            grid.start[c + 1] += grid.start[c];
+        }
+        let mut fill = grid.start.clone();
+        grid.cell_faces = vec![0; pairs.len()];
+        for (c, f) in pairs {
+            grid.cell_faces[fill[c as usize] as usize] = f;
+            fill[c as usize] += 1;
+        }
+        grid
+    }
+
+    fn cell_of(&self, p: &Vec3) -> [usize; 3] {
+        std::array::from_fn(|k| {
+            let x = ((p[k] - self.origin[k]) / self.cell).floor();
+            if x.is_nan() { 0 } else { x.clamp(0.0, (self.dims[k] - 1) as f64) as usize }
+        })
+    }
+
+    fn index(&self, c: [usize; 3]) -> usize {
+        c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
+    }
+
+    fn faces_in(&self, c: [usize; 3]) -> &[u32] {
+        let i = self.index(c);
+        &self.cell_faces[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// Distance from p to the grid's box (0 inside).
+    fn distance_outside(&self, p: &Vec3) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let hi = self.origin[k] + self.dims[k] as f64 * self.cell;
+            let e = (self.origin[k] - p[k]).max(p[k] - hi).max(0.0);
+            d2 += e * e;
+        }
+        d2.sqrt()
+    }
+
+    /// Calls `visit` on each in-grid cell at Chebyshev distance exactly `ring` from `home`.
+    fn for_ring(&self, home: [usize; 3], ring: usize, mut visit: impl FnMut([usize; 3])) {
+        let r = ring as i64;
+        let lo: [i64; 3] = std::array::from_fn(|k| (home[k] as i64 - r).max(0));
+        let hi: [i64; 3] = std::array::from_fn(|k| (home[k] as i64 + r).min(self.dims[k] as i64 - 1));
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    let d = (x - home[0] as i64).abs().max((y - home[1] as i64).abs()).max((z - home[2] as i64).abs());
+                    if d == r {
+                        visit([x as usize, y as usize, z as usize]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An octahedron-refined sphere of radius r (closed, outward).
+    pub(crate) fn sphere(r: f64, subdivisions: usize) -> TriMesh {
+        let mut pos = vec![Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
+        let mut faces: Vec<[u32; 3]> =
+            vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+        for _ in 0..subdivisions {
+            let mut mid = std::collections::HashMap::new();
+            let mut next = Vec::new();
+            for t in &faces {
+                let m: [u32; 3] = std::array::from_fn(|k| {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                        pos.push((pos[a as usize] + pos[b as usize]).normalize());
+                        (pos.len() - 1) as u32
+                    })
+                });
+                next.extend([[t[0], m[0], m[2]], [m[0], t[1], m[1]], [m[2], m[1], t[2]], [m[0], m[1], m[2]]]);
+            }
+            faces = next;
+        }
+        TriMesh::new(pos.into_iter().map(|p| p * r).collect(), faces).expect("valid sphere")
+    }
+
+    #[test]
+    fn sphere_distances_and_signs() {
+        let s = sphere(0.5, 4);
+        let q = BodyQuery::new(&s).expect("body");
+        let pts: Vec<Vec3> = (0..400)
+            .map(|i| {
+                let t = i as f64 * 0.61;
+                let dir = Vec3::new(t.cos() * (t * 0.3).sin(), (t * 0.3).cos(), t.sin() * (t * 0.3).sin()).normalize();
+                dir * (0.05 + 1.5 * (i as f64 / 400.0))
+            })
+            .collect();
+        let fast = q.closest_many(&pts).expect("finite");
+        let reference = q.closest_many_parry(&pts).expect("finite");
+        for ((p, a), b) in pts.iter().zip(&fast).zip(&reference) {
+            // Inscribed polyhedron: distance within the chord sagitta of the true sphere's.
+            assert!((a.signed_distance - (p.norm() - 0.5)).abs() < 0.01);
+            assert!((a.signed_distance - b.signed_distance).abs() < 1e-5, "grid {} parry {}", a.signed_distance, b.signed_distance);
+            if p.norm() < 0.49 || p.norm() > 0.5 {
+                assert_eq!(a.signed_distance < 0.0, p.norm() < 0.49);
+            }
+            assert_eq!(a.signed_distance < 0.0, crate::winding_number(&s, p) > 0.5);
+        }
+    }
+
+    #[test]
+    fn far_points_and_nan() {
+        let q = BodyQuery::new(&sphere(0.5, 2)).expect("body");
+        let c = q.closest(&Vec3::new(100.0, 0.0, 0.0));
+        assert!((c.signed_distance - 99.5).abs() < 1e-6);
+        assert!(matches!(q.closest_many(&[Vec3::new(f64::NAN, 0.0, 0.0)]), Err(MeshError::NonFiniteQuery { index: 0 })));
+    }
+}

@@ -1,0 +1,39 @@
+//! Triangle meshes for gensim-rs: the [`TriMesh`] type, OBJ I/O, topology, geometric operators
+//! and fast signed-distance queries against a body.
+//!
+//! Architecture invariant: this crate knows nothing about burn or tensors. Geometry is f64.
+
+mod body_query;
+mod boundary_loops;
+mod closest_point_on_triangle;
+mod connected_components;
+mod cotan_laplacian;
+mod dihedral_angles;
+mod error;
+mod face_geometry;
+mod interior_edges;
+mod manifold;
+mod obj;
+mod topology;
+mod tri_mesh;
+mod vertex_mass;
+mod winding_number;
+
+pub use body_query::{BodyQuery, ClosestPoint};
+pub use boundary_loops::boundary_loops;
+pub use closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
+pub use connected_components::connected_components;
+pub use cotan_laplacian::{cotan_laplacian, cotan_weights, CotanWeights, COT_CLAMP};
+pub use dihedral_angles::{dihedral_angles, mesh_dihedral_angles};
+pub use error::MeshError;
+pub use face_geometry::{face_areas, face_normals, vertex_normals};
+pub use interior_edges::{Hinge, interior_edges};
+pub use manifold::{ManifoldReport, manifold_report};
+pub use obj::{parse_obj, read_obj, write_obj, write_obj_to};
+pub use topology::Topology;
+pub use tri_mesh::TriMesh;
+pub use vertex_mass::vertex_masses;
+pub use winding_number::winding_number;
+
+/// Positions are f64 3-vectors throughout the geometry crates.
+pub type Vec3 = nalgebra::Vector3<f64>;

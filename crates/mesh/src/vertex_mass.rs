@@ -1,0 +1,31 @@
+use crate::{TriMesh, face_areas};
+
+/// Lumped vertex masses in kg (#V): each face gives a third of `density_kg_m2 × area` to each
+/// of its corners. Mass is therefore proportional to the area around a vertex.
+pub fn vertex_masses(mesh: &TriMesh, density_kg_m2: f64) -> Vec<f64> {
+    let mut m = vec![0.0; mesh.n_vertices()];
+    for (t, a) in mesh.faces.iter().zip(face_areas(mesh)) {
+        for &v in t {
+            m[v as usize] += density_kg_m2 * a / 3.0;
+        }
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec3;
+
+    #[test]
+    fn total_mass_is_density_times_area() {
+        let m = TriMesh::new(
+            vec![Vec3::zeros(), Vec3::x(), Vec3::new(1.0, 1.0, 0.0), Vec3::y()],
+            vec![[0, 1, 2], [0, 2, 3]],
+        )
+        .expect("valid");
+        let masses = vertex_masses(&m, 0.2);
+        assert!((masses.iter().sum::<f64>() - 0.2).abs() < 1e-15);
+        assert!((masses[0] - 0.2 / 3.0).abs() < 1e-15); // vertex 0 touches both faces: 2 × 0.1/3
+    }
+}
