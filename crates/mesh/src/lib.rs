@@ -23,7 +23,7 @@ pub use body_query::{BodyQuery, ClosestPoint};
 pub use boundary_loops::boundary_loops;
 pub use closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
 pub use connected_components::connected_components;
-pub use cotan_laplacian::{cotan_laplacian, cotan_weights, CotanWeights, COT_CLAMP};
+pub use cotan_laplacian::{COT_CLAMP, CotanWeights, cotan_laplacian, cotan_weights};
 pub use dihedral_angles::{dihedral_angles, mesh_dihedral_angles};
 pub use error::MeshError;
 pub use face_geometry::{face_areas, face_normals, vertex_normals};

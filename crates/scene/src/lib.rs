@@ -1,1 +1,27 @@
+//! The scene kit: everything a drape needs that SMPL and CLOTH3D would otherwise provide, made
+//! by this project. A procedural posable mannequin ([`Mannequin`]), a pose library
+//! ([`Pose`]), garment templates ([`GarmentTemplate`]), fabrics ([`Fabric`]) and the scene
+//! folder format ([`Scene`]).
+//!
+//! Architecture invariant: no burn, no tensors; geometry in f64.
 
+mod body_field;
+mod body_shape;
+mod error;
+mod mannequin;
+mod marching_tetrahedra;
+mod pose;
+pub mod sdf;
+mod skeleton;
+mod skinning;
+mod surface_relax;
+
+pub use body_field::{BodyField, BodyPart, Chain, PartKind, girth_factors};
+pub use body_shape::BodyShape;
+pub use error::SceneError;
+pub use mannequin::Mannequin;
+pub use marching_tetrahedra::{RawMesh, marching_tetrahedra};
+pub use pose::{POSE_NAMES, Pose, joint_limits};
+pub use skeleton::{A_POSE_ARM_DEG, Joint, N_JOINTS, Skeleton};
+pub use skinning::{Affine, SkinWeights};
+pub use surface_relax::{clip_mesh, gradient, project, relax};
