@@ -8,11 +8,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(
-    name = "gensim",
-    version,
-    about = "Drape any garment on any body, fast."
-)]
+#[command(name = "gensim", version, about = "Drape any garment on any body, fast.")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -20,6 +16,34 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Writes a scene folder (template body, target body, garment, scene.toml), or lists what
+    /// scenes can be made of.
+    Scene {
+        /// Garment type (see --list).
+        #[arg(long, default_value = "skirt-long")]
+        garment: String,
+        /// Garment resolution, vertices (about 1k to 30k).
+        #[arg(long, default_value_t = 3000)]
+        vertices: usize,
+        /// Target pose: a library pose or `random`.
+        #[arg(long, default_value = "walk")]
+        pose: String,
+        /// Target shape: `default`, `random` or `girth:FACTOR`.
+        #[arg(long, default_value = "default")]
+        shape: String,
+        #[arg(long, default_value = "cotton")]
+        fabric: String,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Fabric library to check the fabric against (defaults to the embedded configs/fabrics.toml).
+        #[arg(long)]
+        fabrics: Option<PathBuf>,
+        #[arg(long, required_unless_present = "list")]
+        out: Option<PathBuf>,
+        /// List garment types, poses and fabrics, and exit.
+        #[arg(long)]
+        list: bool,
+    },
     /// Writes the mannequin as OBJ in a shape and pose.
     Body {
         #[arg(long, default_value = "a-pose")]
@@ -29,6 +53,15 @@ enum Command {
         shape: String,
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        #[arg(short, long)]
+        out: PathBuf,
+    },
+    /// Fits a garment template on the rest mannequin and writes it as OBJ.
+    Garment {
+        #[arg(long)]
+        garment: String,
+        #[arg(long, default_value_t = 3000)]
+        vertices: usize,
         #[arg(short, long)]
         out: PathBuf,
     },
@@ -56,24 +89,46 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Body {
-            pose,
-            shape,
-            seed,
-            out,
-        } => {
+        Command::Scene { garment, vertices, pose, shape, fabric, seed, fabrics, out, list } => {
+            let fabrics = match fabrics {
+                Some(p) => gensim_scene::FabricLibrary::load(&p)?,
+                None => gensim_scene::FabricLibrary::embedded(),
+            };
+            if list {
+                println!("garment types: {}", gensim_scene::GarmentType::ALL.map(|g| g.name()).join(", "));
+                println!("poses: {}, random", gensim_scene::POSE_NAMES.join(", "));
+                println!("shapes: default, random, girth:FACTOR");
+                println!("fabrics: {}", fabrics.names().join(", "));
+                return Ok(());
+            }
+            let out = out.context("--out is required")?;
+            let kind = gensim_scene::GarmentType::from_name(&garment)?;
+            let spec = gensim_scene::SceneSpec { garment: kind, vertices, pose, shape, fabric, seed };
+            let scene = gensim_scene::generate_scene(&spec, &fabrics)?;
+            scene.write(&out)?;
+            println!(
+                "wrote scene {} (garment {} vertices, {} pins; body {} vertices)",
+                out.display(),
+                scene.garment.n_vertices(),
+                scene.pins.len(),
+                scene.body_target.n_vertices()
+            );
+        }
+        Command::Body { pose, shape, seed, out } => {
             let m = gensim_scene::Mannequin::standard()?;
-            let shape = parse_shape(&shape, seed)?;
-            let body = m.body(&shape, &gensim_scene::Pose::library(&pose)?)?;
+            let shape = gensim_scene::parse_shape(&shape, seed)?;
+            let body = m.body(&shape, &gensim_scene::parse_pose(&pose, seed)?)?;
             gensim_mesh::write_obj(&body, &out)?;
             println!("wrote {} ({} vertices)", out.display(), body.n_vertices());
         }
-        Command::Render {
-            garment,
-            body,
-            out,
-            size,
-        } => {
+        Command::Garment { garment, vertices, out } => {
+            let m = gensim_scene::Mannequin::standard()?;
+            let kind = gensim_scene::GarmentType::from_name(&garment)?;
+            let g = gensim_scene::build_garment(kind, vertices, &m.shape, &m.mesh)?;
+            gensim_mesh::write_obj(&g.mesh, &out)?;
+            println!("wrote {} ({} vertices, {} pins)", out.display(), g.mesh.n_vertices(), g.pins.len());
+        }
+        Command::Render { garment, body, out, size } => {
             let g = gensim_mesh::read_obj(&garment)?;
             let b = body.as_deref().map(gensim_mesh::read_obj).transpose()?;
             let mut meshes = vec![(&g, if b.is_some() { GARMENT_RGB } else { BODY_RGB })];
@@ -87,8 +142,7 @@ fn run(cli: Cli) -> Result<()> {
                 gensim_render::View::BACK,
             ];
             let img = gensim_render::render_views(&meshes, &views, size)?;
-            gensim_render::write_png(&img, &out)
-                .with_context(|| format!("writing {}", out.display()))?;
+            gensim_render::write_png(&img, &out).with_context(|| format!("writing {}", out.display()))?;
             println!("wrote {}", out.display());
         }
     }
@@ -97,20 +151,3 @@ fn run(cli: Cli) -> Result<()> {
 
 const GARMENT_RGB: [f64; 3] = [0.25, 0.45, 0.85];
 const BODY_RGB: [f64; 3] = [0.85, 0.72, 0.62];
-
-fn parse_shape(s: &str, seed: u64) -> Result<gensim_scene::BodyShape> {
-    use rand::SeedableRng;
-    Ok(match s {
-        "default" => gensim_scene::BodyShape::default(),
-        "random" => {
-            gensim_scene::BodyShape::random(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed))
-        }
-        g if g.starts_with("girth:") => {
-            let f: f64 = g[6..]
-                .parse()
-                .with_context(|| format!("bad girth factor in '{g}'"))?;
-            gensim_scene::BodyShape::default().with_girth_scale(f)
-        }
-        other => anyhow::bail!("unknown shape '{other}' (use default, random, or girth:FACTOR)"),
-    })
-}

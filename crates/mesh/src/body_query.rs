@@ -62,8 +62,7 @@ impl BodyQuery {
         body.validate()?;
         let face_normal = face_normals(body);
         let mut vertex_normal = vec![Vec3::zeros(); body.n_vertices()];
-        let mut edge_acc: std::collections::HashMap<(u32, u32), Vec3> =
-            std::collections::HashMap::new();
+        let mut edge_acc: std::collections::HashMap<(u32, u32), Vec3> = std::collections::HashMap::new();
         for (f, t) in body.faces.iter().enumerate() {
             let p = body.triangle(f);
             for k in 0..3 {
@@ -72,9 +71,7 @@ impl BodyQuery {
                 let angle = u.dot(&v).clamp(-1.0, 1.0).acos();
                 vertex_normal[t[k] as usize] += face_normal[f] * angle;
                 let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-                *edge_acc
-                    .entry((a.min(b), a.max(b)))
-                    .or_insert_with(Vec3::zeros) += face_normal[f];
+                *edge_acc.entry((a.min(b), a.max(b))).or_insert_with(Vec3::zeros) += face_normal[f];
             }
         }
         let vertex_normal: Vec<Vec3> = vertex_normal.into_iter().map(safe_normalize).collect();
@@ -84,12 +81,7 @@ impl BodyQuery {
             .map(|t| {
                 std::array::from_fn(|k| {
                     let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-                    safe_normalize(
-                        edge_acc
-                            .get(&(a.min(b), a.max(b)))
-                            .copied()
-                            .unwrap_or_default(),
-                    )
+                    safe_normalize(edge_acc.get(&(a.min(b), a.max(b))).copied().unwrap_or_default())
                 })
             })
             .collect();
@@ -152,11 +144,7 @@ impl BodyQuery {
     /// Signs come from parry's pseudo-normal inside test; parry works in f32.
     pub fn closest_many_parry(&self, points: &[Vec3]) -> Result<Vec<ClosestPoint>, MeshError> {
         check_queries(points)?;
-        Ok(points
-            .par_iter()
-            .with_min_len(256)
-            .map(|p| self.closest_parry(p))
-            .collect())
+        Ok(points.par_iter().with_min_len(256).map(|p| self.closest_parry(p)).collect())
     }
 
     fn parry_mesh(&self) -> Option<&parry3d::shape::TriMesh> {
@@ -168,12 +156,7 @@ impl BodyQuery {
                     .map(|p| parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32))
                     .collect();
                 // ORIENTED gives pseudo-normals; it fails on non-manifold bodies, then parry is unused.
-                parry3d::shape::TriMesh::with_flags(
-                    v,
-                    self.faces.clone(),
-                    parry3d::shape::TriMeshFlags::ORIENTED,
-                )
-                .ok()
+                parry3d::shape::TriMesh::with_flags(v, self.faces.clone(), parry3d::shape::TriMeshFlags::ORIENTED).ok()
             })
             .as_ref()
     }
@@ -189,11 +172,7 @@ impl BodyQuery {
         let face = face.min(self.faces.len() as u32 - 1);
         // Exact f64 answer on the face parry found; parry's own inside flag gives the sign.
         let mut cp = self.on_face(p, face as usize);
-        cp.signed_distance = if proj.is_inside {
-            -cp.signed_distance.abs()
-        } else {
-            cp.signed_distance.abs()
-        };
+        cp.signed_distance = if proj.is_inside { -cp.signed_distance.abs() } else { cp.signed_distance.abs() };
         cp
     }
 
@@ -223,22 +202,10 @@ impl BodyQuery {
         let d = p - point;
         let dist = d.norm();
         let signed_distance = if d.dot(&normal) < 0.0 { -dist } else { dist };
-        ClosestPoint {
-            point,
-            face: f as u32,
-            bary,
-            normal,
-            signed_distance,
-        }
+        ClosestPoint { point, face: f as u32, bary, normal, signed_distance }
     }
 
-    fn grid_search(
-        &self,
-        p: &Vec3,
-        stamp: &mut [u32],
-        tick: u32,
-        mut best_d2: f64,
-    ) -> ClosestPoint {
+    fn grid_search(&self, p: &Vec3, stamp: &mut [u32], tick: u32, mut best_d2: f64) -> ClosestPoint {
         let g = &self.grid;
         let mut best_face = usize::MAX;
         let mut consider = |f: usize, best_d2: &mut f64, best_face: &mut usize| {
@@ -310,13 +277,7 @@ impl Grid {
         let cell = mean_edge.max(min_cell).max(extent.max() / 512.0).max(1e-9);
         let dims = std::array::from_fn(|k| ((extent[k] / cell).floor() as usize + 1).max(1));
         let n_cells = dims[0] * dims[1] * dims[2];
-        let mut grid = Self {
-            origin: lo,
-            cell,
-            dims,
-            start: vec![0; n_cells + 1],
-            cell_faces: Vec::new(),
-        };
+        let mut grid = Self { origin: lo, cell, dims, start: vec![0; n_cells + 1], cell_faces: Vec::new() };
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(body.n_faces() * 4);
         for f in 0..body.n_faces() {
             let tri = body.triangle(f);
@@ -348,11 +309,7 @@ impl Grid {
     fn cell_of(&self, p: &Vec3) -> [usize; 3] {
         std::array::from_fn(|k| {
             let x = ((p[k] - self.origin[k]) / self.cell).floor();
-            if x.is_nan() {
-                0
-            } else {
-                x.clamp(0.0, (self.dims[k] - 1) as f64) as usize
-            }
+            if x.is_nan() { 0 } else { x.clamp(0.0, (self.dims[k] - 1) as f64) as usize }
         })
     }
 
@@ -380,15 +337,11 @@ impl Grid {
     fn for_ring(&self, home: [usize; 3], ring: usize, mut visit: impl FnMut([usize; 3])) {
         let r = ring as i64;
         let lo: [i64; 3] = std::array::from_fn(|k| (home[k] as i64 - r).max(0));
-        let hi: [i64; 3] =
-            std::array::from_fn(|k| (home[k] as i64 + r).min(self.dims[k] as i64 - 1));
+        let hi: [i64; 3] = std::array::from_fn(|k| (home[k] as i64 + r).min(self.dims[k] as i64 - 1));
         for z in lo[2]..=hi[2] {
             for y in lo[1]..=hi[1] {
                 for x in lo[0]..=hi[0] {
-                    let d = (x - home[0] as i64)
-                        .abs()
-                        .max((y - home[1] as i64).abs())
-                        .max((z - home[2] as i64).abs());
+                    let d = (x - home[0] as i64).abs().max((y - home[1] as i64).abs()).max((z - home[2] as i64).abs());
                     if d == r {
                         visit([x as usize, y as usize, z as usize]);
                     }
@@ -404,24 +357,9 @@ mod tests {
 
     /// An octahedron-refined sphere of radius r (closed, outward).
     pub(crate) fn sphere(r: f64, subdivisions: usize) -> TriMesh {
-        let mut pos = vec![
-            Vec3::x(),
-            -Vec3::x(),
-            Vec3::y(),
-            -Vec3::y(),
-            Vec3::z(),
-            -Vec3::z(),
-        ];
-        let mut faces: Vec<[u32; 3]> = vec![
-            [0, 2, 4],
-            [2, 1, 4],
-            [1, 3, 4],
-            [3, 0, 4],
-            [2, 0, 5],
-            [1, 2, 5],
-            [3, 1, 5],
-            [0, 3, 5],
-        ];
+        let mut pos = vec![Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
+        let mut faces: Vec<[u32; 3]> =
+            vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
         for _ in 0..subdivisions {
             let mut mid = std::collections::HashMap::new();
             let mut next = Vec::new();
@@ -433,12 +371,7 @@ mod tests {
                         (pos.len() - 1) as u32
                     })
                 });
-                next.extend([
-                    [t[0], m[0], m[2]],
-                    [m[0], t[1], m[1]],
-                    [m[2], m[1], t[2]],
-                    [m[0], m[1], m[2]],
-                ]);
+                next.extend([[t[0], m[0], m[2]], [m[0], t[1], m[1]], [m[2], m[1], t[2]], [m[0], m[1], m[2]]]);
             }
             faces = next;
         }
@@ -452,12 +385,7 @@ mod tests {
         let pts: Vec<Vec3> = (0..400)
             .map(|i| {
                 let t = i as f64 * 0.61;
-                let dir = Vec3::new(
-                    t.cos() * (t * 0.3).sin(),
-                    (t * 0.3).cos(),
-                    t.sin() * (t * 0.3).sin(),
-                )
-                .normalize();
+                let dir = Vec3::new(t.cos() * (t * 0.3).sin(), (t * 0.3).cos(), t.sin() * (t * 0.3).sin()).normalize();
                 dir * (0.05 + 1.5 * (i as f64 / 400.0))
             })
             .collect();

@@ -8,9 +8,7 @@ pub fn boundary_loops(mesh: &TriMesh, topo: &Topology) -> Vec<Vec<u32>> {
     let mut next: std::collections::HashMap<u32, Vec<u32>> = std::collections::HashMap::new();
     for e in topo.boundary_edges() {
         let f = topo.edge_faces[e][0] as usize;
-        let k = (0..3)
-            .find(|&k| topo.face_edges[f][k] as usize == e)
-            .unwrap_or(0);
+        let k = (0..3).find(|&k| topo.face_edges[f][k] as usize == e).unwrap_or(0);
         let t = mesh.faces[f];
         next.entry(t[(k + 1) % 3]).or_default().push(t[(k + 2) % 3]);
     }

@@ -13,12 +13,7 @@ pub enum TriangleFeature {
 /// Closest point on triangle (a, b, c) to p: (barycentric weights of a, b, c; feature).
 /// Ericson, *Real-Time Collision Detection*, §5.1.5; degenerate triangles fall back to the
 /// closest of their edges, so the weights are always finite and sum to 1.
-pub fn closest_point_on_triangle(
-    p: &Vec3,
-    a: &Vec3,
-    b: &Vec3,
-    c: &Vec3,
-) -> ([f64; 3], TriangleFeature) {
+pub fn closest_point_on_triangle(p: &Vec3, a: &Vec3, b: &Vec3, c: &Vec3) -> ([f64; 3], TriangleFeature) {
     let ab = b - a;
     let ac = c - a;
     let ap = p - a;
@@ -80,11 +75,7 @@ fn degenerate(p: &Vec3, a: &Vec3, b: &Vec3, c: &Vec3) -> ([f64; 3], TriangleFeat
     let seg = |x: &Vec3, y: &Vec3| {
         let d = y - x;
         let l2 = d.norm_squared();
-        let t = if l2 > 1e-300 {
-            ((p - x).dot(&d) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        let t = if l2 > 1e-300 { ((p - x).dot(&d) / l2).clamp(0.0, 1.0) } else { 0.0 };
         (t, (x + d * t - p).norm_squared())
     };
     let (t_ab, d_ab) = seg(a, b);
@@ -109,16 +100,10 @@ mod tests {
 
     #[test]
     fn matches_brute_force_sampling() {
-        let (a, b, c) = (
-            Vec3::new(0.1, 0.0, 0.0),
-            Vec3::new(1.0, 0.2, 0.1),
-            Vec3::new(0.3, 0.9, -0.2),
-        );
+        let (a, b, c) = (Vec3::new(0.1, 0.0, 0.0), Vec3::new(1.0, 0.2, 0.1), Vec3::new(0.3, 0.9, -0.2));
         let mut seed = 7u64;
         let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
         };
         for _ in 0..200 {
@@ -142,12 +127,7 @@ mod tests {
         let a = Vec3::zeros();
         let (w, _) = closest_point_on_triangle(&Vec3::new(0.5, 1.0, 0.0), &a, &a, &Vec3::x());
         assert!(w.iter().all(|x| x.is_finite()));
-        let (w, _) = closest_point_on_triangle(
-            &Vec3::new(0.5, 1.0, 0.0),
-            &a,
-            &(Vec3::x() * 1e-12),
-            &Vec3::x(),
-        );
+        let (w, _) = closest_point_on_triangle(&Vec3::new(0.5, 1.0, 0.0), &a, &(Vec3::x() * 1e-12), &Vec3::x());
         assert!(w.iter().all(|x| x.is_finite()));
     }
 }

@@ -26,11 +26,7 @@ pub fn cotan_weights(mesh: &TriMesh) -> CotanWeights {
                 let cross = u.cross(&v).norm();
                 let dot = u.dot(&v);
                 // cot = cos/sin = dot/|cross|; guard the division for degenerate corners.
-                let raw = if cross > 1e-300 {
-                    dot / cross
-                } else {
-                    COT_CLAMP * dot.signum()
-                };
+                let raw = if cross > 1e-300 { dot / cross } else { COT_CLAMP * dot.signum() };
                 *ck = raw.clamp(-COT_CLAMP, COT_CLAMP);
             }
             c
@@ -58,8 +54,7 @@ pub fn cotan_laplacian(mesh: &TriMesh) -> Result<SparseColMat<usize, f64>, MeshE
     }
     let n = mesh.n_vertices();
     // Duplicates are summed by faer; it fails only on out-of-range indices.
-    SparseColMat::try_new_from_triplets(n, n, &triplets)
-        .map_err(|e| MeshError::Sparse(format!("{e:?}")))
+    SparseColMat::try_new_from_triplets(n, n, &triplets).map_err(|e| MeshError::Sparse(format!("{e:?}")))
 }
 
 #[cfg(test)]
@@ -69,15 +64,8 @@ mod tests {
 
     #[test]
     fn equilateral_corner_cotangent() {
-        let m = TriMesh::new(
-            vec![
-                Vec3::zeros(),
-                Vec3::x(),
-                Vec3::new(0.5, 3f64.sqrt() / 2.0, 0.0),
-            ],
-            vec![[0, 1, 2]],
-        )
-        .expect("valid");
+        let m = TriMesh::new(vec![Vec3::zeros(), Vec3::x(), Vec3::new(0.5, 3f64.sqrt() / 2.0, 0.0)], vec![[0, 1, 2]])
+            .expect("valid");
         for c in cotan_weights(&m).cot[0] {
             assert!((c - 1.0 / 3f64.sqrt()).abs() < 1e-12);
         }
@@ -85,15 +73,7 @@ mod tests {
 
     #[test]
     fn degenerate_face_weights_are_finite() {
-        let m = TriMesh::new(
-            vec![Vec3::zeros(), Vec3::x(), 2.0 * Vec3::x()],
-            vec![[0, 1, 2]],
-        )
-        .expect("valid");
-        assert!(
-            cotan_weights(&m).cot[0]
-                .iter()
-                .all(|c| c.is_finite() && c.abs() <= COT_CLAMP)
-        );
+        let m = TriMesh::new(vec![Vec3::zeros(), Vec3::x(), 2.0 * Vec3::x()], vec![[0, 1, 2]]).expect("valid");
+        assert!(cotan_weights(&m).cot[0].iter().all(|c| c.is_finite() && c.abs() <= COT_CLAMP));
     }
 }

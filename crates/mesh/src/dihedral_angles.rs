@@ -32,11 +32,8 @@ mod tests {
     fn hinge_mesh(fold: f64) -> TriMesh {
         // Two triangles sharing edge (0,1) along x; the second rotated by `fold` about x.
         let d = Vec3::new(0.5, -fold.cos(), fold.sin());
-        TriMesh::new(
-            vec![Vec3::zeros(), Vec3::x(), Vec3::new(0.5, 1.0, 0.0), d],
-            vec![[0, 1, 2], [1, 0, 3]],
-        )
-        .expect("valid")
+        TriMesh::new(vec![Vec3::zeros(), Vec3::x(), Vec3::new(0.5, 1.0, 0.0), d], vec![[0, 1, 2], [1, 0, 3]])
+            .expect("valid")
     }
 
     #[test]
@@ -46,10 +43,7 @@ mod tests {
             let h = interior_edges(&m, &Topology::new(&m));
             assert_eq!(h.len(), 1);
             let theta = dihedral_angles(&m.positions, &h)[0];
-            assert!(
-                (theta.abs() - fold).abs() < 1e-12,
-                "fold {fold} gave {theta}"
-            );
+            assert!((theta.abs() - fold).abs() < 1e-12, "fold {fold} gave {theta}");
         }
     }
 

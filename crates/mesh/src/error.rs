@@ -4,32 +4,17 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
     #[error("cannot read {path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("malformed OBJ{}: {reason}", path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
-    MalformedObj {
-        path: Option<PathBuf>,
-        reason: String,
-    },
+    MalformedObj { path: Option<PathBuf>, reason: String },
     #[error("mesh has no vertices")]
     NoVertices,
     #[error("mesh has no faces")]
     NoFaces,
     #[error("vertex {vertex} has a non-finite coordinate ({x}, {y}, {z})")]
-    NonFinite {
-        vertex: usize,
-        x: f64,
-        y: f64,
-        z: f64,
-    },
+    NonFinite { vertex: usize, x: f64, y: f64, z: f64 },
     #[error("face {face} refers to vertex {index}, but the mesh has only {n_vertices} vertices")]
-    IndexOutOfRange {
-        face: usize,
-        index: u32,
-        n_vertices: usize,
-    },
+    IndexOutOfRange { face: usize, index: u32, n_vertices: usize },
     #[error("face {face} is degenerate: it repeats vertex {index}")]
     RepeatedVertexInFace { face: usize, index: u32 },
     #[error("UV data is inconsistent: {0}")]

@@ -46,8 +46,7 @@ mod tests {
 
     #[test]
     fn unit_right_triangle() {
-        let m = TriMesh::new(vec![Vec3::zeros(), Vec3::x(), Vec3::y()], vec![[0, 1, 2]])
-            .expect("valid");
+        let m = TriMesh::new(vec![Vec3::zeros(), Vec3::x(), Vec3::y()], vec![[0, 1, 2]]).expect("valid");
         assert!((face_areas(&m)[0] - 0.5).abs() < 1e-15);
         assert!((face_normals(&m)[0] - Vec3::z()).norm() < 1e-15);
         assert!((vertex_normals(&m)[2] - Vec3::z()).norm() < 1e-15);
@@ -55,11 +54,7 @@ mod tests {
 
     #[test]
     fn zero_area_face_gives_zero_normal_not_nan() {
-        let m = TriMesh::new(
-            vec![Vec3::zeros(), Vec3::x(), 2.0 * Vec3::x()],
-            vec![[0, 1, 2]],
-        )
-        .expect("valid");
+        let m = TriMesh::new(vec![Vec3::zeros(), Vec3::x(), 2.0 * Vec3::x()], vec![[0, 1, 2]]).expect("valid");
         assert_eq!(face_normals(&m)[0], Vec3::zeros());
         assert_eq!(face_areas(&m)[0], 0.0);
     }

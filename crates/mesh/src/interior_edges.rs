@@ -19,12 +19,8 @@ pub fn interior_edges(mesh: &TriMesh, topo: &Topology) -> Vec<Hinge> {
             continue;
         }
         let (f0, f1) = (faces[0] as usize, faces[1] as usize);
-        let k0 = (0..3)
-            .find(|&k| topo.face_edges[f0][k] as usize == e)
-            .unwrap_or(0);
-        let k1 = (0..3)
-            .find(|&k| topo.face_edges[f1][k] as usize == e)
-            .unwrap_or(0);
+        let k0 = (0..3).find(|&k| topo.face_edges[f0][k] as usize == e).unwrap_or(0);
+        let k1 = (0..3).find(|&k| topo.face_edges[f1][k] as usize == e).unwrap_or(0);
         let t0 = mesh.faces[f0];
         out.push(Hinge {
             edge: [t0[(k0 + 1) % 3], t0[(k0 + 2) % 3]],

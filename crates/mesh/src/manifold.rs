@@ -20,9 +20,7 @@ pub struct ManifoldReport {
 impl ManifoldReport {
     /// Edge- and vertex-manifold and consistently oriented.
     pub fn is_manifold(&self) -> bool {
-        self.non_manifold_edges == 0
-            && self.non_manifold_vertices == 0
-            && self.inconsistent_edges == 0
+        self.non_manifold_edges == 0 && self.non_manifold_vertices == 0 && self.inconsistent_edges == 0
     }
     /// Manifold, no boundary and every vertex used: a closed surface.
     pub fn is_watertight(&self) -> bool {
@@ -39,9 +37,7 @@ pub fn manifold_report(mesh: &TriMesh, topo: &Topology) -> ManifoldReport {
         }
         let dir = |f: u32| {
             let f = f as usize;
-            let k = (0..3)
-                .find(|&k| topo.face_edges[f][k] as usize == e)
-                .unwrap_or(0);
+            let k = (0..3).find(|&k| topo.face_edges[f][k] as usize == e).unwrap_or(0);
             mesh.faces[f][(k + 1) % 3]
         };
         // Consistent neighbours traverse the shared edge in opposite directions.
@@ -88,8 +84,7 @@ pub fn manifold_report(mesh: &TriMesh, topo: &Topology) -> ManifoldReport {
         inconsistent_edges,
         boundary_loops: boundary_loops(mesh, topo).len(),
         components: components - unreferenced_vertices,
-        euler_characteristic: mesh.n_vertices() as i64 - topo.edges.len() as i64
-            + mesh.n_faces() as i64,
+        euler_characteristic: mesh.n_vertices() as i64 - topo.edges.len() as i64 + mesh.n_faces() as i64,
         unreferenced_vertices,
     }
 }
@@ -131,11 +126,9 @@ mod tests {
 
     #[test]
     fn bow_tie_vertex_is_non_manifold() {
-        let m = TriMesh::new(
-            vec![Vec3::zeros(), Vec3::x(), Vec3::y(), -Vec3::x(), -Vec3::y()],
-            vec![[0, 1, 2], [0, 3, 4]],
-        )
-        .expect("valid");
+        let m =
+            TriMesh::new(vec![Vec3::zeros(), Vec3::x(), Vec3::y(), -Vec3::x(), -Vec3::y()], vec![[0, 1, 2], [0, 3, 4]])
+                .expect("valid");
         let r = manifold_report(&m, &Topology::new(&m));
         assert_eq!(r.non_manifold_vertices, 1);
         assert_eq!(r.boundary_loops, 2);

@@ -27,8 +27,7 @@ pub struct Topology {
 impl Topology {
     pub fn new(mesh: &TriMesh) -> Self {
         let nv = mesh.n_vertices();
-        let mut index: HashMap<(u32, u32), u32> =
-            HashMap::with_capacity(mesh.n_faces() * 3 / 2 + 8);
+        let mut index: HashMap<(u32, u32), u32> = HashMap::with_capacity(mesh.n_faces() * 3 / 2 + 8);
         let mut edges = Vec::with_capacity(mesh.n_faces() * 3 / 2 + 8);
         let mut edge_faces: Vec<Vec<u32>> = Vec::with_capacity(edges.capacity());
         let mut face_edges = Vec::with_capacity(mesh.n_faces());
@@ -47,24 +46,10 @@ impl Topology {
             }
             face_edges.push(fe);
         }
-        let (neighbour_offsets, neighbours) =
-            csr(nv, edges.iter().flat_map(|&[a, b]| [(a, b), (b, a)]));
-        let (face_offsets, incident_faces) = csr(
-            nv,
-            mesh.faces
-                .iter()
-                .enumerate()
-                .flat_map(|(f, t)| t.iter().map(move |&v| (v, f as u32))),
-        );
-        Self {
-            edges,
-            edge_faces,
-            face_edges,
-            neighbour_offsets,
-            neighbours,
-            face_offsets,
-            incident_faces,
-        }
+        let (neighbour_offsets, neighbours) = csr(nv, edges.iter().flat_map(|&[a, b]| [(a, b), (b, a)]));
+        let (face_offsets, incident_faces) =
+            csr(nv, mesh.faces.iter().enumerate().flat_map(|(f, t)| t.iter().map(move |&v| (v, f as u32))));
+        Self { edges, edge_faces, face_edges, neighbour_offsets, neighbours, face_offsets, incident_faces }
     }
 
     /// The 1-ring of vertex `v`.
@@ -112,12 +97,7 @@ mod tests {
     #[test]
     fn two_triangles_share_one_edge() {
         let m = TriMesh::new(
-            vec![
-                Vec3::zeros(),
-                Vec3::x(),
-                Vec3::new(1.0, 1.0, 0.0),
-                Vec3::y(),
-            ],
+            vec![Vec3::zeros(), Vec3::x(), Vec3::new(1.0, 1.0, 0.0), Vec3::y()],
             vec![[0, 1, 2], [0, 2, 3]],
         )
         .expect("valid");

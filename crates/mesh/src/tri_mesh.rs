@@ -20,12 +20,7 @@ pub struct TriMesh {
 impl TriMesh {
     /// A mesh without UVs, validated.
     pub fn new(positions: Vec<Vec3>, faces: Vec<[u32; 3]>) -> Result<Self, MeshError> {
-        let mesh = Self {
-            positions,
-            faces,
-            uvs: Vec::new(),
-            uv_faces: Vec::new(),
-        };
+        let mesh = Self { positions, faces, uvs: Vec::new(), uv_faces: Vec::new() };
         mesh.validate()?;
         Ok(mesh)
     }
@@ -41,11 +36,7 @@ impl TriMesh {
     /// The three corner positions of face `f`.
     pub fn triangle(&self, f: usize) -> [Vec3; 3] {
         let [a, b, c] = self.faces[f];
-        [
-            self.positions[a as usize],
-            self.positions[b as usize],
-            self.positions[c as usize],
-        ]
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
     }
 
     /// Checks what every algorithm here relies on: vertices and faces exist, coordinates are
@@ -63,24 +54,14 @@ impl TriMesh {
         for (f, face) in self.faces.iter().enumerate() {
             for &i in face {
                 if i as usize >= n {
-                    return Err(MeshError::IndexOutOfRange {
-                        face: f,
-                        index: i,
-                        n_vertices: n,
-                    });
+                    return Err(MeshError::IndexOutOfRange { face: f, index: i, n_vertices: n });
                 }
             }
             if face[0] == face[1] || face[0] == face[2] {
-                return Err(MeshError::RepeatedVertexInFace {
-                    face: f,
-                    index: face[0],
-                });
+                return Err(MeshError::RepeatedVertexInFace { face: f, index: face[0] });
             }
             if face[1] == face[2] {
-                return Err(MeshError::RepeatedVertexInFace {
-                    face: f,
-                    index: face[1],
-                });
+                return Err(MeshError::RepeatedVertexInFace { face: f, index: face[1] });
             }
         }
         if !self.uv_faces.is_empty() {
@@ -91,16 +72,8 @@ impl TriMesh {
                     self.faces.len()
                 )));
             }
-            if let Some(bad) = self
-                .uv_faces
-                .iter()
-                .flatten()
-                .find(|&&i| i as usize >= self.uvs.len())
-            {
-                return Err(MeshError::BadUvs(format!(
-                    "UV index {bad} out of {} UVs",
-                    self.uvs.len()
-                )));
+            if let Some(bad) = self.uv_faces.iter().flatten().find(|&&i| i as usize >= self.uvs.len()) {
+                return Err(MeshError::BadUvs(format!("UV index {bad} out of {} UVs", self.uvs.len())));
             }
             if self.uvs.iter().flatten().any(|c| !c.is_finite()) {
                 return Err(MeshError::BadUvs("non-finite texture coordinate".into()));
@@ -114,18 +87,11 @@ impl TriMesh {
         if positions.len() != self.positions.len() {
             return Err(MeshError::MalformedObj {
                 path: None,
-                reason: format!(
-                    "{} positions for a mesh of {} vertices",
-                    positions.len(),
-                    self.positions.len()
-                ),
+                reason: format!("{} positions for a mesh of {} vertices", positions.len(), self.positions.len()),
             });
         }
         check_finite(&positions)?;
-        Ok(Self {
-            positions,
-            ..self.clone()
-        })
+        Ok(Self { positions, ..self.clone() })
     }
 
     /// Axis-aligned bounding box (min, max).
@@ -149,12 +115,7 @@ pub(crate) fn check_finite(points: &[Vec3]) -> Result<(), MeshError> {
     match points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         Some(v) => {
             let p = points[v];
-            Err(MeshError::NonFinite {
-                vertex: v,
-                x: p.x,
-                y: p.y,
-                z: p.z,
-            })
+            Err(MeshError::NonFinite { vertex: v, x: p.x, y: p.y, z: p.z })
         }
         None => Ok(()),
     }
@@ -172,27 +133,12 @@ mod tests {
     fn rejects_bad_input() {
         let (p, f) = tri();
         assert!(TriMesh::new(p.clone(), f.clone()).is_ok());
-        assert!(matches!(
-            TriMesh::new(vec![], f.clone()),
-            Err(MeshError::NoVertices)
-        ));
-        assert!(matches!(
-            TriMesh::new(p.clone(), vec![]),
-            Err(MeshError::NoFaces)
-        ));
-        assert!(matches!(
-            TriMesh::new(p.clone(), vec![[0, 1, 3]]),
-            Err(MeshError::IndexOutOfRange { index: 3, .. })
-        ));
-        assert!(matches!(
-            TriMesh::new(p.clone(), vec![[0, 1, 1]]),
-            Err(MeshError::RepeatedVertexInFace { .. })
-        ));
+        assert!(matches!(TriMesh::new(vec![], f.clone()), Err(MeshError::NoVertices)));
+        assert!(matches!(TriMesh::new(p.clone(), vec![]), Err(MeshError::NoFaces)));
+        assert!(matches!(TriMesh::new(p.clone(), vec![[0, 1, 3]]), Err(MeshError::IndexOutOfRange { index: 3, .. })));
+        assert!(matches!(TriMesh::new(p.clone(), vec![[0, 1, 1]]), Err(MeshError::RepeatedVertexInFace { .. })));
         let mut nan = p.clone();
         nan[1].y = f64::NAN;
-        assert!(matches!(
-            TriMesh::new(nan, f),
-            Err(MeshError::NonFinite { vertex: 1, .. })
-        ));
+        assert!(matches!(TriMesh::new(nan, f), Err(MeshError::NonFinite { vertex: 1, .. })));
     }
 }

@@ -20,12 +20,7 @@ mod tests {
     #[test]
     fn total_mass_is_density_times_area() {
         let m = TriMesh::new(
-            vec![
-                Vec3::zeros(),
-                Vec3::x(),
-                Vec3::new(1.0, 1.0, 0.0),
-                Vec3::y(),
-            ],
+            vec![Vec3::zeros(), Vec3::x(), Vec3::new(1.0, 1.0, 0.0), Vec3::y()],
             vec![[0, 1, 2], [0, 2, 3]],
         )
         .expect("valid");

@@ -22,11 +22,7 @@ pub enum RenderError {
 
 /// Renders `meshes` (each with an RGB colour in 0..1) from each view, side by side; each view is
 /// `size` pixels high. All views share one scale so sizes compare.
-pub fn render_views(
-    meshes: &[(&TriMesh, [f64; 3])],
-    views: &[View],
-    size: usize,
-) -> Result<Image, RenderError> {
+pub fn render_views(meshes: &[(&TriMesh, [f64; 3])], views: &[View], size: usize) -> Result<Image, RenderError> {
     if meshes.is_empty() || views.is_empty() || meshes.iter().all(|(m, _)| m.faces.is_empty()) {
         return Err(RenderError::Empty);
     }
@@ -42,22 +38,14 @@ pub fn render_views(
     let centre = (lo + hi) / 2.0;
     let radius = ((hi - lo).norm() / 2.0).max(1e-6);
     let (w, h) = (size * views.len(), size);
-    let mut img = Image {
-        width: w,
-        height: h,
-        rgb: vec![255; w * h * 3],
-    };
+    let mut img = Image { width: w, height: h, rgb: vec![255; w * h * 3] };
     let light = Vec3::new(0.3, 0.5, 1.0).normalize();
     for (vi, view) in views.iter().enumerate() {
         let mut depth = vec![f64::NEG_INFINITY; size * size];
         let scale = size as f64 / (2.05 * radius);
         let to_px = |p: &Vec3| {
             let c = view.to_camera(&(p - centre));
-            Vec3::new(
-                size as f64 / 2.0 + c.x * scale,
-                size as f64 / 2.0 - c.y * scale,
-                c.z,
-            )
+            Vec3::new(size as f64 / 2.0 + c.x * scale, size as f64 / 2.0 - c.y * scale, c.z)
         };
         for (mesh, colour) in meshes {
             let px: Vec<Vec3> = mesh.positions.iter().map(to_px).collect();
@@ -113,22 +101,13 @@ pub fn render_views(
 
 /// Writes an image as PNG.
 pub fn write_png(img: &Image, path: &Path) -> Result<(), RenderError> {
-    let err = |e: String| RenderError::Write {
-        path: path.display().to_string(),
-        message: e,
-    };
+    let err = |e: String| RenderError::Write { path: path.display().to_string(), message: e };
     let file = std::fs::File::create(path).map_err(|e| err(e.to_string()))?;
-    let mut enc = png::Encoder::new(
-        std::io::BufWriter::new(file),
-        img.width as u32,
-        img.height as u32,
-    );
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), img.width as u32, img.height as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     let mut writer = enc.write_header().map_err(|e| err(e.to_string()))?;
-    writer
-        .write_image_data(&img.rgb)
-        .map_err(|e| err(e.to_string()))
+    writer.write_image_data(&img.rgb).map_err(|e| err(e.to_string()))
 }
 
 #[cfg(test)]
@@ -138,11 +117,7 @@ mod tests {
     #[test]
     fn a_triangle_covers_pixels_in_its_colour() {
         let m = TriMesh::new(
-            vec![
-                Vec3::new(-1.0, -1.0, 0.0),
-                Vec3::new(1.0, -1.0, 0.0),
-                Vec3::new(0.0, 1.0, 0.0),
-            ],
+            vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)],
             vec![[0, 1, 2]],
         )
         .expect("valid");

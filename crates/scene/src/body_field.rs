@@ -61,14 +61,7 @@ pub fn girth_factors(shape: &BodyShape) -> [f64; 6] {
     let chest = shape.chest_girth_m / 0.95;
     let waist = shape.waist_girth_m / 0.80;
     let hip = shape.hip_girth_m / 0.98;
-    [
-        chest,
-        waist,
-        hip,
-        0.5 * s + 0.5 * chest,
-        0.5 * s + 0.5 * hip,
-        s,
-    ]
+    [chest, waist, hip, 0.5 * s + 0.5 * chest, 0.5 * s + 0.5 * hip, s]
 }
 
 impl BodyField {
@@ -79,14 +72,7 @@ impl BodyField {
         let f = shape.femininity;
         let [chest_g, waist_g, hip_g, arm_g, leg_g, _] = girth_factors(shape);
         let mut parts = Vec::new();
-        let mut add = |primitive, bone, chain, kind| {
-            parts.push(BodyPart {
-                primitive,
-                bone,
-                chain,
-                kind,
-            })
-        };
+        let mut add = |primitive, bone, chain, kind| parts.push(BodyPart { primitive, bone, chain, kind });
         let e = Primitive::ellipsoid;
         // Torso: pelvis, abdomen, chest and shoulder girdle.
         let pelvis = sk.joint(Pelvis);
@@ -101,30 +87,21 @@ impl BodyField {
         );
         let spine = sk.joint(Spine);
         add(
-            e(
-                spine + Vec3::new(0.0, 0.03 * s, 0.012 * s),
-                Vec3::new(0.132 * waist_g, 0.13 * s, 0.1 * waist_g),
-            ),
+            e(spine + Vec3::new(0.0, 0.03 * s, 0.012 * s), Vec3::new(0.132 * waist_g, 0.13 * s, 0.1 * waist_g)),
             Spine,
             Chain::Torso,
             PartKind::Torso,
         );
         let chest = sk.joint(Chest);
         add(
-            e(
-                chest + Vec3::new(0.0, 0.0, 0.012 * s),
-                Vec3::new(0.152 * chest_g, 0.15 * s, 0.112 * chest_g),
-            ),
+            e(chest + Vec3::new(0.0, 0.0, 0.012 * s), Vec3::new(0.152 * chest_g, 0.15 * s, 0.112 * chest_g)),
             Chest,
             Chain::Torso,
             PartKind::Torso,
         );
         let sh_l = sk.joint(LShoulder);
         add(
-            e(
-                Vec3::new(0.0, sh_l.y - 0.005 * s, -0.015 * s),
-                Vec3::new(sh_l.x + 0.01 * s, 0.065 * s, 0.085 * chest_g),
-            ),
+            e(Vec3::new(0.0, sh_l.y - 0.005 * s, -0.015 * s), Vec3::new(sh_l.x + 0.01 * s, 0.065 * s, 0.085 * chest_g)),
             Chest,
             Chain::Torso,
             PartKind::Torso,
@@ -133,60 +110,35 @@ impl BodyField {
         let neck = sk.joint(Neck);
         let head = sk.joint(Head);
         add(
-            Primitive::RoundCone {
-                a: neck - Vec3::new(0.0, 0.04 * s, 0.0),
-                b: head,
-                ra: 0.058 * s,
-                rb: 0.05 * s,
-            },
+            Primitive::RoundCone { a: neck - Vec3::new(0.0, 0.04 * s, 0.0), b: head, ra: 0.058 * s, rb: 0.05 * s },
             Neck,
             Chain::NeckHead,
             PartKind::Neck,
         );
         add(
-            e(
-                head + Vec3::new(0.0, 0.085 * s, 0.012 * s),
-                Vec3::new(0.074 * s, 0.105 * s, 0.092 * s),
-            ),
+            e(head + Vec3::new(0.0, 0.085 * s, 0.012 * s), Vec3::new(0.074 * s, 0.105 * s, 0.092 * s)),
             Head,
             Chain::NeckHead,
             PartKind::Head,
         );
         // Arms.
-        for (chain, sh, el, wr) in [
-            (Chain::LArm, LShoulder, LElbow, LWrist),
-            (Chain::RArm, RShoulder, RElbow, RWrist),
-        ] {
+        for (chain, sh, el, wr) in [(Chain::LArm, LShoulder, LElbow, LWrist), (Chain::RArm, RShoulder, RElbow, RWrist)]
+        {
             let (p_sh, p_el, p_wr, p_tip) = (sk.joint(sh), sk.joint(el), sk.joint(wr), sk.tip(wr));
             add(
-                Primitive::RoundCone {
-                    a: p_sh,
-                    b: p_sh + (p_el - p_sh) * 0.15,
-                    ra: 0.052 * arm_g,
-                    rb: 0.047 * arm_g,
-                },
+                Primitive::RoundCone { a: p_sh, b: p_sh + (p_el - p_sh) * 0.15, ra: 0.052 * arm_g, rb: 0.047 * arm_g },
                 sh,
                 chain,
                 PartKind::UpperArm,
             );
             add(
-                Primitive::RoundCone {
-                    a: p_sh,
-                    b: p_el,
-                    ra: 0.046 * arm_g,
-                    rb: 0.037 * arm_g,
-                },
+                Primitive::RoundCone { a: p_sh, b: p_el, ra: 0.046 * arm_g, rb: 0.037 * arm_g },
                 sh,
                 chain,
                 PartKind::UpperArm,
             );
             add(
-                Primitive::RoundCone {
-                    a: p_el,
-                    b: p_wr,
-                    ra: 0.037 * arm_g,
-                    rb: 0.026 * arm_g,
-                },
+                Primitive::RoundCone { a: p_el, b: p_wr, ra: 0.037 * arm_g, rb: 0.026 * arm_g },
                 el,
                 chain,
                 PartKind::Forearm,
@@ -210,34 +162,16 @@ impl BodyField {
             );
         }
         // Legs.
-        for (chain, hip, knee, ankle) in [
-            (Chain::LLeg, LHip, LKnee, LAnkle),
-            (Chain::RLeg, RHip, RKnee, RAnkle),
-        ] {
-            let (p_hip, p_knee, p_ankle, p_toe) = (
-                sk.joint(hip),
-                sk.joint(knee),
-                sk.joint(ankle),
-                sk.tip(ankle),
-            );
+        for (chain, hip, knee, ankle) in [(Chain::LLeg, LHip, LKnee, LAnkle), (Chain::RLeg, RHip, RKnee, RAnkle)] {
+            let (p_hip, p_knee, p_ankle, p_toe) = (sk.joint(hip), sk.joint(knee), sk.joint(ankle), sk.tip(ankle));
             add(
-                Primitive::RoundCone {
-                    a: p_hip,
-                    b: p_knee,
-                    ra: 0.076 * leg_g,
-                    rb: 0.05 * leg_g,
-                },
+                Primitive::RoundCone { a: p_hip, b: p_knee, ra: 0.076 * leg_g, rb: 0.05 * leg_g },
                 hip,
                 chain,
                 PartKind::Thigh,
             );
             add(
-                Primitive::RoundCone {
-                    a: p_knee,
-                    b: p_ankle,
-                    ra: 0.049 * leg_g,
-                    rb: 0.033 * leg_g,
-                },
+                Primitive::RoundCone { a: p_knee, b: p_ankle, ra: 0.049 * leg_g, rb: 0.033 * leg_g },
                 knee,
                 chain,
                 PartKind::Shin,
@@ -285,11 +219,7 @@ impl BodyField {
                 continue;
             }
             let c = part.chain as usize;
-            let k = if part.chain == Chain::Torso {
-                K_TORSO
-            } else {
-                K_LIMB
-            };
+            let k = if part.chain == Chain::Torso { K_TORSO } else { K_LIMB };
             chain_value[c] = smin(chain_value[c], part.primitive.sdf(p), k * s);
         }
         let torso = chain_value[Chain::Torso as usize];
@@ -302,11 +232,7 @@ impl BodyField {
             (legs, K_LEG_TORSO),
         ] {
             if value.is_finite() {
-                best = best.min(if torso.is_finite() {
-                    smin(torso, value, k * s)
-                } else {
-                    value
-                });
+                best = best.min(if torso.is_finite() { smin(torso, value, k * s) } else { value });
             }
         }
         best
@@ -330,9 +256,7 @@ impl BodyField {
         let mut hi = Vec3::repeat(f64::NEG_INFINITY);
         for part in &self.parts {
             let (c, r) = match part.primitive {
-                Primitive::RoundCone { a, b, ra, rb } => {
-                    ((a + b) / 2.0, (a - b).norm() / 2.0 + ra.max(rb))
-                }
+                Primitive::RoundCone { a, b, ra, rb } => ((a + b) / 2.0, (a - b).norm() / 2.0 + ra.max(rb)),
                 Primitive::Ellipsoid { center, radii, .. } => (center, radii.max()),
             };
             lo = lo.inf(&(c - Vec3::repeat(r)));

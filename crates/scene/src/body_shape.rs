@@ -49,9 +49,7 @@ impl BodyShape {
         ];
         for (name, v, lo, hi) in checks {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(crate::SceneError::Invalid(format!(
-                    "{name} = {v} is outside [{lo}, {hi}]"
-                )));
+                return Err(crate::SceneError::Invalid(format!("{name} = {v} is outside [{lo}, {hi}]")));
             }
         }
         Ok(())

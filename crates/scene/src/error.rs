@@ -6,29 +6,17 @@ pub enum SceneError {
     #[error(transparent)]
     Mesh(#[from] gensim_mesh::MeshError),
     #[error("cannot access {path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("bad TOML in {path}: {message}")]
     Toml { path: PathBuf, message: String },
     #[error("unknown {what} '{name}' (known: {known})")]
-    Unknown {
-        what: &'static str,
-        name: String,
-        known: String,
-    },
+    Unknown { what: &'static str, name: String, known: String },
     #[error("invalid parameter: {0}")]
     Invalid(String),
     #[error(
         "body meshes do not correspond: template has {template} vertices / {template_faces} faces, target has {target} / {target_faces}"
     )]
-    TopologyMismatch {
-        template: usize,
-        target: usize,
-        template_faces: usize,
-        target_faces: usize,
-    },
+    TopologyMismatch { template: usize, target: usize, template_faces: usize, target_faces: usize },
     #[error("surface extraction failed: {0}")]
     Extraction(String),
 }

@@ -58,9 +58,7 @@ impl Mannequin {
     /// `spacing_m`, relaxes it, and computes skinning weights.
     pub fn build(spacing_m: f64) -> Result<Self, SceneError> {
         if !(spacing_m.is_finite() && (0.004..=0.05).contains(&spacing_m)) {
-            return Err(SceneError::Invalid(format!(
-                "mannequin grid spacing {spacing_m} m is outside [0.004, 0.05]"
-            )));
+            return Err(SceneError::Invalid(format!("mannequin grid spacing {spacing_m} m is outside [0.004, 0.05]")));
         }
         let shape = BodyShape::default();
         let skeleton = Skeleton::rest(&shape);
@@ -71,21 +69,11 @@ impl Mannequin {
         relax(&mut raw, &f, None, 8, 1e-4);
         let mesh = TriMesh::new(raw.positions, raw.faces)?;
         let weights = skin_weights(&mesh, &field, &skeleton);
-        Ok(Self {
-            shape,
-            skeleton,
-            mesh,
-            weights,
-            field,
-        })
+        Ok(Self { shape, skeleton, mesh, weights, field })
     }
 
     /// Per-joint affine maps from the canonical rest body to the body of `shape` in `pose`.
-    pub fn bone_transforms(
-        &self,
-        shape: &BodyShape,
-        pose: &Pose,
-    ) -> Result<[Affine; N_JOINTS], SceneError> {
+    pub fn bone_transforms(&self, shape: &BodyShape, pose: &Pose) -> Result<[Affine; N_JOINTS], SceneError> {
         shape.validate()?;
         let rot = pose.rotations()?;
         if !pose.root_translation_m.iter().all(|x| x.is_finite()) {
@@ -94,8 +82,7 @@ impl Mannequin {
         let target = Skeleton::rest(shape);
         let g0 = girth_factors(&self.shape);
         let g1 = girth_factors(shape);
-        let (global_rot, global_pos) =
-            forward_kinematics(&target, &rot, &Vec3::from(pose.root_translation_m));
+        let (global_rot, global_pos) = forward_kinematics(&target, &rot, &Vec3::from(pose.root_translation_m));
         Ok(std::array::from_fn(|i| {
             let j = Joint::ALL[i];
             // Shape: map the canonical bone onto the target bone (length along it, girth across).
@@ -112,39 +99,21 @@ impl Mannequin {
             // Pose: rotate about the target joint and move it where kinematics puts it.
             let q = global_rot[i].to_rotation_matrix();
             let m = q.matrix() * m_shape;
-            Affine {
-                m,
-                t: global_pos[i] - m * a0,
-            }
+            Affine { m, t: global_pos[i] - m * a0 }
         }))
     }
 
     /// Joint positions of `shape` in `pose`.
-    pub fn posed_joints(
-        &self,
-        shape: &BodyShape,
-        pose: &Pose,
-    ) -> Result<[Vec3; N_JOINTS], SceneError> {
+    pub fn posed_joints(&self, shape: &BodyShape, pose: &Pose) -> Result<[Vec3; N_JOINTS], SceneError> {
         shape.validate()?;
         let rot = pose.rotations()?;
-        Ok(forward_kinematics(
-            &Skeleton::rest(shape),
-            &rot,
-            &Vec3::from(pose.root_translation_m),
-        )
-        .1)
+        Ok(forward_kinematics(&Skeleton::rest(shape), &rot, &Vec3::from(pose.root_translation_m)).1)
     }
 
     /// The body mesh of `shape` in `pose` (same topology as [`Mannequin::mesh`]).
     pub fn body(&self, shape: &BodyShape, pose: &Pose) -> Result<TriMesh, SceneError> {
         let t = self.bone_transforms(shape, pose)?;
-        let positions = self
-            .mesh
-            .positions
-            .iter()
-            .enumerate()
-            .map(|(v, x)| self.weights.blend(v, x, &t))
-            .collect();
+        let positions = self.mesh.positions.iter().enumerate().map(|(v, x)| self.weights.blend(v, x, &t)).collect();
         Ok(self.mesh.with_positions(positions)?)
     }
 }
@@ -193,12 +162,7 @@ fn forward_kinematics(
 fn skin_weights(mesh: &TriMesh, field: &BodyField, sk: &Skeleton) -> SkinWeights {
     let n = mesh.n_vertices();
     let s = field.scale;
-    let children = |b: Joint| {
-        Joint::ALL
-            .iter()
-            .copied()
-            .filter(move |c| c.parent() == Some(b))
-    };
+    let children = |b: Joint| Joint::ALL.iter().copied().filter(move |c| c.parent() == Some(b));
     let mut rows: Vec<Vec<f64>> = vec![vec![0.0; N_JOINTS]; n];
     for (v, x) in mesh.positions.iter().enumerate() {
         let bone = field.parts[field.nearest_part(x)].bone;
@@ -213,11 +177,9 @@ fn skin_weights(mesh: &TriMesh, field: &BodyField, sk: &Skeleton) -> SkinWeights
             own *= w_own;
         }
         // Towards the nearest child at the far end of this bone.
-        if let Some(child) = children(bone).min_by(|a, b| {
-            (x - sk.joint(*a))
-                .norm()
-                .total_cmp(&(x - sk.joint(*b)).norm())
-        }) {
+        if let Some(child) =
+            children(bone).min_by(|a, b| (x - sk.joint(*a)).norm().total_cmp(&(x - sk.joint(*b)).norm()))
+        {
             let bl = blend_length(child) * s;
             let d = (sk.tip(child) - sk.joint(child)).normalize();
             let t = (x - sk.joint(child)).dot(&d);
@@ -233,8 +195,7 @@ fn skin_weights(mesh: &TriMesh, field: &BodyField, sk: &Skeleton) -> SkinWeights
         for (v, row) in rows.iter_mut().enumerate() {
             let nb = topo.neighbours_of(v);
             for (j, r) in row.iter_mut().enumerate() {
-                let mean =
-                    nb.iter().map(|&w| old[w as usize][j]).sum::<f64>() / nb.len().max(1) as f64;
+                let mean = nb.iter().map(|&w| old[w as usize][j]).sum::<f64>() / nb.len().max(1) as f64;
                 *r = 0.5 * old[v][j] + 0.5 * mean;
             }
         }
@@ -253,11 +214,7 @@ mod tests {
         for (a, b) in body.positions.iter().zip(&m.mesh.positions) {
             assert!((a - b).norm() < 1e-9);
         }
-        assert!(
-            (7_000..=15_000).contains(&m.mesh.n_vertices()),
-            "{} vertices",
-            m.mesh.n_vertices()
-        );
+        assert!((7_000..=15_000).contains(&m.mesh.n_vertices()), "{} vertices", m.mesh.n_vertices());
     }
 
     #[test]

@@ -16,16 +16,9 @@ pub struct RawMesh {
 /// vertex is shared by edge, so a level set that stays inside the box comes out closed and
 /// manifold (nodes exactly on the level are nudged outside). Faces are oriented with the
 /// normal pointing towards increasing `field`.
-pub fn marching_tetrahedra(
-    lo: Vec3,
-    hi: Vec3,
-    h: f64,
-    field: &(impl Fn(&Vec3) -> f64 + Sync),
-) -> RawMesh {
-    let dims: [usize; 3] =
-        std::array::from_fn(|k| (((hi[k] - lo[k]) / h).ceil() as usize + 1).max(2));
-    let node =
-        |i: usize, j: usize, k: usize| lo + Vec3::new(i as f64 * h, j as f64 * h, k as f64 * h);
+pub fn marching_tetrahedra(lo: Vec3, hi: Vec3, h: f64, field: &(impl Fn(&Vec3) -> f64 + Sync)) -> RawMesh {
+    let dims: [usize; 3] = std::array::from_fn(|k| (((hi[k] - lo[k]) / h).ceil() as usize + 1).max(2));
+    let node = |i: usize, j: usize, k: usize| lo + Vec3::new(i as f64 * h, j as f64 * h, k as f64 * h);
     let idx = |i: usize, j: usize, k: usize| i + dims[0] * (j + dims[1] * k);
     let values: Vec<f64> = (0..dims[2])
         .into_par_iter()
@@ -40,14 +33,7 @@ pub fn marching_tetrahedra(
         .collect();
     let mut out = RawMesh::default();
     let mut edge_vertex: HashMap<(usize, usize), u32> = HashMap::new();
-    const PERMS: [[usize; 3]; 6] = [
-        [0, 1, 2],
-        [0, 2, 1],
-        [1, 0, 2],
-        [1, 2, 0],
-        [2, 0, 1],
-        [2, 1, 0],
-    ];
+    const PERMS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
     for k in 0..dims[2] - 1 {
         for j in 0..dims[1] - 1 {
             for i in 0..dims[0] - 1 {
@@ -91,22 +77,13 @@ fn polygonise(
         let key = (g[a].min(g[b]), g[a].max(g[b]));
         *edge_vertex.entry(key).or_insert_with(|| {
             let t = v[a] / (v[a] - v[b]);
-            out.positions
-                .push(pos[a] + (pos[b] - pos[a]) * t.clamp(0.0, 1.0));
+            out.positions.push(pos[a] + (pos[b] - pos[a]) * t.clamp(0.0, 1.0));
             (out.positions.len() - 1) as u32
         })
     };
     let tris: Vec<[u32; 3]> = match ins.len() {
-        1 => vec![[
-            vert(ins[0], outs[0], out),
-            vert(ins[0], outs[1], out),
-            vert(ins[0], outs[2], out),
-        ]],
-        3 => vec![[
-            vert(outs[0], ins[0], out),
-            vert(outs[0], ins[1], out),
-            vert(outs[0], ins[2], out),
-        ]],
+        1 => vec![[vert(ins[0], outs[0], out), vert(ins[0], outs[1], out), vert(ins[0], outs[2], out)]],
+        3 => vec![[vert(outs[0], ins[0], out), vert(outs[0], ins[1], out), vert(outs[0], ins[2], out)]],
         2 => {
             let a = vert(ins[0], outs[0], out);
             let b = vert(ins[0], outs[1], out);
@@ -131,8 +108,7 @@ impl RawMesh {
     /// Drops faces that repeat a vertex and vertices no face uses; keeps the component with the
     /// most faces when `largest_only`.
     pub fn cleaned(mut self, largest_only: bool) -> RawMesh {
-        self.faces
-            .retain(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+        self.faces.retain(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
         if largest_only && !self.faces.is_empty() {
             // Union-find over face corners.
             let mut parent: Vec<u32> = (0..self.positions.len() as u32).collect();
@@ -155,16 +131,9 @@ impl RawMesh {
             for t in &self.faces {
                 *count.entry(find(&mut parent, t[0])).or_default() += 1;
             }
-            let best = count
-                .iter()
-                .max_by_key(|(r, c)| (**c, std::cmp::Reverse(**r)))
-                .map(|(r, _)| *r)
-                .unwrap_or(0);
+            let best = count.iter().max_by_key(|(r, c)| (**c, std::cmp::Reverse(**r))).map(|(r, _)| *r).unwrap_or(0);
             let faces = std::mem::take(&mut self.faces);
-            self.faces = faces
-                .into_iter()
-                .filter(|t| find(&mut parent, t[0]) == best)
-                .collect();
+            self.faces = faces.into_iter().filter(|t| find(&mut parent, t[0]) == best).collect();
         }
         let mut remap = vec![u32::MAX; self.positions.len()];
         let mut positions = Vec::new();
@@ -189,10 +158,8 @@ mod tests {
 
     #[test]
     fn sphere_comes_out_closed_with_euler_two() {
-        let raw = marching_tetrahedra(Vec3::repeat(-1.0), Vec3::repeat(1.0), 0.1, &|p: &Vec3| {
-            p.norm() - 0.63
-        })
-        .cleaned(true);
+        let raw =
+            marching_tetrahedra(Vec3::repeat(-1.0), Vec3::repeat(1.0), 0.1, &|p: &Vec3| p.norm() - 0.63).cleaned(true);
         let m = TriMesh::new(raw.positions, raw.faces).expect("valid");
         let r = manifold_report(&m, &Topology::new(&m));
         assert!(r.is_watertight(), "{r:?}");

@@ -42,35 +42,20 @@ pub fn joint_limits(j: Joint) -> [[f64; 2]; 3] {
     };
     // Right side: y and z mirror.
     if matches!(j, RShoulder | RElbow | RWrist | RHip | RKnee | RAnkle) {
-        [
-            left[0],
-            [-left[1][1], -left[1][0]],
-            [-left[2][1], -left[2][0]],
-        ]
+        [left[0], [-left[1][1], -left[1][0]], [-left[2][1], -left[2][0]]]
     } else {
         left
     }
 }
 
 /// Names of the poses in [`Pose::library`].
-pub const POSE_NAMES: [&str; 8] = [
-    "a-pose",
-    "t-pose",
-    "walk",
-    "sit",
-    "leg-raised",
-    "arms-raised",
-    "torso-twist",
-    "crouch",
-];
+pub const POSE_NAMES: [&str; 8] =
+    ["a-pose", "t-pose", "walk", "sit", "leg-raised", "arms-raised", "torso-twist", "crouch"];
 
 impl Pose {
     /// The rest A-pose (no rotation).
     pub fn rest() -> Self {
-        Self {
-            rotations_deg: BTreeMap::new(),
-            root_translation_m: [0.0; 3],
-        }
+        Self { rotations_deg: BTreeMap::new(), root_translation_m: [0.0; 3] }
     }
 
     fn from_list(list: &[(Joint, [f64; 3])]) -> Self {
@@ -86,10 +71,7 @@ impl Pose {
         use Joint::*;
         Ok(match name {
             "a-pose" => Self::rest(),
-            "t-pose" => Self::from_list(&[
-                (LShoulder, [0.0, 0.0, 45.0]),
-                (RShoulder, [0.0, 0.0, -45.0]),
-            ]),
+            "t-pose" => Self::from_list(&[(LShoulder, [0.0, 0.0, 45.0]), (RShoulder, [0.0, 0.0, -45.0])]),
             "walk" => Self::from_list(&[
                 (Pelvis, [0.0, 6.0, 0.0]),
                 (LHip, [-28.0, 0.0, 0.0]),
@@ -110,20 +92,13 @@ impl Pose {
                 (LElbow, [-40.0, 0.0, 0.0]),
                 (RElbow, [-40.0, 0.0, 0.0]),
             ]),
-            "leg-raised" => Self::from_list(&[
-                (LHip, [-70.0, 0.0, 0.0]),
-                (LKnee, [60.0, 0.0, 0.0]),
-                (Spine, [-5.0, 0.0, 0.0]),
-            ]),
-            "arms-raised" => Self::from_list(&[
-                (LShoulder, [0.0, 0.0, 120.0]),
-                (RShoulder, [0.0, 0.0, -120.0]),
-            ]),
-            "torso-twist" => Self::from_list(&[
-                (Spine, [0.0, 18.0, 0.0]),
-                (Chest, [0.0, 18.0, 0.0]),
-                (Neck, [0.0, -10.0, 0.0]),
-            ]),
+            "leg-raised" => {
+                Self::from_list(&[(LHip, [-70.0, 0.0, 0.0]), (LKnee, [60.0, 0.0, 0.0]), (Spine, [-5.0, 0.0, 0.0])])
+            }
+            "arms-raised" => Self::from_list(&[(LShoulder, [0.0, 0.0, 120.0]), (RShoulder, [0.0, 0.0, -120.0])]),
+            "torso-twist" => {
+                Self::from_list(&[(Spine, [0.0, 18.0, 0.0]), (Chest, [0.0, 18.0, 0.0]), (Neck, [0.0, -10.0, 0.0])])
+            }
             "crouch" => Self::from_list(&[
                 (Spine, [25.0, 0.0, 0.0]),
                 (LHip, [-100.0, 0.0, 10.0]),
@@ -136,11 +111,7 @@ impl Pose {
                 (RShoulder, [-40.0, 0.0, 0.0]),
             ]),
             other => {
-                return Err(SceneError::Unknown {
-                    what: "pose",
-                    name: other.into(),
-                    known: POSE_NAMES.join(", "),
-                });
+                return Err(SceneError::Unknown { what: "pose", name: other.into(), known: POSE_NAMES.join(", ") });
             }
         })
     }
@@ -155,8 +126,7 @@ impl Pose {
             let r: [f64; 3] = std::array::from_fn(|a| {
                 let [lo, hi] = lim[a];
                 // Box–Muller normal sample.
-                let (u1, u2): (f64, f64) =
-                    (rng.random_range(1e-12..1.0), rng.random_range(0.0..1.0));
+                let (u1, u2): (f64, f64) = (rng.random_range(1e-12..1.0), rng.random_range(0.0..1.0));
                 let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
                 let centre = 0.0f64.clamp(lo, hi);
                 (centre + z * 0.25 * (hi - lo)).clamp(lo, hi)
@@ -172,18 +142,13 @@ impl Pose {
     pub fn rotations(&self) -> Result<[UnitQuaternion<f64>; N_JOINTS], SceneError> {
         let mut out = [UnitQuaternion::identity(); N_JOINTS];
         for (name, r) in &self.rotations_deg {
-            let j = Joint::ALL
-                .iter()
-                .find(|j| j.name() == name)
-                .ok_or_else(|| SceneError::Unknown {
-                    what: "joint",
-                    name: name.clone(),
-                    known: Joint::ALL.map(|j| j.name()).join(", "),
-                })?;
+            let j = Joint::ALL.iter().find(|j| j.name() == name).ok_or_else(|| SceneError::Unknown {
+                what: "joint",
+                name: name.clone(),
+                known: Joint::ALL.map(|j| j.name()).join(", "),
+            })?;
             if !r.iter().all(|a| a.is_finite()) {
-                return Err(SceneError::Invalid(format!(
-                    "joint {name} has a non-finite angle"
-                )));
+                return Err(SceneError::Invalid(format!("joint {name} has a non-finite angle")));
             }
             let [x, y, z] = r.map(f64::to_radians);
             let rot = Rotation3::from_axis_angle(&Vec3::z_axis(), z)
@@ -214,26 +179,14 @@ impl Pose {
     pub fn lerp(&self, other: &Pose, t: f64) -> Pose {
         let mut p = Pose::rest();
         for j in Joint::ALL {
-            let a = self
-                .rotations_deg
-                .get(j.name())
-                .copied()
-                .unwrap_or([0.0; 3]);
-            let b = other
-                .rotations_deg
-                .get(j.name())
-                .copied()
-                .unwrap_or([0.0; 3]);
+            let a = self.rotations_deg.get(j.name()).copied().unwrap_or([0.0; 3]);
+            let b = other.rotations_deg.get(j.name()).copied().unwrap_or([0.0; 3]);
             if a != [0.0; 3] || b != [0.0; 3] {
-                p.rotations_deg.insert(
-                    j.name().into(),
-                    std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t),
-                );
+                p.rotations_deg.insert(j.name().into(), std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t));
             }
         }
         p.root_translation_m = std::array::from_fn(|k| {
-            self.root_translation_m[k]
-                + (other.root_translation_m[k] - self.root_translation_m[k]) * t
+            self.root_translation_m[k] + (other.root_translation_m[k] - self.root_translation_m[k]) * t
         });
         p
     }
@@ -262,8 +215,7 @@ mod tests {
         p.rotations_deg.insert("tail".into(), [0.0; 3]);
         assert!(p.rotations().is_err());
         let mut p = Pose::rest();
-        p.rotations_deg
-            .insert("l_knee".into(), [f64::NAN, 0.0, 0.0]);
+        p.rotations_deg.insert("l_knee".into(), [f64::NAN, 0.0, 0.0]);
         assert!(p.rotations().is_err());
     }
 }

@@ -11,32 +11,20 @@ pub enum Primitive {
     /// Capsule whose radius goes linearly from `ra` at `a` to `rb` at `b`.
     RoundCone { a: Vec3, b: Vec3, ra: f64, rb: f64 },
     /// Ellipsoid with semi-axes `radii` along the columns of `axes` (orthonormal).
-    Ellipsoid {
-        center: Vec3,
-        axes: Matrix3<f64>,
-        radii: Vec3,
-    },
+    Ellipsoid { center: Vec3, axes: Matrix3<f64>, radii: Vec3 },
 }
 
 impl Primitive {
     pub fn sdf(&self, p: &Vec3) -> f64 {
         match *self {
             Primitive::RoundCone { a, b, ra, rb } => round_cone(p, &a, &b, ra, rb),
-            Primitive::Ellipsoid {
-                center,
-                axes,
-                radii,
-            } => ellipsoid(&(axes.transpose() * (p - center)), &radii),
+            Primitive::Ellipsoid { center, axes, radii } => ellipsoid(&(axes.transpose() * (p - center)), &radii),
         }
     }
 
     /// Axis-aligned ellipsoid.
     pub fn ellipsoid(center: Vec3, radii: Vec3) -> Self {
-        Primitive::Ellipsoid {
-            center,
-            axes: Matrix3::identity(),
-            radii,
-        }
+        Primitive::Ellipsoid { center, axes: Matrix3::identity(), radii }
     }
 }
 
@@ -89,11 +77,7 @@ pub fn smin(a: f64, b: f64, k: f64) -> f64 {
 /// An orthonormal frame whose first column is `dir` (normalised).
 pub fn frame_along(dir: &Vec3) -> Matrix3<f64> {
     let d = dir.normalize();
-    let helper = if d.z.abs() < 0.9 {
-        Vec3::z()
-    } else {
-        Vec3::x()
-    };
+    let helper = if d.z.abs() < 0.9 { Vec3::z() } else { Vec3::x() };
     let u = helper.cross(&d).normalize();
     let v = d.cross(&u);
     Matrix3::from_columns(&[d, u, v])
@@ -105,12 +89,7 @@ mod tests {
 
     #[test]
     fn primitives_measure_distance_near_their_surface() {
-        let cone = Primitive::RoundCone {
-            a: Vec3::zeros(),
-            b: Vec3::new(0.0, 1.0, 0.0),
-            ra: 0.2,
-            rb: 0.1,
-        };
+        let cone = Primitive::RoundCone { a: Vec3::zeros(), b: Vec3::new(0.0, 1.0, 0.0), ra: 0.2, rb: 0.1 };
         assert!((cone.sdf(&Vec3::new(0.0, -0.5, 0.0)) - 0.3).abs() < 1e-12);
         assert!((cone.sdf(&Vec3::new(0.0, 1.5, 0.0)) - 0.4).abs() < 1e-12);
         assert!(cone.sdf(&Vec3::new(0.0, 0.5, 0.0)) < 0.0);

@@ -162,10 +162,7 @@ impl Skeleton {
         let shoulder_x = (0.19 - 0.022 * f) * s;
         let shoulder_y = hip_y + 0.485 * s;
         let a = A_POSE_ARM_DEG.to_radians();
-        for (side, sh, el, wr) in [
-            (1.0, LShoulder, LElbow, LWrist),
-            (-1.0, RShoulder, RElbow, RWrist),
-        ] {
+        for (side, sh, el, wr) in [(1.0, LShoulder, LElbow, LWrist), (-1.0, RShoulder, RElbow, RWrist)] {
             let d = Vec3::new(side * a.cos(), -a.sin(), 0.0);
             let p = Vec3::new(side * shoulder_x, shoulder_y, -0.01 * s);
             j[sh.index()] = p;

@@ -11,10 +11,7 @@ pub struct Affine {
 
 impl Affine {
     pub fn identity() -> Self {
-        Self {
-            m: Matrix3::identity(),
-            t: Vec3::zeros(),
-        }
+        Self { m: Matrix3::identity(), t: Vec3::zeros() }
     }
 
     pub fn apply(&self, x: &Vec3) -> Vec3 {
@@ -23,19 +20,13 @@ impl Affine {
 
     /// `self ∘ other` (other first).
     pub fn compose(&self, other: &Affine) -> Affine {
-        Affine {
-            m: self.m * other.m,
-            t: self.m * other.t + self.t,
-        }
+        Affine { m: self.m * other.m, t: self.m * other.t + self.t }
     }
 
     /// Inverse, when `m` is invertible.
     pub fn inverse(&self) -> Option<Affine> {
         let mi = self.m.try_inverse()?;
-        Some(Affine {
-            m: mi,
-            t: -(mi * self.t),
-        })
+        Some(Affine { m: mi, t: -(mi * self.t) })
     }
 }
 

@@ -15,12 +15,7 @@ pub fn gradient(field: &(impl Fn(&Vec3) -> f64 + ?Sized), p: &Vec3, eps: f64) ->
 }
 
 /// Newton steps `x ← x − f ∇f / |∇f|²` onto the zero level of `field`.
-pub fn project(
-    field: &(impl Fn(&Vec3) -> f64 + ?Sized),
-    mut p: Vec3,
-    steps: usize,
-    eps: f64,
-) -> Vec3 {
+pub fn project(field: &(impl Fn(&Vec3) -> f64 + ?Sized), mut p: Vec3, steps: usize, eps: f64) -> Vec3 {
     for _ in 0..steps {
         let f = field(&p);
         let g = gradient(field, &p, eps);
@@ -47,10 +42,7 @@ pub fn clip_mesh(mesh: &RawMesh, clip: &(impl Fn(&Vec3) -> f64 + Sync)) -> RawMe
             if v == 0.0 { 1e-12 } else { v }
         })
         .collect();
-    let mut out = RawMesh {
-        positions: mesh.positions.clone(),
-        faces: Vec::new(),
-    };
+    let mut out = RawMesh { positions: mesh.positions.clone(), faces: Vec::new() };
     let mut cut: HashMap<(u32, u32), u32> = HashMap::new();
     for t in &mesh.faces {
         let inside = t.map(|i| g[i as usize] <= 0.0);
@@ -74,10 +66,7 @@ pub fn clip_mesh(mesh: &RawMesh, clip: &(impl Fn(&Vec3) -> f64 + Sync)) -> RawMe
                 let v = *cut.entry(key).or_insert_with(|| {
                     let (ga, gb) = (g[key.0 as usize], g[key.1 as usize]);
                     let s = (ga / (ga - gb)).clamp(0.0, 1.0);
-                    let (pa, pb) = (
-                        mesh.positions[key.0 as usize],
-                        mesh.positions[key.1 as usize],
-                    );
+                    let (pa, pb) = (mesh.positions[key.0 as usize], mesh.positions[key.1 as usize]);
                     out.positions.push(pa + (pb - pa) * s);
                     (out.positions.len() - 1) as u32
                 });
@@ -122,43 +111,32 @@ pub fn relax(
     }
     for _ in 0..iterations {
         let old = mesh.positions.clone();
-        mesh.positions
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(v, p)| {
-                let boundary = &bnbr[v];
-                let ring = if boundary.is_empty() {
-                    &nbr[v]
-                } else {
-                    boundary
-                };
-                if ring.is_empty() || (!boundary.is_empty() && boundary.len() != 2) {
-                    return;
-                }
-                let c = ring.iter().map(|&w| old[w as usize]).sum::<Vec3>() / ring.len() as f64;
-                let nrm = gradient(field, p, eps)
-                    .try_normalize(1e-12)
-                    .unwrap_or_else(Vec3::zeros);
-                let d = c - *p;
-                let mut q = *p + (d - nrm * d.dot(&nrm)) * 0.5;
-                q = project(field, q, 2, eps);
-                if let (false, Some(g)) = (boundary.is_empty(), clip) {
-                    for _ in 0..3 {
-                        let nf = gradient(field, &q, eps)
-                            .try_normalize(1e-12)
-                            .unwrap_or_else(Vec3::zeros);
-                        let gg = gradient(g, &q, eps);
-                        let t = gg - nf * gg.dot(&nf);
-                        let denom = gg.dot(&t);
-                        if denom.abs() > 1e-12 {
-                            q -= t * (g(&q) / denom);
-                        }
-                        q = project(field, q, 1, eps);
+        mesh.positions.par_iter_mut().enumerate().for_each(|(v, p)| {
+            let boundary = &bnbr[v];
+            let ring = if boundary.is_empty() { &nbr[v] } else { boundary };
+            if ring.is_empty() || (!boundary.is_empty() && boundary.len() != 2) {
+                return;
+            }
+            let c = ring.iter().map(|&w| old[w as usize]).sum::<Vec3>() / ring.len() as f64;
+            let nrm = gradient(field, p, eps).try_normalize(1e-12).unwrap_or_else(Vec3::zeros);
+            let d = c - *p;
+            let mut q = *p + (d - nrm * d.dot(&nrm)) * 0.5;
+            q = project(field, q, 2, eps);
+            if let (false, Some(g)) = (boundary.is_empty(), clip) {
+                for _ in 0..3 {
+                    let nf = gradient(field, &q, eps).try_normalize(1e-12).unwrap_or_else(Vec3::zeros);
+                    let gg = gradient(g, &q, eps);
+                    let t = gg - nf * gg.dot(&nf);
+                    let denom = gg.dot(&t);
+                    if denom.abs() > 1e-12 {
+                        q -= t * (g(&q) / denom);
                     }
+                    q = project(field, q, 1, eps);
                 }
-                if q.iter().all(|x| x.is_finite()) {
-                    *p = q;
-                }
-            });
+            }
+            if q.iter().all(|x| x.is_finite()) {
+                *p = q;
+            }
+        });
     }
 }

@@ -1,0 +1,135 @@
+use std::path::{Path, PathBuf};
+
+use gensim_mesh::{TriMesh, read_obj, write_obj};
+use serde::{Deserialize, Serialize};
+
+use crate::{Affine, Fabric, FabricLibrary, GarmentType, SceneError, SkinWeights, find_pins};
+
+/// `scene.toml`: what is not geometry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneConfig {
+    pub garment_type: GarmentType,
+    /// A fabric of `configs/fabrics.toml`.
+    pub fabric: String,
+    /// Pinned garment vertices; found from the garment type when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pins: Option<Vec<u32>>,
+    /// How the scene was generated (informative).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generated_by: Option<String>,
+}
+
+/// Optional `body_skin.json`: skinning of the template body and the per-joint maps that take it
+/// to the target body. Present for mannequin scenes; the LBS baseline uses it when it exists.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BodySkin {
+    pub weights: SkinWeights,
+    pub template_to_target: Vec<Affine>,
+}
+
+/// A scene folder: `body_template.obj`, `body_target.obj` (same topology), `garment_template.obj`,
+/// `scene.toml`, optionally `body_skin.json`.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub config: SceneConfig,
+    pub body_template: TriMesh,
+    pub body_target: TriMesh,
+    pub garment: TriMesh,
+    pub fabric: Fabric,
+    /// Resolved pins (from the config or found from the garment type).
+    pub pins: Vec<u32>,
+    pub skin: Option<BodySkin>,
+}
+
+pub const BODY_TEMPLATE: &str = "body_template.obj";
+pub const BODY_TARGET: &str = "body_target.obj";
+pub const GARMENT_TEMPLATE: &str = "garment_template.obj";
+pub const SCENE_TOML: &str = "scene.toml";
+pub const BODY_SKIN: &str = "body_skin.json";
+
+impl Scene {
+    /// Assembles and checks a scene from its parts.
+    pub fn new(
+        config: SceneConfig,
+        body_template: TriMesh,
+        body_target: TriMesh,
+        garment: TriMesh,
+        fabrics: &FabricLibrary,
+        skin: Option<BodySkin>,
+    ) -> Result<Self, SceneError> {
+        if body_template.n_vertices() != body_target.n_vertices() || body_template.faces != body_target.faces {
+            return Err(SceneError::TopologyMismatch {
+                template: body_template.n_vertices(),
+                target: body_target.n_vertices(),
+                template_faces: body_template.n_faces(),
+                target_faces: body_target.n_faces(),
+            });
+        }
+        let fabric = fabrics.get(&config.fabric)?;
+        let pins = match &config.pins {
+            Some(p) => {
+                if let Some(&bad) = p.iter().find(|&&i| i as usize >= garment.n_vertices()) {
+                    return Err(SceneError::Invalid(format!(
+                        "pin {bad} is not a vertex of the {}-vertex garment",
+                        garment.n_vertices()
+                    )));
+                }
+                p.clone()
+            }
+            None => find_pins(config.garment_type, &garment),
+        };
+        if let Some(s) = &skin
+            && (s.weights.len() != body_template.n_vertices() || s.template_to_target.len() != crate::N_JOINTS)
+        {
+            return Err(SceneError::Invalid("body_skin.json does not match the template body".into()));
+        }
+        Ok(Self { config, body_template, body_target, garment, fabric, pins, skin })
+    }
+
+    /// Reads a scene folder.
+    pub fn load(dir: &Path, fabrics: &FabricLibrary) -> Result<Self, SceneError> {
+        let toml_path = dir.join(SCENE_TOML);
+        let text =
+            std::fs::read_to_string(&toml_path).map_err(|source| SceneError::Io { path: toml_path.clone(), source })?;
+        let config: SceneConfig =
+            toml::from_str(&text).map_err(|e| SceneError::Toml { path: toml_path, message: e.to_string() })?;
+        let skin_path = dir.join(BODY_SKIN);
+        let skin = if skin_path.exists() {
+            let text = std::fs::read_to_string(&skin_path)
+                .map_err(|source| SceneError::Io { path: skin_path.clone(), source })?;
+            Some(
+                serde_json::from_str(&text)
+                    .map_err(|e| SceneError::Toml { path: skin_path, message: e.to_string() })?,
+            )
+        } else {
+            None
+        };
+        Self::new(
+            config,
+            read_obj(&dir.join(BODY_TEMPLATE))?,
+            read_obj(&dir.join(BODY_TARGET))?,
+            read_obj(&dir.join(GARMENT_TEMPLATE))?,
+            fabrics,
+            skin,
+        )
+    }
+
+    /// Writes the scene folder (creating it).
+    pub fn write(&self, dir: &Path) -> Result<(), SceneError> {
+        let io = |path: PathBuf| move |source| SceneError::Io { path, source };
+        std::fs::create_dir_all(dir).map_err(io(dir.into()))?;
+        write_obj(&self.body_template, &dir.join(BODY_TEMPLATE))?;
+        write_obj(&self.body_target, &dir.join(BODY_TARGET))?;
+        write_obj(&self.garment, &dir.join(GARMENT_TEMPLATE))?;
+        let mut config = self.config.clone();
+        config.pins = Some(self.pins.clone());
+        let text = toml::to_string(&config).map_err(|e| SceneError::Invalid(e.to_string()))?;
+        std::fs::write(dir.join(SCENE_TOML), text).map_err(io(dir.join(SCENE_TOML)))?;
+        if let Some(skin) = &self.skin {
+            let text = serde_json::to_string(skin).map_err(|e| SceneError::Invalid(e.to_string()))?;
+            std::fs::write(dir.join(BODY_SKIN), text).map_err(io(dir.join(BODY_SKIN)))?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,76 @@
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::{
+    BodyShape, BodySkin, FabricLibrary, GarmentType, Mannequin, Pose, Scene, SceneConfig, SceneError, build_garment,
+};
+
+/// What to generate: a garment of a type and resolution on the rest mannequin (the template
+/// body), and the mannequin in another shape and pose (the target body).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    pub garment: GarmentType,
+    /// Garment resolution, vertices (approximate).
+    pub vertices: usize,
+    /// A library pose name, or `random` (seeded).
+    pub pose: String,
+    /// `default`, `random` (seeded), or `girth:FACTOR`.
+    pub shape: String,
+    pub fabric: String,
+    pub seed: u64,
+}
+
+/// Parses a shape description (`default`, `random`, `girth:1.3`).
+pub fn parse_shape(text: &str, seed: u64) -> Result<BodyShape, SceneError> {
+    let shape = match text {
+        "default" => BodyShape::default(),
+        "random" => BodyShape::random(&mut ChaCha8Rng::seed_from_u64(seed ^ 0x5EED_5A9E)),
+        g if g.starts_with("girth:") => {
+            let f: f64 = g[6..].parse().map_err(|_| SceneError::Invalid(format!("bad girth factor in '{g}'")))?;
+            BodyShape::default().with_girth_scale(f)
+        }
+        other => {
+            return Err(SceneError::Unknown {
+                what: "shape",
+                name: other.into(),
+                known: "default, random, girth:FACTOR".into(),
+            });
+        }
+    };
+    shape.validate()?;
+    Ok(shape)
+}
+
+/// Parses a pose description (a library name or `random`).
+pub fn parse_pose(text: &str, seed: u64) -> Result<Pose, SceneError> {
+    if text == "random" { Ok(Pose::random(seed)) } else { Pose::library(text) }
+}
+
+/// Generates a scene: template = rest mannequin with the garment fitted on it; target = the
+/// mannequin in the requested shape and pose.
+pub fn generate_scene(spec: &SceneSpec, fabrics: &FabricLibrary) -> Result<Scene, SceneError> {
+    let m = Mannequin::standard()?;
+    let shape = parse_shape(&spec.shape, spec.seed)?;
+    let pose = parse_pose(&spec.pose, spec.seed)?;
+    let garment = build_garment(spec.garment, spec.vertices, &m.shape, &m.mesh)?;
+    let transforms = m.bone_transforms(&shape, &pose)?;
+    let target = m.body(&shape, &pose)?;
+    let config = SceneConfig {
+        garment_type: spec.garment,
+        fabric: spec.fabric.clone(),
+        pins: Some(garment.pins.clone()),
+        generated_by: Some(format!(
+            "gensim scene --garment {} --vertices {} --pose {} --shape {} --fabric {} --seed {}",
+            spec.garment.name(),
+            spec.vertices,
+            spec.pose,
+            spec.shape,
+            spec.fabric,
+            spec.seed
+        )),
+    };
+    let skin = BodySkin { weights: m.weights.clone(), template_to_target: transforms.to_vec() };
+    Scene::new(config, m.mesh.clone(), target, garment.mesh, fabrics, Some(skin))
+}
