@@ -1,1 +1,88 @@
+//! Properties of the mesh operators, checked over several meshes.
 
+use gensim_mesh::{
+    BodyQuery, Topology, Vec3, cotan_laplacian, face_areas, manifold_report, parse_obj, vertex_masses, winding_number,
+    write_obj_to,
+};
+use gensim_property_tests::{mannequin, sphere, test_meshes};
+
+#[test]
+fn cotan_laplacian_is_symmetric_and_annihilates_constants() {
+    for (name, m) in test_meshes() {
+        let l = cotan_laplacian(&m).expect("assembles");
+        let n = m.n_vertices();
+        let mut row_sum = vec![0.0; n];
+        let mut entries = std::collections::HashMap::new();
+        for (j, (rows, vals)) in (0..n).map(|j| (j, (l.row_idx_of_col_raw(j), l.val_of_col(j)))) {
+            for (&i, &v) in rows.iter().zip(vals) {
+                row_sum[i] += v;
+                entries.insert((i, j), v);
+            }
+        }
+        let scale = entries.values().map(|v: &f64| v.abs()).fold(0.0, f64::max);
+        for (&(i, j), &v) in &entries {
+            let vt = entries.get(&(j, i)).copied().unwrap_or(0.0);
+            assert!((v - vt).abs() <= 1e-12 * scale, "{name}: L[{i},{j}] = {v} but L[{j},{i}] = {vt}");
+        }
+        assert!(row_sum.iter().all(|s| s.abs() <= 1e-10 * scale), "{name}: L·1 ≠ 0");
+    }
+}
+
+#[test]
+fn obj_round_trip_keeps_every_mesh() {
+    for (name, m) in test_meshes() {
+        let mut buf = Vec::new();
+        write_obj_to(&m, &mut buf).expect("writes");
+        let back = parse_obj(&mut buf.as_slice()).expect("reads back");
+        assert_eq!(back.faces, m.faces, "{name}");
+        assert_eq!(back.uv_faces.len(), m.uv_faces.len(), "{name}");
+        let worst = m.positions.iter().zip(&back.positions).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+        assert!(worst < 1e-8, "{name}: moved {worst} m");
+    }
+}
+
+#[test]
+fn lumped_mass_sums_to_density_times_area() {
+    for (name, m) in test_meshes() {
+        let area: f64 = face_areas(&m).iter().sum();
+        let mass: f64 = vertex_masses(&m, 0.3).iter().sum();
+        assert!((mass - 0.3 * area).abs() < 1e-12 * area.max(1.0), "{name}");
+    }
+}
+
+#[test]
+fn closed_meshes_have_euler_two_and_open_ones_have_boundaries() {
+    for (name, m) in test_meshes() {
+        let r = manifold_report(&m, &Topology::new(&m));
+        assert!(r.is_manifold(), "{name}: {r:?}");
+        assert_eq!(r.euler_characteristic, 2 - r.boundary_loops as i64, "{name}: genus-0 surface expected, {r:?}");
+    }
+}
+
+/// Signs of the fast grid query agree with the winding number, and its distances with parry3d,
+/// on the sphere and on the mannequin.
+#[test]
+fn body_query_signs_match_winding_number() {
+    for (name, body) in [("sphere", sphere(0.4, 4)), ("mannequin", mannequin().mesh.clone())] {
+        let q = BodyQuery::new(&body).expect("body");
+        let (lo, hi) = body.bounding_box();
+        let mut seed = 5u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let pts: Vec<Vec3> = (0..300)
+            .map(|_| {
+                Vec3::new(lo.x + rnd() * (hi.x - lo.x), lo.y + rnd() * (hi.y - lo.y), lo.z + rnd() * (hi.z - lo.z))
+            })
+            .collect();
+        let fast = q.closest_many(&pts).expect("finite");
+        let reference = q.closest_many_parry(&pts).expect("finite");
+        for ((p, a), b) in pts.iter().zip(&fast).zip(&reference) {
+            let w = winding_number(&body, p);
+            assert_eq!(a.signed_distance < 0.0, w > 0.5, "{name}: sign at {p:?} (w = {w})");
+            // parry works in f32: agree to its precision.
+            assert!((a.signed_distance.abs() - b.signed_distance.abs()).abs() < 1e-5, "{name}");
+        }
+    }
+}

@@ -1,1 +1,25 @@
+//! Motion-aware ARAP pre-deformation (GenSim §3.1) and the direct-LBS baseline.
+//!
+//! `arap_precompute` factors the spokes-and-rims system once per garment; `arap_solve` runs
+//! local/global iterations against it; `prepare_arap` / `run_arap` bind handles to the body and
+//! walk the body motion in `n_steps` steps.
+//!
+//! Architecture invariant: no burn, no tensors, no file system.
 
+mod arap_config;
+mod arap_precompute;
+mod arap_solve;
+mod error;
+mod fast_rotation;
+mod handle_binding;
+mod lbs_baseline;
+mod motion_aware_arap;
+
+pub use arap_config::ArapConfig;
+pub use arap_precompute::{ARAP_MIN_COT, ArapData, RigidGroup, Role, arap_precompute};
+pub use arap_solve::{ArapState, EnergyReport, arap_energy, arap_solve, kabsch};
+pub use error::ArapError;
+pub use fast_rotation::{closest_rotation, closest_rotation_svd};
+pub use handle_binding::{HandleBinding, bind_to_body, face_frame, place_bindings};
+pub use lbs_baseline::{lbs_frames, lbs_skinned};
+pub use motion_aware_arap::{ArapResult, PreparedArap, prepare_arap, run_arap};

@@ -16,6 +16,46 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Drapes a garment on a target body and writes it as OBJ.
+    Drape {
+        /// Scene folder (body_template.obj, body_target.obj, garment_template.obj, scene.toml).
+        #[arg(long, conflicts_with_all = ["garment", "body_template", "body_target"])]
+        scene: Option<PathBuf>,
+        /// Garment template OBJ (instead of --scene).
+        #[arg(long, requires_all = ["body_template", "body_target"])]
+        garment: Option<PathBuf>,
+        /// Template body OBJ the garment rests on.
+        #[arg(long)]
+        body_template: Option<PathBuf>,
+        /// Target body OBJ, same topology as the template.
+        #[arg(long)]
+        body_target: Option<PathBuf>,
+        /// Fabric name (with --garment).
+        #[arg(long, default_value = "cotton")]
+        fabric: String,
+        /// Garment type (with --garment), decides the pins when no --pins file is given.
+        #[arg(long, default_value = "skirt-long")]
+        garment_type: String,
+        /// Pins file: one garment vertex index per line (with --garment).
+        #[arg(long)]
+        pins: Option<PathBuf>,
+        /// lbs or arap.
+        #[arg(long, default_value = "arap")]
+        stages: String,
+        /// TOML with ARAP settings (keys of configs/arap.toml).
+        #[arg(long)]
+        arap_config: Option<PathBuf>,
+        #[arg(short, long)]
+        out: Option<PathBuf>,
+        /// Print the JSON report.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Benchmarks; prints JSON (one object per size).
+    Bench {
+        #[command(subcommand)]
+        what: BenchWhat,
+    },
     /// Writes a scene folder (template body, target body, garment, scene.toml), or lists what
     /// scenes can be made of.
     Scene {
@@ -77,6 +117,42 @@ enum Command {
     },
 }
 
+#[derive(Subcommand)]
+enum BenchWhat {
+    /// Motion-aware ARAP on long skirts in the walk pose.
+    Arap {
+        /// Garment sizes, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "3000,7000")]
+        vertices: Vec<usize>,
+        #[arg(long, default_value_t = 15)]
+        runs: usize,
+        #[arg(long)]
+        arap_config: Option<PathBuf>,
+        /// JSON output (the only format; kept for symmetry with drape).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Closest-point / signed-distance queries against the mannequin.
+    Query {
+        #[arg(long, default_value_t = 10_000)]
+        points: usize,
+        #[arg(long, default_value_t = 15_000)]
+        body_vertices: usize,
+        #[arg(long, default_value_t = 15)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn load_arap_config(path: Option<&std::path::Path>) -> Result<gensim_arap::ArapConfig> {
+    let Some(path) = path else { return Ok(gensim_arap::ArapConfig::default()) };
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let cfg: gensim_arap::ArapConfig = toml::from_str(&text).with_context(|| format!("in {}", path.display()))?;
+    cfg.validate()?;
+    Ok(cfg)
+}
+
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
@@ -89,6 +165,60 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Drape {
+            scene,
+            garment,
+            body_template,
+            body_target,
+            fabric,
+            garment_type,
+            pins,
+            stages,
+            arap_config,
+            out,
+            json,
+        } => {
+            let input = match (scene, garment, body_template, body_target) {
+                (Some(dir), None, None, None) => gensim_drape::DrapeInput::SceneDir(dir),
+                (None, Some(garment), Some(body_template), Some(body_target)) => gensim_drape::DrapeInput::Files {
+                    garment,
+                    body_template,
+                    body_target,
+                    fabric,
+                    garment_type: gensim_scene::GarmentType::from_name(&garment_type)?,
+                    pins,
+                },
+                _ => anyhow::bail!("give either --scene DIR or --garment, --body-template and --body-target"),
+            };
+            let cfg = load_arap_config(arap_config.as_deref())?;
+            let stages = gensim_drape::Stages::parse(&stages)?;
+            let fabrics = gensim_scene::FabricLibrary::embedded();
+            let (report, _) = gensim_drape::drape(&input, &fabrics, stages, &cfg, out.as_deref())?;
+            if json {
+                println!("{}", serde_json::to_string(&report)?);
+            } else {
+                println!(
+                    "{}: {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, {:.2}% inside the body",
+                    report.stages,
+                    report.n_vertices,
+                    report.n_handles,
+                    report.stage_ms.get("total").copied().unwrap_or(0.0),
+                    report.metrics.edge_error_mm,
+                    report.metrics.collision_pct
+                );
+            }
+        }
+        Command::Bench { what } => {
+            let rows = match what {
+                BenchWhat::Arap { vertices, runs, arap_config, json: _ } => {
+                    gensim_drape::bench_arap(&vertices, runs, &load_arap_config(arap_config.as_deref())?)?
+                }
+                BenchWhat::Query { points, body_vertices, runs, json: _ } => {
+                    gensim_drape::bench_query(points, body_vertices, runs)?
+                }
+            };
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        }
         Command::Scene { garment, vertices, pose, shape, fabric, seed, fabrics, out, list } => {
             let fabrics = match fabrics {
                 Some(p) => gensim_scene::FabricLibrary::load(&p)?,

@@ -24,9 +24,10 @@ pub struct ClosestPoint {
 
 /// Closest-point, signed-distance and inside queries against one body mesh.
 ///
-/// The fast path is an exact search over a uniform grid of triangle references, with
-/// angle-weighted pseudo-normals for the sign; points far outside the grid go to parry3d's BVH
-/// (built lazily). [`BodyQuery::closest_many_parry`] runs parry3d alone, as the reference.
+/// The fast path is an exact search over a uniform grid of triangle references (cell- and
+/// bounding-sphere rejection, a nearest-face hint per empty cell), with angle-weighted
+/// pseudo-normals for the sign. [`BodyQuery::closest_many_parry`] answers through parry3d's BVH
+/// (built lazily), as the reference and the benchmark baseline.
 pub struct BodyQuery {
     positions: Vec<Vec3>,
     faces: Vec<[u32; 3]>,
@@ -47,10 +48,9 @@ struct Grid {
     /// CSR over cells (x fastest): cell c holds faces cell_faces[start[c]..start[c+1]].
     start: Vec<u32>,
     cell_faces: Vec<u32>,
+    /// Per cell, a face of the nearest non-empty cell (chessboard BFS): a first upper bound.
+    hint: Vec<u32>,
 }
-
-/// Points farther than this many cells outside the grid are answered by parry3d.
-const FAR_CELLS: f64 = 6.0;
 
 impl BodyQuery {
     /// Precomputes normals and the grid. The body is validated; it should be closed and
@@ -62,7 +62,8 @@ impl BodyQuery {
         body.validate()?;
         let face_normal = face_normals(body);
         let mut vertex_normal = vec![Vec3::zeros(); body.n_vertices()];
-        let mut edge_acc: std::collections::HashMap<(u32, u32), Vec3> = std::collections::HashMap::new();
+        let mut edge_acc: rustc_hash::FxHashMap<(u32, u32), Vec3> = rustc_hash::FxHashMap::default();
+        edge_acc.reserve(body.n_faces() * 3 / 2 + 8);
         for (f, t) in body.faces.iter().enumerate() {
             let p = body.triangle(f);
             for k in 0..3 {
@@ -135,6 +136,28 @@ impl BodyQuery {
             .collect())
     }
 
+    /// Closest points for the points within `max_dist` of the surface (exact), `None` for the
+    /// others. Much cheaper than [`BodyQuery::closest_many`] for points far from the body.
+    pub fn closest_many_within(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
+        check_queries(points)?;
+        let max_dist = if max_dist.is_nan() { 0.0 } else { max_dist.max(0.0) };
+        Ok(points
+            .par_iter()
+            .with_min_len(256)
+            .map_init(
+                || (vec![0u32; self.faces.len()], 0u32),
+                |(stamp, tick), p| {
+                    *tick = tick.wrapping_add(1);
+                    if *tick == 0 {
+                        stamp.iter_mut().for_each(|s| *s = 0);
+                        *tick = 1;
+                    }
+                    self.grid_search(p, stamp, *tick, max_dist)
+                },
+            )
+            .collect())
+    }
+
     /// Inside test (pseudo-normal sign of the closest feature).
     pub fn is_inside(&self, p: &Vec3) -> bool {
         self.closest(p).signed_distance < 0.0
@@ -165,7 +188,7 @@ impl BodyQuery {
         use parry3d::query::PointQueryWithLocation;
         let Some(mesh) = self.parry_mesh() else {
             let mut stamp = vec![0u32; self.faces.len()];
-            return self.grid_search(p, &mut stamp, 1, f64::INFINITY);
+            return self.closest_with(p, &mut stamp, 1);
         };
         let q = parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32);
         let (proj, (face, _)) = mesh.project_local_point_and_get_location(q, false);
@@ -177,15 +200,8 @@ impl BodyQuery {
     }
 
     fn closest_with(&self, p: &Vec3, stamp: &mut [u32], tick: u32) -> ClosestPoint {
-        if self.grid.distance_outside(p) > FAR_CELLS * self.grid.cell
-            && let Some(mesh) = self.parry_mesh()
-        {
-            use parry3d::query::PointQueryWithLocation;
-            let q = parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32);
-            let (_, (face, _)) = mesh.project_local_point_and_get_location(q, false);
-            return self.on_face(p, face.min(self.faces.len() as u32 - 1) as usize);
-        }
-        self.grid_search(p, stamp, tick, f64::INFINITY)
+        // Unbounded search always finds a face (the mesh is not empty).
+        self.grid_search(p, stamp, tick, f64::INFINITY).unwrap_or_else(|| self.on_face(p, 0))
     }
 
     /// Exact closest point on face f with the feature's pseudo-normal sign.
@@ -205,53 +221,66 @@ impl BodyQuery {
         ClosestPoint { point, face: f as u32, bary, normal, signed_distance }
     }
 
-    fn grid_search(&self, p: &Vec3, stamp: &mut [u32], tick: u32, mut best_d2: f64) -> ClosestPoint {
+    /// Exact closest point within `max_dist` (unbounded when infinite); `None` if there is none.
+    fn grid_search(&self, p: &Vec3, stamp: &mut [u32], tick: u32, max_dist: f64) -> Option<ClosestPoint> {
         let g = &self.grid;
+        let mut best_d2 = max_dist * max_dist;
         let mut best_face = usize::MAX;
         let mut consider = |f: usize, best_d2: &mut f64, best_face: &mut usize| {
             if stamp[f] == tick {
                 return;
             }
             stamp[f] = tick;
+            // Bounding-sphere rejection: |p − c| ≥ r + best  ⇒  the face cannot be closer.
             let (c, r) = self.face_sphere[f];
-            let lb = ((p - c).norm() - r).max(0.0);
-            if lb * lb >= *best_d2 {
-                return;
+            let dc2 = (p - c).norm_squared();
+            if best_d2.is_finite() && dc2 > r * r {
+                let lim = best_d2.sqrt() + r;
+                if dc2 >= lim * lim {
+                    return;
+                }
             }
             let [a, b, cc] = self.faces[f].map(|i| self.positions[i as usize]);
             let (w, _) = closest_point_on_triangle(p, &a, &b, &cc);
             let d2 = (a * w[0] + b * w[1] + cc * w[2] - p).norm_squared();
-            if d2 < *best_d2 || *best_face == usize::MAX {
+            if d2 < *best_d2 || (*best_face == usize::MAX && !best_d2.is_finite()) {
                 *best_d2 = d2;
                 *best_face = f;
             }
         };
-        // Rings of cells around the (clamped) home cell until something is found.
+        // A first bound from the home cell (or its hint: a face of the nearest non-empty cell).
         let home = g.cell_of(p);
-        let max_ring = g.dims.iter().copied().max().unwrap_or(1);
-        let mut ring = 0usize;
-        while best_face == usize::MAX && ring <= max_ring {
-            g.for_ring(home, ring, |cell| {
-                for &f in g.faces_in(cell) {
-                    consider(f as usize, &mut best_d2, &mut best_face);
-                }
-            });
-            ring += 1;
+        let home_faces = g.faces_in(home);
+        if home_faces.is_empty() {
+            if !best_d2.is_finite() {
+                consider(g.hint[g.index(home)] as usize, &mut best_d2, &mut best_face);
+            }
+        } else {
+            for &f in home_faces {
+                consider(f as usize, &mut best_d2, &mut best_face);
+            }
         }
-        // Then every cell that the ball of the best distance touches (exact answer).
+        if !best_d2.is_finite() {
+            return None;
+        }
+        // Then every cell the ball of the current best distance reaches, nearest bound first.
         let r = best_d2.sqrt();
         let lo = g.cell_of(&(p - Vec3::repeat(r)));
         let hi = g.cell_of(&(p + Vec3::repeat(r)));
         for z in lo[2]..=hi[2] {
             for y in lo[1]..=hi[1] {
                 for x in lo[0]..=hi[0] {
-                    for &f in g.faces_in([x, y, z]) {
+                    let cell = [x, y, z];
+                    if cell == home || g.box_distance2(p, cell) >= best_d2 {
+                        continue;
+                    }
+                    for &f in g.faces_in(cell) {
                         consider(f as usize, &mut best_d2, &mut best_face);
                     }
                 }
             }
         }
-        self.on_face(p, best_face.min(self.faces.len() - 1))
+        (best_face != usize::MAX).then(|| self.on_face(p, best_face))
     }
 }
 
@@ -272,12 +301,13 @@ impl Grid {
         }
         let mean_edge = edge_sum / (3.0 * body.n_faces() as f64);
         let extent = hi - lo;
-        // About one mean edge per cell, but never more than ~2M cells.
+        // About two mean edges per cell, but never more than ~2M cells.
         let min_cell = (extent.x * extent.y * extent.z / 2.0e6).cbrt();
-        let cell = mean_edge.max(min_cell).max(extent.max() / 512.0).max(1e-9);
+        let cell = (2.0 * mean_edge).max(min_cell).max(extent.max() / 512.0).max(1e-9);
         let dims = std::array::from_fn(|k| ((extent[k] / cell).floor() as usize + 1).max(1));
         let n_cells = dims[0] * dims[1] * dims[2];
-        let mut grid = Self { origin: lo, cell, dims, start: vec![0; n_cells + 1], cell_faces: Vec::new() };
+        let mut grid =
+            Self { origin: lo, cell, dims, start: vec![0; n_cells + 1], cell_faces: Vec::new(), hint: Vec::new() };
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(body.n_faces() * 4);
         for f in 0..body.n_faces() {
             let tri = body.triangle(f);
@@ -303,7 +333,61 @@ impl Grid {
             grid.cell_faces[fill[c as usize] as usize] = f;
             fill[c as usize] += 1;
         }
+        grid.hint = grid.nearest_face_hints();
         grid
+    }
+
+    /// Multi-source breadth-first search over the 6-neighbourhood from the non-empty cells.
+    fn nearest_face_hints(&self) -> Vec<u32> {
+        let n = self.dims[0] * self.dims[1] * self.dims[2];
+        let mut hint = vec![u32::MAX; n];
+        let mut queue = std::collections::VecDeque::new();
+        for c in 0..n {
+            if self.start[c + 1] > self.start[c] {
+                hint[c] = self.cell_faces[self.start[c] as usize];
+                queue.push_back(c);
+            }
+        }
+        let (dx, dy) = (self.dims[0], self.dims[1]);
+        while let Some(c) = queue.pop_front() {
+            let (x, y, z) = (c % dx, (c / dx) % dy, c / (dx * dy));
+            let mut visit = |nc: usize| {
+                if hint[nc] == u32::MAX {
+                    hint[nc] = hint[c];
+                    queue.push_back(nc);
+                }
+            };
+            if x > 0 {
+                visit(c - 1);
+            }
+            if x + 1 < dx {
+                visit(c + 1);
+            }
+            if y > 0 {
+                visit(c - dx);
+            }
+            if y + 1 < dy {
+                visit(c + dx);
+            }
+            if z > 0 {
+                visit(c - dx * dy);
+            }
+            if z + 1 < self.dims[2] {
+                visit(c + dx * dy);
+            }
+        }
+        hint
+    }
+
+    /// Squared distance from p to the box of a cell.
+    fn box_distance2(&self, p: &Vec3, c: [usize; 3]) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let lo = self.origin[k] + c[k] as f64 * self.cell;
+            let e = (lo - p[k]).max(p[k] - lo - self.cell).max(0.0);
+            d2 += e * e;
+        }
+        d2
     }
 
     fn cell_of(&self, p: &Vec3) -> [usize; 3] {
@@ -320,34 +404,6 @@ impl Grid {
     fn faces_in(&self, c: [usize; 3]) -> &[u32] {
         let i = self.index(c);
         &self.cell_faces[self.start[i] as usize..self.start[i + 1] as usize]
-    }
-
-    /// Distance from p to the grid's box (0 inside).
-    fn distance_outside(&self, p: &Vec3) -> f64 {
-        let mut d2 = 0.0;
-        for k in 0..3 {
-            let hi = self.origin[k] + self.dims[k] as f64 * self.cell;
-            let e = (self.origin[k] - p[k]).max(p[k] - hi).max(0.0);
-            d2 += e * e;
-        }
-        d2.sqrt()
-    }
-
-    /// Calls `visit` on each in-grid cell at Chebyshev distance exactly `ring` from `home`.
-    fn for_ring(&self, home: [usize; 3], ring: usize, mut visit: impl FnMut([usize; 3])) {
-        let r = ring as i64;
-        let lo: [i64; 3] = std::array::from_fn(|k| (home[k] as i64 - r).max(0));
-        let hi: [i64; 3] = std::array::from_fn(|k| (home[k] as i64 + r).min(self.dims[k] as i64 - 1));
-        for z in lo[2]..=hi[2] {
-            for y in lo[1]..=hi[1] {
-                for x in lo[0]..=hi[0] {
-                    let d = (x - home[0] as i64).abs().max((y - home[1] as i64).abs()).max((z - home[2] as i64).abs());
-                    if d == r {
-                        visit([x as usize, y as usize, z as usize]);
-                    }
-                }
-            }
-        }
     }
 }
 
@@ -405,6 +461,22 @@ mod tests {
             }
             assert_eq!(a.signed_distance < 0.0, crate::winding_number(&s, p) > 0.5);
         }
+    }
+
+    #[test]
+    fn bounded_search_agrees_with_unbounded() {
+        let q = BodyQuery::new(&sphere(0.5, 3)).expect("body");
+        let pts: Vec<Vec3> =
+            (0..200).map(|i| Vec3::new(0.0, 0.1, 1.0).normalize() * (0.3 + 0.003 * i as f64)).collect();
+        let all = q.closest_many(&pts).expect("finite");
+        let near = q.closest_many_within(&pts, 0.05).expect("finite");
+        for (a, b) in all.iter().zip(&near) {
+            match b {
+                Some(b) => assert!((a.signed_distance - b.signed_distance).abs() < 1e-12),
+                None => assert!(a.signed_distance.abs() > 0.05 - 1e-12),
+            }
+        }
+        assert!(near.iter().any(|b| b.is_none()) && near.iter().any(|b| b.is_some()));
     }
 
     #[test]

@@ -14,39 +14,91 @@ pub fn read_obj(path: &Path) -> Result<TriMesh, MeshError> {
 }
 
 /// Parses OBJ text from a reader; see [`read_obj`].
+///
+/// Own parser rather than tobj: tobj renumbers positions by first use in the faces, which would
+/// break the vertex correspondence between a template and a target body, and pin indices.
+/// Here vertex `i` of the file is vertex `i` of the mesh. Supports `v`, `vt`, `f` with
+/// `v`, `v/vt`, `v//vn`, `v/vt/vn` corners, negative (relative) indices, polygons (fan
+/// triangulation); other statements (`vn`, `o`, `g`, `s`, `usemtl`, `mtllib`, `l`, `p`) are skipped.
 pub fn parse_obj(reader: &mut impl BufRead) -> Result<TriMesh, MeshError> {
-    let options = tobj::LoadOptions { triangulate: true, single_index: false, ignore_points: true, ignore_lines: true };
-    let (models, _) = tobj::load_obj_buf(reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-        .map_err(|e| MeshError::MalformedObj { path: None, reason: e.to_string() })?;
+    let bad =
+        |line: usize, reason: String| MeshError::MalformedObj { path: None, reason: format!("line {line}: {reason}") };
     let mut mesh = TriMesh { positions: Vec::new(), faces: Vec::new(), uvs: Vec::new(), uv_faces: Vec::new() };
-    let mut any_uv = false;
-    let mut all_uv = true;
-    for model in &models {
-        let m = &model.mesh;
-        if m.positions.len() % 3 != 0 || m.indices.len() % 3 != 0 {
-            return Err(MeshError::MalformedObj { path: None, reason: "truncated position or face data".into() });
-        }
-        let v0 = mesh.positions.len() as u32;
-        let t0 = mesh.uvs.len() as u32;
-        mesh.positions.extend(m.positions.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])));
-        mesh.uvs.extend(m.texcoords.chunks_exact(2).map(|c| [c[0], c[1]]));
-        let has_uv = !m.texcoord_indices.is_empty() && m.texcoord_indices.len() == m.indices.len();
-        any_uv |= has_uv;
-        all_uv &= has_uv || m.indices.is_empty();
-        for (k, f) in m.indices.chunks_exact(3).enumerate() {
-            mesh.faces.push([f[0] + v0, f[1] + v0, f[2] + v0]);
-            if has_uv {
-                let t = &m.texcoord_indices[3 * k..3 * k + 3];
-                mesh.uv_faces.push([t[0] + t0, t[1] + t0, t[2] + t0]);
+    let mut face_uvs: Vec<Option<[u32; 3]>> = Vec::new();
+    let mut text = String::new();
+    reader.read_to_string(&mut text).map_err(|e| bad(0, e.to_string()))?;
+    for (n, raw) in text.lines().enumerate() {
+        let line_no = n + 1;
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it
+                    .take(3)
+                    .map(|t| t.parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| bad(line_no, format!("bad vertex coordinate ({e})")))?;
+                if c.len() != 3 {
+                    return Err(bad(line_no, "a vertex needs three coordinates".into()));
+                }
+                mesh.positions.push(Vec3::new(c[0], c[1], c[2]));
             }
+            Some("vt") => {
+                let c: Vec<f64> = it
+                    .take(2)
+                    .map(|t| t.parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| bad(line_no, format!("bad texture coordinate ({e})")))?;
+                if c.is_empty() {
+                    return Err(bad(line_no, "a texture coordinate needs u (and v)".into()));
+                }
+                mesh.uvs.push([c[0], c.get(1).copied().unwrap_or(0.0)]);
+            }
+            Some("f") => {
+                let mut corners: Vec<(u32, Option<u32>)> = Vec::new();
+                for tok in it {
+                    let mut parts = tok.split('/');
+                    let resolve = |s: &str, count: usize, what: &str| -> Result<u32, MeshError> {
+                        let i: i64 = s.parse().map_err(|_| bad(line_no, format!("bad {what} index '{s}'")))?;
+                        let idx = if i > 0 {
+                            i - 1
+                        } else if i < 0 {
+                            count as i64 + i
+                        } else {
+                            -1
+                        };
+                        if idx < 0 || idx >= count as i64 {
+                            return Err(bad(line_no, format!("{what} index {i} is out of range (1..={count})")));
+                        }
+                        Ok(idx as u32)
+                    };
+                    let v = resolve(parts.next().unwrap_or(""), mesh.positions.len(), "vertex")?;
+                    let t = match parts.next() {
+                        Some(t) if !t.is_empty() => Some(resolve(t, mesh.uvs.len(), "texture")?),
+                        _ => None,
+                    };
+                    corners.push((v, t));
+                }
+                if corners.len() < 3 {
+                    return Err(bad(line_no, format!("a face needs at least 3 corners, got {}", corners.len())));
+                }
+                for k in 1..corners.len() - 1 {
+                    let tri = [corners[0], corners[k], corners[k + 1]];
+                    mesh.faces.push(tri.map(|c| c.0));
+                    face_uvs.push(match tri.map(|c| c.1) {
+                        [Some(a), Some(b), Some(c)] => Some([a, b, c]),
+                        _ => None,
+                    });
+                }
+            }
+            Some("vn" | "o" | "g" | "s" | "usemtl" | "mtllib" | "l" | "p" | "vp") | None => {}
+            Some(other) => return Err(bad(line_no, format!("unknown statement '{other}'"))),
         }
     }
-    if any_uv && !all_uv {
-        // Some objects carry UVs and some do not: keep the geometry, drop the partial UVs.
-        mesh.uvs.clear();
-        mesh.uv_faces.clear();
-    }
-    if !any_uv {
+    // UVs are kept only when every face has them.
+    if !face_uvs.is_empty() && face_uvs.iter().all(Option::is_some) {
+        mesh.uv_faces = face_uvs.into_iter().flatten().collect();
+    } else {
         mesh.uvs.clear();
     }
     mesh.validate()?;
@@ -113,7 +165,9 @@ mod tests {
         // (input, what must be reported)
         let cases: &[(&str, fn(&MeshError) -> bool)] = &[
             ("", |e| matches!(e, MeshError::NoVertices)),
-            ("v 0 0 0\nv 1 0 0\nv 0 1 0\n", |e| matches!(e, MeshError::NoFaces | MeshError::NoVertices)),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\n", |e| matches!(e, MeshError::NoFaces)),
+            ("v 0 0 0\nv 1 0 0\nf 1 2\n", |e| matches!(e, MeshError::MalformedObj { .. })),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nbogus 1\n", |e| matches!(e, MeshError::MalformedObj { .. })),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", |e| {
                 matches!(e, MeshError::MalformedObj { .. } | MeshError::IndexOutOfRange { .. })
             }),
@@ -143,6 +197,14 @@ mod tests {
         for (p, q) in a.positions.iter().zip(&b.positions) {
             assert!((p - q).norm() < 1e-9);
         }
+    }
+
+    #[test]
+    fn vertex_order_is_kept_and_negative_indices_work() {
+        let m = parse("v 0 0 0\nv 5 5 5\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n").expect("valid");
+        assert_eq!(m.n_vertices(), 4);
+        assert_eq!(m.faces, vec![[1, 2, 3]]);
+        assert_eq!(m.positions[1], Vec3::new(5.0, 5.0, 5.0));
     }
 
     #[test]

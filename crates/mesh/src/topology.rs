@@ -1,4 +1,4 @@
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use crate::TriMesh;
 
@@ -27,7 +27,8 @@ pub struct Topology {
 impl Topology {
     pub fn new(mesh: &TriMesh) -> Self {
         let nv = mesh.n_vertices();
-        let mut index: HashMap<(u32, u32), u32> = HashMap::with_capacity(mesh.n_faces() * 3 / 2 + 8);
+        let mut index: FxHashMap<(u32, u32), u32> = FxHashMap::default();
+        index.reserve(mesh.n_faces() * 3 / 2 + 8);
         let mut edges = Vec::with_capacity(mesh.n_faces() * 3 / 2 + 8);
         let mut edge_faces: Vec<Vec<u32>> = Vec::with_capacity(edges.capacity());
         let mut face_edges = Vec::with_capacity(mesh.n_faces());

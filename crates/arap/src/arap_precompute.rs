@@ -1,0 +1,189 @@
+use faer::Side;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+use gensim_mesh::{Topology, TriMesh, Vec3, connected_components, cotan_weights};
+
+use crate::ArapError;
+
+/// Smallest cotangent used as an ARAP weight. Obtuse corners have negative cotangents, which
+/// would make the energy indefinite (no monotone descent, possibly no Cholesky); they are
+/// raised to this, so every edge weight is positive and the system is positive definite.
+pub const ARAP_MIN_COT: f64 = 1e-3;
+
+/// What a garment vertex is to the solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Unknown of the linear system (index into the free list).
+    Free(u32),
+    /// Prescribed position (index into the handle list).
+    Handle(u32),
+    /// In a component without handles: carried rigidly by group `g`.
+    Rigid(u32),
+}
+
+/// A component without handles and the handle-bearing component that carries it rigidly.
+#[derive(Debug, Clone)]
+pub struct RigidGroup {
+    pub vertices: Vec<u32>,
+    /// Vertices of the nearest component that has handles.
+    pub anchor: Vec<u32>,
+}
+
+/// Everything ARAP needs that does not change while the garment moves: rest geometry, weights,
+/// the factored system (libigl's `arap_precompute`).
+pub struct ArapData {
+    pub n_vertices: usize,
+    pub roles: Vec<Role>,
+    pub handles: Vec<u32>,
+    pub free: Vec<u32>,
+    pub rest: Vec<Vec3>,
+    pub faces: Vec<[u32; 3]>,
+    /// Weight of each face's edge opposite corner k: max(cot, ARAP_MIN_COT)/2.
+    pub face_weights: Vec<[f64; 3]>,
+    /// Rest edge vectors: edge k of face t goes from t[k+2] to t[k+1] (x̂[t[k+1]] − x̂[t[k+2]]).
+    pub face_rest_edges: Vec<[Vec3; 3]>,
+    pub vertex_face_offsets: Vec<u32>,
+    pub vertex_faces: Vec<u32>,
+    /// Per free vertex, its couplings to handles: (handle index, summed weight), CSR.
+    pub free_handle_offsets: Vec<u32>,
+    pub free_handle: Vec<(u32, f64)>,
+    pub rigid_groups: Vec<RigidGroup>,
+    /// Cholesky factor of L_FF (absent when nothing is free).
+    pub llt: Option<Llt<usize, f64>>,
+}
+
+/// Precomputes ARAP for a garment at rest with the given handle vertices (spokes-and-rims
+/// energy, cotangent weights). Components of the garment that contain no handle are carried
+/// rigidly by the nearest component that does.
+///
+/// # Parameters
+/// - `rest`: in, the garment template (#V positions, #F faces).
+/// - `handles`: in, garment vertices whose positions will be prescribed (deduplicated here).
+pub fn arap_precompute(rest: &TriMesh, handles: &[u32]) -> Result<ArapData, ArapError> {
+    rest.validate()?;
+    let n = rest.n_vertices();
+    let mut handle_list: Vec<u32> = handles.to_vec();
+    handle_list.sort_unstable();
+    handle_list.dedup();
+    if let Some(&bad) = handle_list.iter().find(|&&h| h as usize >= n) {
+        return Err(ArapError::BadHandle { index: bad, n_vertices: n });
+    }
+    if handle_list.is_empty() {
+        return Err(ArapError::NoHandles { threshold_m: 0.0 });
+    }
+    let topo = Topology::new(rest);
+    let (label, n_comp) = connected_components(n, &topo);
+    let mut comp_has_handle = vec![false; n_comp];
+    for &h in &handle_list {
+        comp_has_handle[label[h as usize] as usize] = true;
+    }
+    let mut roles = vec![Role::Free(0); n];
+    for (k, &h) in handle_list.iter().enumerate() {
+        roles[h as usize] = Role::Handle(k as u32);
+    }
+    // Rigid groups: components without a handle, anchored to the component of the nearest handle.
+    let mut rigid_groups = Vec::new();
+    for c in 0..n_comp {
+        if comp_has_handle[c] {
+            continue;
+        }
+        let vertices: Vec<u32> = (0..n as u32).filter(|&v| label[v as usize] as usize == c).collect();
+        let centre = vertices.iter().map(|&v| rest.positions[v as usize]).sum::<Vec3>() / vertices.len() as f64;
+        let nearest = handle_list
+            .iter()
+            .min_by(|&&a, &&b| {
+                (rest.positions[a as usize] - centre).norm().total_cmp(&(rest.positions[b as usize] - centre).norm())
+            })
+            .copied()
+            .unwrap_or(handle_list[0]);
+        let anchor_comp = label[nearest as usize];
+        let anchor = (0..n as u32).filter(|&v| label[v as usize] == anchor_comp).collect();
+        for &v in &vertices {
+            roles[v as usize] = Role::Rigid(rigid_groups.len() as u32);
+        }
+        rigid_groups.push(RigidGroup { vertices, anchor });
+    }
+    let mut free = Vec::new();
+    for v in 0..n {
+        if let Role::Free(_) = roles[v] {
+            roles[v] = Role::Free(free.len() as u32);
+            free.push(v as u32);
+        }
+    }
+    let cot = cotan_weights(rest);
+    let face_weights: Vec<[f64; 3]> = cot.cot.iter().map(|c| c.map(|x| 0.5 * x.max(ARAP_MIN_COT))).collect();
+    let face_rest_edges: Vec<[Vec3; 3]> = rest
+        .faces
+        .iter()
+        .map(|t| {
+            std::array::from_fn(|k| rest.positions[t[(k + 1) % 3] as usize] - rest.positions[t[(k + 2) % 3] as usize])
+        })
+        .collect();
+    // L_FF and the free–handle couplings.
+    let mut triplets = Vec::new();
+    let mut couplings: Vec<Vec<(u32, f64)>> = vec![Vec::new(); free.len()];
+    for (t, w) in rest.faces.iter().zip(&face_weights) {
+        for k in 0..3 {
+            let (a, b) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+            for (p, q) in [(a, b), (b, a)] {
+                if let Role::Free(i) = roles[p] {
+                    triplets.push(Triplet::new(i as usize, i as usize, w[k]));
+                    match roles[q] {
+                        Role::Free(j) => triplets.push(Triplet::new(i as usize, j as usize, -w[k])),
+                        Role::Handle(h) => couplings[i as usize].push((h, w[k])),
+                        Role::Rigid(_) => {}
+                    }
+                }
+            }
+        }
+    }
+    let mut free_handle_offsets = vec![0u32];
+    let mut free_handle = Vec::new();
+    for mut c in couplings {
+        c.sort_by_key(|x| x.0);
+        let mut merged: Vec<(u32, f64)> = Vec::with_capacity(c.len());
+        for (h, w) in c {
+            match merged.last_mut() {
+                Some(last) if last.0 == h => last.1 += w,
+                _ => merged.push((h, w)),
+            }
+        }
+        free_handle.extend(merged);
+        free_handle_offsets.push(free_handle.len() as u32);
+    }
+    let llt = if free.is_empty() {
+        None
+    } else {
+        let nf = free.len();
+        let a = SparseColMat::<usize, f64>::try_new_from_triplets(nf, nf, &triplets)
+            .map_err(|e| ArapError::Factorisation(format!("{e:?}")))?;
+        let sym =
+            SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(|e| ArapError::Factorisation(format!("{e:?}")))?;
+        Some(
+            Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Lower)
+                .map_err(|e| ArapError::Factorisation(format!("{e:?}")))?,
+        )
+    };
+    Ok(ArapData {
+        n_vertices: n,
+        roles,
+        handles: handle_list,
+        free,
+        rest: rest.positions.clone(),
+        faces: rest.faces.clone(),
+        face_weights,
+        face_rest_edges,
+        vertex_face_offsets: topo.face_offsets.clone(),
+        vertex_faces: topo.incident_faces.clone(),
+        free_handle_offsets,
+        free_handle,
+        rigid_groups,
+        llt,
+    })
+}
+
+impl ArapData {
+    pub fn faces_of(&self, v: usize) -> &[u32] {
+        &self.vertex_faces[self.vertex_face_offsets[v] as usize..self.vertex_face_offsets[v + 1] as usize]
+    }
+}

@@ -1,0 +1,107 @@
+use gensim_mesh::{BodyQuery, TriMesh, Vec3};
+
+use crate::{
+    ArapConfig, ArapData, ArapError, ArapState, HandleBinding, arap_precompute, arap_solve, bind_to_body,
+    place_bindings,
+};
+
+/// A garment prepared for motion-aware ARAP against one template body: handle bindings and the
+/// factored system. Reused for any number of target bodies of the template's topology.
+pub struct PreparedArap {
+    pub data: ArapData,
+    pub bindings: Vec<HandleBinding>,
+    pub template_positions: Vec<Vec3>,
+    pub body_faces: Vec<[u32; 3]>,
+    pub garment_rest: Vec<Vec3>,
+}
+
+/// What the alignment produced.
+#[derive(Debug, Clone)]
+pub struct ArapResult {
+    /// #V garment positions on the target body.
+    pub positions: Vec<Vec3>,
+    /// ARAP energy at the end of each step (empty when the body did not move).
+    pub step_energies: Vec<f64>,
+    /// Energy after every iteration of every step.
+    pub iteration_energies: Vec<Vec<f64>>,
+}
+
+/// Finds the handles (vertices within `cfg.handle_threshold_m` of the template body, plus
+/// `pins`), binds them to the body and factors the ARAP system.
+pub fn prepare_arap(
+    garment: &TriMesh,
+    body_template: &TriMesh,
+    pins: &[u32],
+    cfg: &ArapConfig,
+) -> Result<PreparedArap, ArapError> {
+    cfg.validate()?;
+    garment.validate()?;
+    let query = BodyQuery::new(body_template)?;
+    // Handles: vertices within the threshold of the surface, inside or out (vertices deeper
+    // inside than the threshold stay free; ARAP does not resolve collisions).
+    let near = query.closest_many_within(&garment.positions, cfg.handle_threshold_m)?;
+    let mut handles: Vec<u32> = (0..garment.n_vertices() as u32)
+        .filter(|&v| near[v as usize].is_some_and(|c| c.signed_distance < cfg.handle_threshold_m))
+        .collect();
+    for &p in pins {
+        if p as usize >= garment.n_vertices() {
+            return Err(ArapError::BadHandle { index: p, n_vertices: garment.n_vertices() });
+        }
+    }
+    handles.extend_from_slice(pins);
+    handles.sort_unstable();
+    handles.dedup();
+    if handles.is_empty() {
+        return Err(ArapError::NoHandles { threshold_m: cfg.handle_threshold_m });
+    }
+    let data = arap_precompute(garment, &handles)?;
+    let bindings = bind_to_body(garment, &data.handles, body_template, &query)?;
+    Ok(PreparedArap {
+        data,
+        bindings,
+        template_positions: body_template.positions.clone(),
+        body_faces: body_template.faces.clone(),
+        garment_rest: garment.positions.clone(),
+    })
+}
+
+/// Moves the garment from the template body to `body_target` in `cfg.n_steps` steps: at step s
+/// the body is the linear blend at t = s/n_steps, the handles are placed on it and ARAP carries
+/// the rest of the garment, warm-started from step s−1 (GenSim's motion-aware ARAP).
+pub fn run_arap(prep: &PreparedArap, body_target: &TriMesh, cfg: &ArapConfig) -> Result<ArapResult, ArapError> {
+    cfg.validate()?;
+    if body_target.n_vertices() != prep.template_positions.len() || body_target.faces != prep.body_faces {
+        return Err(ArapError::BodyMismatch {
+            template: prep.template_positions.len(),
+            target: body_target.n_vertices(),
+        });
+    }
+    let mut x = prep.garment_rest.clone();
+    let still = body_target.positions.iter().zip(&prep.template_positions).all(|(a, b)| (a - b).norm() < 1e-12);
+    if still {
+        // The body does not move: the garment stays where it is, nothing to solve.
+        return Ok(ArapResult { positions: x, step_energies: Vec::new(), iteration_energies: Vec::new() });
+    }
+    let mut state = ArapState::new(&prep.data);
+    let mut step_energies = Vec::with_capacity(cfg.n_steps);
+    let mut iteration_energies = Vec::with_capacity(cfg.n_steps);
+    let mut body_t = prep.template_positions.clone();
+    for s in 1..=cfg.n_steps {
+        let t = s as f64 / cfg.n_steps as f64;
+        for ((b, a), z) in body_t.iter_mut().zip(&prep.template_positions).zip(&body_target.positions) {
+            *b = a + (z - a) * t;
+        }
+        let handles = place_bindings(&prep.bindings, &body_t, &prep.body_faces);
+        let iterations = cfg.iterations_per_step + if s == cfg.n_steps { cfg.final_iterations } else { 0 };
+        let e =
+            arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, cfg.energy_report()).map_err(
+                |e| match e {
+                    ArapError::NonFinite { .. } => ArapError::NonFinite { step: s },
+                    other => other,
+                },
+            )?;
+        step_energies.push(e.last().copied().unwrap_or(0.0));
+        iteration_energies.push(e);
+    }
+    Ok(ArapResult { positions: x, step_energies, iteration_energies })
+}

@@ -1,0 +1,41 @@
+use std::time::Instant;
+fn main() {
+    let fabrics = gensim_scene::FabricLibrary::embedded();
+    let spec = gensim_scene::SceneSpec {
+        garment: gensim_scene::GarmentType::SkirtLong,
+        vertices: 7000,
+        pose: "walk".into(),
+        shape: "default".into(),
+        fabric: "cotton".into(),
+        seed: 0,
+    };
+    let scene = gensim_scene::generate_scene(&spec, &fabrics).unwrap();
+    for _ in 0..3 {
+        let t = Instant::now();
+        let topo = gensim_mesh::Topology::new(&scene.body_template);
+        let t_topo = t.elapsed();
+        let t = Instant::now();
+        let q = gensim_mesh::BodyQuery::new(&scene.body_template).unwrap();
+        let t_q = t.elapsed();
+        let t = Instant::now();
+        let c: Vec<_> = q
+            .closest_many_within(&scene.garment.positions, 0.02)
+            .unwrap()
+            .into_iter()
+            .map(|c| c.map(|c| c.signed_distance).unwrap_or(1.0))
+            .collect();
+        let t_c = t.elapsed();
+        let handles: Vec<u32> = (0..c.len() as u32).filter(|&v| c[v as usize] < 0.02).collect();
+        let t = Instant::now();
+        let d = gensim_arap::arap_precompute(&scene.garment, &handles).unwrap();
+        let t_p = t.elapsed();
+        eprintln!(
+            "topo(body) {:?} query-build {:?} closest {:?} precompute {:?} free {}",
+            t_topo,
+            t_q,
+            t_c,
+            t_p,
+            d.free.len()
+        );
+    }
+}

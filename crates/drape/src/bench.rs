@@ -1,0 +1,116 @@
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use gensim_arap::{ArapConfig, prepare_arap, run_arap};
+use gensim_mesh::{BodyQuery, Vec3, vertex_normals};
+use gensim_scene::{FabricLibrary, GarmentType, Mannequin, SceneSpec, generate_scene};
+use rand::{Rng, SeedableRng};
+use serde::Serialize;
+
+use crate::DrapeError;
+use crate::drape::ms;
+
+/// One row of a benchmark: medians over `runs` repetitions, milliseconds.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchRow {
+    pub vertices: usize,
+    pub runs: usize,
+    pub median_ms: BTreeMap<String, f64>,
+    /// What else describes the case (handles, body size, ...).
+    pub info: BTreeMap<String, f64>,
+}
+
+pub fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+}
+
+/// `gensim bench arap`: long skirts of each size on the mannequin in the walk pose.
+pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<BenchRow>, DrapeError> {
+    let fabrics = FabricLibrary::embedded();
+    let mut rows = Vec::new();
+    for &n in sizes {
+        let spec = SceneSpec {
+            garment: GarmentType::SkirtLong,
+            vertices: n,
+            pose: "walk".into(),
+            shape: "default".into(),
+            fabric: "cotton".into(),
+            seed: 0,
+        };
+        let scene = generate_scene(&spec, &fabrics)?;
+        let (mut pre, mut solve, mut total) = (Vec::new(), Vec::new(), Vec::new());
+        let mut handles = 0;
+        for _ in 0..runs.max(1) {
+            let t0 = Instant::now();
+            let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, cfg)?;
+            let t1 = Instant::now();
+            let r = run_arap(&prep, &scene.body_target, cfg)?;
+            std::hint::black_box(&r.positions);
+            pre.push(ms(t0) - ms(t1));
+            solve.push(ms(t1));
+            total.push(ms(t0));
+            handles = prep.data.handles.len();
+        }
+        let median_ms = BTreeMap::from([
+            ("precompute".to_string(), median(pre)),
+            ("solve".to_string(), median(solve)),
+            ("total".to_string(), median(total)),
+        ]);
+        let info = BTreeMap::from([
+            ("actual_vertices".to_string(), scene.garment.n_vertices() as f64),
+            ("handles".to_string(), handles as f64),
+            ("n_steps".to_string(), cfg.n_steps as f64),
+            ("body_vertices".to_string(), scene.body_target.n_vertices() as f64),
+        ]);
+        rows.push(BenchRow { vertices: n, runs: runs.max(1), median_ms, info });
+    }
+    Ok(rows)
+}
+
+/// `gensim bench query`: closest point + signed distance for `points` points in a band from
+/// 2 cm inside to 5 cm outside a mannequin of about `body_vertices` vertices; grid path and
+/// parry3d path, plus building the query structure.
+pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<Vec<BenchRow>, DrapeError> {
+    // Vertex count goes as 1/h² at the canonical 0.025 m spacing (about 11k vertices).
+    let spacing = (0.025 * (11_146.0 / body_vertices.max(1000) as f64).sqrt()).clamp(0.005, 0.05);
+    let body = Mannequin::build(spacing)?.mesh;
+    let normals = vertex_normals(&body);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let pts: Vec<Vec3> = (0..points)
+        .map(|_| {
+            let v = rng.random_range(0..body.n_vertices());
+            body.positions[v] + normals[v] * rng.random_range(-0.02..0.05)
+        })
+        .collect();
+    let (mut build, mut grid, mut parry) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..runs.max(1) {
+        let t0 = Instant::now();
+        let q = BodyQuery::new(&body)?;
+        build.push(ms(t0));
+        let t1 = Instant::now();
+        std::hint::black_box(q.closest_many(&pts)?);
+        grid.push(ms(t1));
+        let _ = q.closest_many_parry(&pts[..1])?; // builds parry's BVH outside the timing
+        let t2 = Instant::now();
+        std::hint::black_box(q.closest_many_parry(&pts)?);
+        parry.push(ms(t2));
+    }
+    Ok(vec![BenchRow {
+        vertices: points,
+        runs: runs.max(1),
+        median_ms: BTreeMap::from([
+            ("build".into(), median(build)),
+            ("grid".into(), median(grid)),
+            ("parry".into(), median(parry)),
+        ]),
+        info: BTreeMap::from([
+            ("body_vertices".into(), body.n_vertices() as f64),
+            ("body_faces".into(), body.n_faces() as f64),
+        ]),
+    }])
+}

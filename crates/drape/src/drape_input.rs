@@ -1,0 +1,58 @@
+use std::path::{Path, PathBuf};
+
+use gensim_mesh::read_obj;
+use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneConfig};
+
+use crate::DrapeError;
+
+/// Where a drape's inputs come from.
+#[derive(Debug, Clone)]
+pub enum DrapeInput {
+    /// A scene folder (see the scene kit).
+    SceneDir(PathBuf),
+    /// Loose files: garment, template body, target body, fabric, optional type and pins file.
+    Files {
+        garment: PathBuf,
+        body_template: PathBuf,
+        body_target: PathBuf,
+        fabric: String,
+        garment_type: GarmentType,
+        pins: Option<PathBuf>,
+    },
+}
+
+impl DrapeInput {
+    pub fn load(&self, fabrics: &FabricLibrary) -> Result<Scene, DrapeError> {
+        match self {
+            DrapeInput::SceneDir(dir) => Ok(Scene::load(dir, fabrics)?),
+            DrapeInput::Files { garment, body_template, body_target, fabric, garment_type, pins } => {
+                let pins = pins.as_deref().map(read_pins).transpose()?;
+                let config =
+                    SceneConfig { garment_type: *garment_type, fabric: fabric.clone(), pins, generated_by: None };
+                Ok(Scene::new(
+                    config,
+                    read_obj(body_template)?,
+                    read_obj(body_target)?,
+                    read_obj(garment)?,
+                    fabrics,
+                    None,
+                )?)
+            }
+        }
+    }
+}
+
+/// A pins file: one garment vertex index per line; blank lines and `#` comments are skipped.
+pub fn read_pins(path: &Path) -> Result<Vec<u32>, DrapeError> {
+    let err = |message: String| DrapeError::Pins { path: path.display().to_string(), message };
+    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let mut pins = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        pins.push(line.parse::<u32>().map_err(|_| err(format!("line {}: '{line}' is not a vertex index", n + 1)))?);
+    }
+    Ok(pins)
+}

@@ -1,0 +1,18 @@
+use std::collections::BTreeMap;
+
+use gensim_metrics::DrapeMetrics;
+use serde::Serialize;
+
+/// The JSON object `gensim drape --json` prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct DrapeReport {
+    pub stages: String,
+    /// Milliseconds per stage: load, lbs or arap, write, total (stages not run are absent).
+    pub stage_ms: BTreeMap<String, f64>,
+    pub n_vertices: usize,
+    pub n_handles: usize,
+    pub metrics: DrapeMetrics,
+    /// ARAP energy at the end of each of the n_itr steps (absent for LBS).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arap_step_energies: Option<Vec<f64>>,
+}

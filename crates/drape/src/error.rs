@@ -1,0 +1,16 @@
+/// Errors of the drape pipeline: what went wrong, in words a user can act on.
+#[derive(Debug, thiserror::Error)]
+pub enum DrapeError {
+    #[error(transparent)]
+    Mesh(#[from] gensim_mesh::MeshError),
+    #[error(transparent)]
+    Scene(#[from] gensim_scene::SceneError),
+    #[error(transparent)]
+    Arap(#[from] gensim_arap::ArapError),
+    #[error("unknown stages '{0}' (this build has: lbs, arap)")]
+    UnknownStages(String),
+    #[error("cannot read pins file {path}: {message}")]
+    Pins { path: String, message: String },
+    #[error("{0}")]
+    Invalid(String),
+}

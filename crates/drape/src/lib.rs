@@ -1,0 +1,16 @@
+//! The drape pipeline behind `gensim drape` and `gensim bench`: load a scene, run the stages,
+//! measure them, write the result.
+
+mod bench;
+mod drape;
+mod drape_input;
+mod drape_report;
+mod error;
+mod stages;
+
+pub use bench::{BenchRow, bench_arap, bench_query, median};
+pub use drape::{drape, run_stages};
+pub use drape_input::{DrapeInput, read_pins};
+pub use drape_report::DrapeReport;
+pub use error::DrapeError;
+pub use stages::Stages;
