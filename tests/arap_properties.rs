@@ -1,1 +1,214 @@
+//! Properties of motion-aware ARAP and the LBS baseline over several garments and bodies.
 
+use gensim_arap::{
+    ArapConfig, ArapError, ArapState, EnergyReport, arap_precompute, arap_solve, lbs_frames, prepare_arap, run_arap,
+};
+use gensim_mesh::{Topology, TriMesh, Vec3};
+use gensim_metrics::edge_metrics;
+use gensim_property_tests::{garment, mannequin, tube};
+use gensim_scene::{BodyShape, FabricLibrary, GarmentType, Pose, SceneSpec, find_pins, generate_scene};
+use nalgebra::Rotation3;
+
+fn rigidly(body: &TriMesh, rot: &Rotation3<f64>, t: Vec3) -> TriMesh {
+    body.with_positions(body.positions.iter().map(|p| rot * p + t).collect()).expect("finite")
+}
+
+fn max_error(a: &[Vec3], b: &[Vec3]) -> f64 {
+    a.iter().zip(b).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max)
+}
+
+#[test]
+fn rigid_body_motion_moves_the_garment_rigidly() {
+    let m = mannequin();
+    let rot = Rotation3::from_euler_angles(0.2, 0.9, -0.1);
+    let t = Vec3::new(0.3, -0.1, 0.5);
+    let target = rigidly(&m.mesh, &rot, t);
+    let cfg = ArapConfig::default();
+    for kind in [GarmentType::SkirtLong, GarmentType::TShirt, GarmentType::Pants] {
+        let g = garment(kind, 1200);
+        let prep = prepare_arap(&g, &m.mesh, &[], &cfg).expect("prepares");
+        let out = run_arap(&prep, &target, &cfg).expect("runs");
+        let expected: Vec<Vec3> = g.positions.iter().map(|p| rot * p + t).collect();
+        let err = max_error(&out.positions, &expected);
+        assert!(err < 1e-6, "{}: {err} m from the rigid answer", kind.name());
+    }
+}
+
+#[test]
+fn energy_never_increases_across_iterations() {
+    let fabrics = FabricLibrary::embedded();
+    let cfg = ArapConfig { energy_every_iteration: true, iterations_per_step: 4, ..ArapConfig::default() };
+    for (kind, pose) in
+        [(GarmentType::SkirtLong, "walk"), (GarmentType::TShirt, "arms-raised"), (GarmentType::Shorts, "sit")]
+    {
+        let spec = SceneSpec {
+            garment: kind,
+            vertices: 1200,
+            pose: pose.into(),
+            shape: "random".into(),
+            fabric: "cotton".into(),
+            seed: 2,
+        };
+        let scene = generate_scene(&spec, &fabrics).expect("scene");
+        let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg).expect("prepares");
+        let out = run_arap(&prep, &scene.body_target, &cfg).expect("runs");
+        for (s, e) in out.iteration_energies.iter().enumerate() {
+            for w in e.windows(2) {
+                assert!(
+                    w[1] <= w[0] * (1.0 + 1e-9) + 1e-15,
+                    "{} step {s}: energy rose {} → {}",
+                    kind.name(),
+                    w[0],
+                    w[1]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_garment_pinned_only_at_its_top_ring_converges_to_the_rigid_answer() {
+    // A tube pinned at its top ring; the pins move rigidly, nothing else constrains it.
+    let g = tube(0.2, 0.5, 14, 28);
+    let ring: Vec<u32> = (0..g.n_vertices() as u32).filter(|&v| g.positions[v as usize].y > 0.49).collect();
+    let data = arap_precompute(&g, &ring).expect("precomputes");
+    let rot = Rotation3::from_euler_angles(0.5, -0.3, 0.8);
+    let t = Vec3::new(0.1, 0.2, -0.3);
+    let pinned: Vec<Vec3> = data.handles.iter().map(|&h| rot * g.positions[h as usize] + t).collect();
+    let mut x = g.positions.clone();
+    let mut state = ArapState::new(&data);
+    let e = arap_solve(&data, &pinned, &mut x, &mut state, 300, EnergyReport::EveryIteration).expect("solves");
+    let expected: Vec<Vec3> = g.positions.iter().map(|p| rot * p + t).collect();
+    assert!(max_error(&x, &expected) < 1e-6, "{} m off", max_error(&x, &expected));
+    assert!(e.last().copied().unwrap_or(1.0) < 1e-12);
+}
+
+#[test]
+fn arap_distorts_a_loose_long_skirt_less_than_lbs() {
+    let fabrics = FabricLibrary::embedded();
+    for seed in 0..3 {
+        let spec = SceneSpec {
+            garment: GarmentType::SkirtLong,
+            vertices: 2000,
+            pose: "walk".into(),
+            shape: "default".into(),
+            fabric: "cotton".into(),
+            seed,
+        };
+        let scene = generate_scene(&spec, &fabrics).expect("scene");
+        let topo = Topology::new(&scene.garment);
+        let cfg = ArapConfig::default();
+        let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg).expect("prepares");
+        let arap = run_arap(&prep, &scene.body_target, &cfg).expect("runs");
+        let lbs = lbs_frames(&scene.garment, &scene.body_template, &scene.body_target).expect("lbs");
+        let e_arap = edge_metrics(&topo, &scene.garment.positions, &arap.positions);
+        let e_lbs = edge_metrics(&topo, &scene.garment.positions, &lbs);
+        assert!(
+            e_arap.edge_error_mm < e_lbs.edge_error_mm,
+            "seed {seed}: ARAP {} mm vs LBS {} mm",
+            e_arap.edge_error_mm,
+            e_lbs.edge_error_mm
+        );
+    }
+}
+
+#[test]
+fn extreme_poses_shapes_and_tiny_faces_stay_finite() {
+    let m = mannequin();
+    let fabrics = FabricLibrary::embedded();
+    let mut hip = Pose::rest();
+    hip.rotations_deg.insert("l_hip".into(), [-150.0, 0.0, 0.0]);
+    hip.rotations_deg.insert("r_hip".into(), [-150.0, 0.0, 0.0]);
+    let cfg = ArapConfig::default();
+    let g = garment(GarmentType::SkirtShort, 1500);
+    let pins = find_pins(GarmentType::SkirtShort, &g);
+    let prep = prepare_arap(&g, &m.mesh, &pins, &cfg).expect("prepares");
+    for (what, shape, pose) in [
+        ("150° hip flexion", BodyShape::default(), hip),
+        ("+30% girth", BodyShape::default().with_girth_scale(1.3), Pose::library("walk").expect("pose")),
+        ("-30% girth", BodyShape::default().with_girth_scale(0.7), Pose::library("crouch").expect("pose")),
+    ] {
+        let target = m.body(&shape, &pose).expect("body");
+        let out = run_arap(&prep, &target, &cfg).expect("runs");
+        assert!(out.positions.iter().all(|p| p.iter().all(|c| c.is_finite())), "{what}");
+    }
+    // 1e-9 m² faces: split a face of a scene garment with a vertex almost on its edge.
+    let spec = SceneSpec {
+        garment: GarmentType::SkirtLong,
+        vertices: 1200,
+        pose: "walk".into(),
+        shape: "default".into(),
+        fabric: "leather".into(),
+        seed: 1,
+    };
+    let scene = generate_scene(&spec, &fabrics).expect("scene");
+    let mut tiny = scene.garment.clone();
+    tiny.uvs.clear();
+    tiny.uv_faces.clear();
+    for f in (0..tiny.n_faces()).step_by(97) {
+        let [a, b, c] = tiny.faces[f];
+        let (pa, pb) = (tiny.positions[a as usize], tiny.positions[b as usize]);
+        let e = pb - pa;
+        let off = e.cross(&Vec3::y()).normalize() * (2e-9 / e.norm()); // area ≈ 1e-9 m²
+        tiny.positions.push((pa + pb) / 2.0 + off);
+        let v = (tiny.positions.len() - 1) as u32;
+        tiny.faces[f] = [a, v, c];
+        tiny.faces.push([v, b, c]);
+        tiny.faces.push([a, b, v]);
+    }
+    let tiny = TriMesh::new(tiny.positions, tiny.faces).expect("valid");
+    let prep = prepare_arap(&tiny, &scene.body_template, &scene.pins, &cfg).expect("prepares");
+    let out = run_arap(&prep, &scene.body_target, &cfg).expect("runs");
+    assert!(out.positions.iter().all(|p| p.iter().all(|c| c.is_finite())), "tiny faces");
+}
+
+#[test]
+fn disconnected_pieces_without_handles_are_carried_rigidly() {
+    let m = mannequin();
+    let g = garment(GarmentType::SkirtShort, 1000);
+    // Add a small separate patch 30 cm in front of the body: no handle can reach it.
+    let mut pos = g.positions.clone();
+    let base = pos.len() as u32;
+    pos.extend([Vec3::new(0.0, 1.0, 0.45), Vec3::new(0.05, 1.0, 0.45), Vec3::new(0.0, 1.05, 0.45)]);
+    let mut faces = g.faces.clone();
+    faces.push([base, base + 1, base + 2]);
+    let g2 = TriMesh::new(pos, faces).expect("valid");
+    let cfg = ArapConfig::default();
+    let prep = prepare_arap(&g2, &m.mesh, &[], &cfg).expect("prepares");
+    assert_eq!(prep.data.rigid_groups.len(), 1);
+    let rot = Rotation3::from_euler_angles(0.0, 0.6, 0.0);
+    let out = run_arap(&prep, &rigidly(&m.mesh, &rot, Vec3::zeros()), &cfg).expect("runs");
+    let patch: Vec<Vec3> = (base..base + 3).map(|v| out.positions[v as usize]).collect();
+    let expected: Vec<Vec3> = (base..base + 3).map(|v| rot * g2.positions[v as usize]).collect();
+    assert!(max_error(&patch, &expected) < 1e-3, "patch {} m off", max_error(&patch, &expected));
+}
+
+#[test]
+fn unusable_inputs_are_clear_errors() {
+    let m = mannequin();
+    let g = garment(GarmentType::SkirtShort, 800);
+    // Garment far from the body and no pins: no handles.
+    let far = g.with_positions(g.positions.iter().map(|p| p + Vec3::new(5.0, 0.0, 0.0)).collect()).expect("finite");
+    assert!(matches!(prepare_arap(&far, &m.mesh, &[], &ArapConfig::default()), Err(ArapError::NoHandles { .. })));
+    assert!(matches!(
+        prepare_arap(&g, &m.mesh, &[1_000_000], &ArapConfig::default()),
+        Err(ArapError::BadHandle { .. })
+    ));
+    let prep = prepare_arap(&g, &m.mesh, &[], &ArapConfig::default()).expect("prepares");
+    assert!(matches!(run_arap(&prep, &g, &ArapConfig::default()), Err(ArapError::BodyMismatch { .. })));
+    let bad = ArapConfig { n_steps: 0, ..ArapConfig::default() };
+    assert!(matches!(prepare_arap(&g, &m.mesh, &[], &bad), Err(ArapError::Config(_))));
+    // A body that does not move leaves the garment where it is, without solving.
+    let still = run_arap(&prep, &m.mesh, &ArapConfig::default()).expect("runs");
+    assert!(still.step_energies.is_empty());
+    assert_eq!(still.positions, g.positions);
+}
+
+#[test]
+fn shipped_arap_config_is_the_default() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/arap.toml"))
+        .expect("configs/arap.toml");
+    let cfg: ArapConfig = toml::from_str(&text).expect("parses");
+    assert_eq!(cfg, ArapConfig::default());
+    assert!(toml::from_str::<ArapConfig>("n_stepz = 3").is_err());
+}

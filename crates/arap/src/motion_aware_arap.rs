@@ -1,7 +1,8 @@
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
+use nalgebra::UnitQuaternion;
 
 use crate::{
-    ArapConfig, ArapData, ArapError, ArapState, HandleBinding, arap_precompute, arap_solve, bind_to_body,
+    ArapConfig, ArapData, ArapError, ArapState, HandleBinding, arap_precompute, arap_solve, bind_to_body, kabsch,
     place_bindings,
 };
 
@@ -65,9 +66,13 @@ pub fn prepare_arap(
     })
 }
 
-/// Moves the garment from the template body to `body_target` in `cfg.n_steps` steps: at step s
-/// the body is the linear blend at t = s/n_steps, the handles are placed on it and ARAP carries
-/// the rest of the garment, warm-started from step s−1 (GenSim's motion-aware ARAP).
+/// Moves the garment from the template body to `body_target` in `cfg.n_steps` steps (GenSim's
+/// motion-aware ARAP). First the best rigid motion (R, T) of the whole body is taken out
+/// (Kabsch over all body vertices) and applied to the garment: linear blending cannot carry a
+/// rotation without shrinking, and ARAP converges slowly out of such a distortion. Then at step s
+/// the body is the blend at t = s/n_steps between the rigidly moved template and the target,
+/// the handles are placed on it, and ARAP carries the rest of the garment, warm-started from
+/// step s−1. A rigidly moved body therefore moves the garment exactly rigidly.
 pub fn run_arap(prep: &PreparedArap, body_target: &TriMesh, cfg: &ArapConfig) -> Result<ArapResult, ArapError> {
     cfg.validate()?;
     if body_target.n_vertices() != prep.template_positions.len() || body_target.faces != prep.body_faces {
@@ -82,13 +87,22 @@ pub fn run_arap(prep: &PreparedArap, body_target: &TriMesh, cfg: &ArapConfig) ->
         // The body does not move: the garment stays where it is, nothing to solve.
         return Ok(ArapResult { positions: x, step_energies: Vec::new(), iteration_energies: Vec::new() });
     }
+    let pairs: Vec<(Vec3, Vec3)> =
+        prep.template_positions.iter().copied().zip(body_target.positions.iter().copied()).collect();
+    let (rot, shift) = kabsch(&pairs);
+    let start: Vec<Vec3> = prep.template_positions.iter().map(|p| rot * p + shift).collect();
+    for p in x.iter_mut() {
+        *p = rot * *p + shift;
+    }
     let mut state = ArapState::new(&prep.data);
+    let q = UnitQuaternion::from_matrix(&rot);
+    state.rotations.iter_mut().for_each(|r| *r = q);
     let mut step_energies = Vec::with_capacity(cfg.n_steps);
     let mut iteration_energies = Vec::with_capacity(cfg.n_steps);
-    let mut body_t = prep.template_positions.clone();
+    let mut body_t = start.clone();
     for s in 1..=cfg.n_steps {
         let t = s as f64 / cfg.n_steps as f64;
-        for ((b, a), z) in body_t.iter_mut().zip(&prep.template_positions).zip(&body_target.positions) {
+        for ((b, a), z) in body_t.iter_mut().zip(&start).zip(&body_target.positions) {
             *b = a + (z - a) * t;
         }
         let handles = place_bindings(&prep.bindings, &body_t, &prep.body_faces);

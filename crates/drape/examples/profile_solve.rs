@@ -9,15 +9,17 @@ fn main() {
         fabric: "cotton".into(),
         seed: 0,
     };
-    let scene = gensim_scene::generate_scene(&spec, &fabrics).unwrap();
+    let scene = gensim_scene::generate_scene(&spec, &fabrics).expect("profiling setup");
     let cfg = gensim_arap::ArapConfig::default();
-    let prep = gensim_arap::prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg).unwrap();
+    let prep =
+        gensim_arap::prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg).expect("profiling setup");
     let handles = gensim_arap::place_bindings(&prep.bindings, &scene.body_target.positions, &prep.body_faces);
     let mut x = scene.garment.positions.clone();
     let mut st = gensim_arap::ArapState::new(&prep.data);
     for it in [1usize, 1, 10, 10] {
         let t = Instant::now();
-        gensim_arap::arap_solve(&prep.data, &handles, &mut x, &mut st, it, gensim_arap::EnergyReport::None).unwrap();
+        gensim_arap::arap_solve(&prep.data, &handles, &mut x, &mut st, it, gensim_arap::EnergyReport::None)
+            .expect("profiling setup");
         eprintln!("{it} iterations: {:?} per iteration", t.elapsed() / it as u32);
     }
     let t = Instant::now();

@@ -72,42 +72,50 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
     Ok(rows)
 }
 
-/// `gensim bench query`: closest point + signed distance for `points` points in a band from
-/// 2 cm inside to 5 cm outside a mannequin of about `body_vertices` vertices; grid path and
-/// parry3d path, plus building the query structure.
+/// `gensim bench query`: closest point + signed distance for `points` points against a
+/// mannequin of about `body_vertices` vertices, in three placements: a band 2 cm inside to 5 cm
+/// outside the surface (unbounded search, grid and parry3d), within 1 cm of it (where garment
+/// handles live), and the band again with the search bounded to 2 cm (what ARAP's handle
+/// selection runs). Also the cost of building the query structure.
 pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<Vec<BenchRow>, DrapeError> {
     // Vertex count goes as 1/h² at the canonical 0.025 m spacing (about 11k vertices).
     let spacing = (0.025 * (11_146.0 / body_vertices.max(1000) as f64).sqrt()).clamp(0.005, 0.05);
     let body = Mannequin::build(spacing)?.mesh;
     let normals = vertex_normals(&body);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-    let pts: Vec<Vec3> = (0..points)
-        .map(|_| {
-            let v = rng.random_range(0..body.n_vertices());
-            body.positions[v] + normals[v] * rng.random_range(-0.02..0.05)
-        })
-        .collect();
-    let (mut build, mut grid, mut parry) = (Vec::new(), Vec::new(), Vec::new());
+    let mut sample = |lo: f64, hi: f64| -> Vec<Vec3> {
+        (0..points)
+            .map(|_| {
+                let v = rng.random_range(0..body.n_vertices());
+                body.positions[v] + normals[v] * rng.random_range(lo..hi)
+            })
+            .collect()
+    };
+    let band = sample(-0.02, 0.05);
+    let near = sample(0.0, 0.01);
+    let mut t: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
     for _ in 0..runs.max(1) {
         let t0 = Instant::now();
         let q = BodyQuery::new(&body)?;
-        build.push(ms(t0));
+        t.entry("build").or_default().push(ms(t0));
         let t1 = Instant::now();
-        std::hint::black_box(q.closest_many(&pts)?);
-        grid.push(ms(t1));
-        let _ = q.closest_many_parry(&pts[..1])?; // builds parry's BVH outside the timing
+        std::hint::black_box(q.closest_many(&band)?);
+        t.entry("band_grid").or_default().push(ms(t1));
+        let _ = q.closest_many_parry(&band[..1])?; // builds parry's BVH outside the timing
         let t2 = Instant::now();
-        std::hint::black_box(q.closest_many_parry(&pts)?);
-        parry.push(ms(t2));
+        std::hint::black_box(q.closest_many_parry(&band)?);
+        t.entry("band_parry").or_default().push(ms(t2));
+        let t3 = Instant::now();
+        std::hint::black_box(q.closest_many(&near)?);
+        t.entry("near_grid").or_default().push(ms(t3));
+        let t4 = Instant::now();
+        std::hint::black_box(q.closest_many_within(&band, 0.02)?);
+        t.entry("band_within_2cm").or_default().push(ms(t4));
     }
     Ok(vec![BenchRow {
         vertices: points,
         runs: runs.max(1),
-        median_ms: BTreeMap::from([
-            ("build".into(), median(build)),
-            ("grid".into(), median(grid)),
-            ("parry".into(), median(parry)),
-        ]),
+        median_ms: t.into_iter().map(|(k, v)| (k.to_string(), median(v))).collect(),
         info: BTreeMap::from([
             ("body_vertices".into(), body.n_vertices() as f64),
             ("body_faces".into(), body.n_faces() as f64),

@@ -2,6 +2,7 @@
 //! measure them, write the result.
 
 mod bench;
+mod demo;
 mod drape;
 mod drape_input;
 mod drape_report;
@@ -9,6 +10,7 @@ mod error;
 mod stages;
 
 pub use bench::{BenchRow, bench_arap, bench_query, median};
+pub use demo::{BODY_RGB, DemoGarment, GARMENT_RGB, run_demo};
 pub use drape::{drape, run_stages};
 pub use drape_input::{DrapeInput, read_pins};
 pub use drape_report::DrapeReport;

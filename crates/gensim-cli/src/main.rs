@@ -16,6 +16,15 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The main job on the embedded default: drapes a long skirt and a t-shirt on the mannequin
+    /// in the walk pose; writes OBJs and pictures to out/demo and prints the metrics.
+    Demo {
+        #[arg(short, long, default_value = "out/demo")]
+        out: PathBuf,
+        /// lbs or arap.
+        #[arg(long, default_value = "arap")]
+        stages: String,
+    },
     /// Drapes a garment on a target body and writes it as OBJ.
     Drape {
         /// Scene folder (body_template.obj, body_target.obj, garment_template.obj, scene.toml).
@@ -165,6 +174,23 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Demo { out, stages } => {
+            let rows = gensim_drape::run_demo(&out, gensim_drape::Stages::parse(&stages)?)?;
+            for r in &rows {
+                println!(
+                    "{:<10} {}: {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, stretch p99 {:.3}, {:.2}% inside the body",
+                    r.garment,
+                    r.stages,
+                    r.n_vertices,
+                    r.n_handles,
+                    r.drape_ms,
+                    r.metrics.edge_error_mm,
+                    r.metrics.stretch_p99,
+                    r.metrics.collision_pct
+                );
+            }
+            println!("wrote OBJs and pictures to {}", out.display());
+        }
         Command::Drape {
             scene,
             garment,
@@ -279,5 +305,4 @@ fn run(cli: Cli) -> Result<()> {
     Ok(())
 }
 
-const GARMENT_RGB: [f64; 3] = [0.25, 0.45, 0.85];
-const BODY_RGB: [f64; 3] = [0.85, 0.72, 0.62];
+use gensim_drape::{BODY_RGB, GARMENT_RGB};

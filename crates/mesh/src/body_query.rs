@@ -263,22 +263,23 @@ impl BodyQuery {
         if !best_d2.is_finite() {
             return None;
         }
-        // Then every cell the ball of the current best distance reaches, nearest bound first.
-        let r = best_d2.sqrt();
-        let lo = g.cell_of(&(p - Vec3::repeat(r)));
-        let hi = g.cell_of(&(p + Vec3::repeat(r)));
-        for z in lo[2]..=hi[2] {
-            for y in lo[1]..=hi[1] {
-                for x in lo[0]..=hi[0] {
-                    let cell = [x, y, z];
-                    if cell == home || g.box_distance2(p, cell) >= best_d2 {
-                        continue;
-                    }
+        // Then rings of cells around the home cell, nearest first. Every cell of ring k is at
+        // least (k − 1) cells away, so the search stops once that exceeds the best distance.
+        // (For a point outside the grid the bound holds for its projection onto the grid box,
+        // which is never farther from a cell than the point itself.)
+        let max_ring = ((best_d2.sqrt() / g.cell).ceil() as usize + 1).min(g.dims.iter().copied().max().unwrap_or(1));
+        for ring in 1..=max_ring {
+            let lb = (ring - 1) as f64 * g.cell;
+            if lb * lb >= best_d2 {
+                break;
+            }
+            g.for_ring(home, ring, |cell| {
+                if g.box_distance2(p, cell) < best_d2 {
                     for &f in g.faces_in(cell) {
                         consider(f as usize, &mut best_d2, &mut best_face);
                     }
                 }
-            }
+            });
         }
         (best_face != usize::MAX).then(|| self.on_face(p, best_face))
     }
@@ -291,6 +292,9 @@ fn check_queries(points: &[Vec3]) -> Result<(), MeshError> {
     }
 }
 
+/// Grid cell size in mean body edge lengths.
+const CELL_EDGES: f64 = 2.0;
+
 impl Grid {
     fn new(body: &TriMesh) -> Self {
         let (lo, hi) = bounding_box(&body.positions);
@@ -301,9 +305,9 @@ impl Grid {
         }
         let mean_edge = edge_sum / (3.0 * body.n_faces() as f64);
         let extent = hi - lo;
-        // About two mean edges per cell, but never more than ~2M cells.
+        // About one mean edge per cell, but never more than ~2M cells.
         let min_cell = (extent.x * extent.y * extent.z / 2.0e6).cbrt();
-        let cell = (2.0 * mean_edge).max(min_cell).max(extent.max() / 512.0).max(1e-9);
+        let cell = (CELL_EDGES * mean_edge).max(min_cell).max(extent.max() / 512.0).max(1e-9);
         let dims = std::array::from_fn(|k| ((extent[k] / cell).floor() as usize + 1).max(1));
         let n_cells = dims[0] * dims[1] * dims[2];
         let mut grid =
@@ -377,6 +381,49 @@ impl Grid {
             }
         }
         hint
+    }
+
+    /// Calls `visit` on each in-grid cell at Chebyshev distance exactly `ring` (≥ 1) from `home`:
+    /// the two z faces of the shell whole, then the y faces and x faces without their rims.
+    fn for_ring(&self, home: [usize; 3], ring: usize, mut visit: impl FnMut([usize; 3])) {
+        let r = ring as i64;
+        let h = home.map(|x| x as i64);
+        let lim = self.dims.map(|d| d as i64 - 1);
+        let span = |k: usize, shrink: i64| ((h[k] - r + shrink).max(0), (h[k] + r - shrink).min(lim[k]));
+        let (x0, x1) = span(0, 0);
+        let (y0, y1) = span(1, 0);
+        for z in [h[2] - r, h[2] + r] {
+            if z < 0 || z > lim[2] {
+                continue;
+            }
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    visit([x as usize, y as usize, z as usize]);
+                }
+            }
+        }
+        let (z0, z1) = span(2, 1);
+        for y in [h[1] - r, h[1] + r] {
+            if y < 0 || y > lim[1] {
+                continue;
+            }
+            for z in z0..=z1 {
+                for x in x0..=x1 {
+                    visit([x as usize, y as usize, z as usize]);
+                }
+            }
+        }
+        let (y0, y1) = span(1, 1);
+        for x in [h[0] - r, h[0] + r] {
+            if x < 0 || x > lim[0] {
+                continue;
+            }
+            for z in z0..=z1 {
+                for y in y0..=y1 {
+                    visit([x as usize, y as usize, z as usize]);
+                }
+            }
+        }
     }
 
     /// Squared distance from p to the box of a cell.

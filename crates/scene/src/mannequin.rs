@@ -94,7 +94,7 @@ impl Mannequin {
             let rho = g1[k] / g0[k];
             let along = d0 * d0.transpose();
             let scale = along * lambda + (Matrix3::identity() - along) * rho;
-            let align = Rotation3::rotation_between(&d0, &d1).unwrap_or_else(Rotation3::identity);
+            let align = rotation_between(&d0, &d1);
             let m_shape = align.matrix() * scale;
             // Pose: rotate about the target joint and move it where kinematics puts it.
             let q = global_rot[i].to_rotation_matrix();
@@ -115,6 +115,17 @@ impl Mannequin {
         let t = self.bone_transforms(shape, pose)?;
         let positions = self.mesh.positions.iter().enumerate().map(|(v, x)| self.weights.blend(v, x, &t)).collect();
         Ok(self.mesh.with_positions(positions)?)
+    }
+}
+
+/// The rotation taking unit vector `a` to unit vector `b`, robust near 0 and π (nalgebra's
+/// `rotation_between` takes `acos` of a dot product that rounding can push past 1, giving NaN).
+fn rotation_between(a: &Vec3, b: &Vec3) -> Rotation3<f64> {
+    let axis = a.cross(b);
+    let angle = axis.norm().atan2(a.dot(b));
+    match nalgebra::Unit::try_new(axis, 1e-12) {
+        Some(axis) => Rotation3::from_axis_angle(&axis, angle),
+        None => Rotation3::identity(),
     }
 }
 

@@ -1,0 +1,123 @@
+//! The `gensim` binary as a user meets it: help, scenes, drapes, and clear errors on bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn gensim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gensim")).args(args).output().expect("gensim runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gensim-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+fn fails_with(out: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "succeeded, stderr: {err}");
+    assert!(err.contains(needle), "stderr does not mention '{needle}': {err}");
+    assert!(!err.contains("panicked"), "panicked: {err}");
+}
+
+#[test]
+fn help_and_list_work() {
+    let out = gensim(&["--help"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for cmd in ["scene", "drape", "bench", "demo", "render"] {
+        assert!(text.contains(cmd), "--help lacks {cmd}");
+    }
+    let out = gensim(&["scene", "--list"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && text.contains("skirt-flared") && text.contains("crouch") && text.contains("leather")
+    );
+}
+
+#[test]
+fn scene_then_drape_prints_the_json_report() {
+    let dir = tmp("drape");
+    let scene = dir.join("scene");
+    let s = scene.to_str().expect("utf-8 path");
+    let out = gensim(&[
+        "scene",
+        "--garment",
+        "skirt-long",
+        "--vertices",
+        "1200",
+        "--pose",
+        "walk",
+        "--shape",
+        "random",
+        "--seed",
+        "3",
+        "--out",
+        s,
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["body_template.obj", "body_target.obj", "garment_template.obj", "scene.toml"] {
+        assert!(scene.join(f).exists(), "{f} missing");
+    }
+    for stages in ["arap", "lbs"] {
+        let obj = dir.join(format!("{stages}.obj"));
+        let out = gensim(&["drape", "--scene", s, "--stages", stages, "-o", obj.to_str().expect("utf-8"), "--json"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+        for key in ["load", stages, "write", "total"] {
+            assert!(v["stage_ms"][key].as_f64().is_some_and(|x| x >= 0.0), "stage_ms.{key}");
+        }
+        assert!(v["n_vertices"].as_u64().is_some_and(|n| n > 800));
+        assert!(v["metrics"]["edge_error_mm"].as_f64().is_some_and(f64::is_finite));
+        assert!(obj.exists());
+    }
+    // Loose files instead of a scene folder, with a pins file.
+    std::fs::write(dir.join("pins.txt"), "# waistband\n0\n5\n").expect("pins");
+    let p = |f: &str| scene.join(f).to_str().expect("utf-8").to_string();
+    let out = gensim(&[
+        "drape",
+        "--garment",
+        &p("garment_template.obj"),
+        "--body-template",
+        &p("body_template.obj"),
+        "--body-target",
+        &p("body_target.obj"),
+        "--fabric",
+        "denim",
+        "--pins",
+        dir.join("pins.txt").to_str().expect("utf-8"),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_input_gives_a_message_and_a_non_zero_exit() {
+    let dir = tmp("bad");
+    let d = |f: &str| dir.join(f).to_str().expect("utf-8").to_string();
+    fails_with(&gensim(&["drape", "--scene", &d("nowhere")]), "cannot access");
+    std::fs::write(dir.join("bad.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 9\n").expect("write");
+    std::fs::write(dir.join("nan.obj"), "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n").expect("write");
+    std::fs::write(dir.join("ok.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+        .expect("write");
+    std::fs::write(dir.join("other.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").expect("write");
+    let drape = |g: &str, t: &str, b: &str| {
+        gensim(&["drape", "--garment", &d(g), "--body-template", &d(t), "--body-target", &d(b)])
+    };
+    fails_with(&drape("bad.obj", "ok.obj", "ok.obj"), "out of range");
+    fails_with(&drape("nan.obj", "ok.obj", "ok.obj"), "non-finite");
+    fails_with(&drape("other.obj", "ok.obj", "other.obj"), "do not correspond");
+    fails_with(&gensim(&["drape", "--scene", &d("x"), "--stages", "magic"]), "unknown stages");
+    std::fs::write(dir.join("arap.toml"), "n_stepz = 3\n").expect("write");
+    fails_with(
+        &gensim(&["bench", "arap", "--vertices", "500", "--runs", "1", "--arap-config", &d("arap.toml")]),
+        "unknown field",
+    );
+    fails_with(&gensim(&["scene", "--garment", "cape", "--out", &d("s")]), "unknown garment type");
+    fails_with(&gensim(&["scene", "--pose", "moonwalk", "--out", &d("s")]), "unknown pose");
+    fails_with(&gensim(&["scene", "--fabric", "tweed", "--out", &d("s")]), "unknown fabric");
+    fails_with(&gensim(&["scene", "--vertices", "5", "--out", &d("s")]), "resolution");
+    let _ = std::fs::remove_dir_all(Path::new(&dir));
+}
