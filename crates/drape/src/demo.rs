@@ -1,12 +1,12 @@
 use std::path::Path;
 
 use gensim_arap::ArapConfig;
-use gensim_mesh::{BodyQuery, write_obj};
-use gensim_metrics::{DrapeMetrics, drape_metrics};
+use gensim_mesh::write_obj;
+use gensim_metrics::DrapeMetrics;
 use gensim_scene::{FabricLibrary, GarmentType, SceneSpec, generate_scene};
 use serde::Serialize;
 
-use crate::{DrapeError, Stages, run_stages};
+use crate::{DrapeError, Stages, run_stages, scene_metrics};
 
 /// One garment of the demo.
 #[derive(Debug, Clone, Serialize)]
@@ -41,7 +41,7 @@ pub fn run_demo(out_dir: &Path, stages: Stages) -> Result<Vec<DemoGarment>, Drap
         let (positions, n_handles, _) = run_stages(&scene, stages, &ArapConfig::default())?;
         let drape_ms = t.elapsed().as_secs_f64() * 1e3;
         let draped = scene.garment.with_positions(positions)?;
-        let metrics = drape_metrics(&scene.garment, &draped.positions, &BodyQuery::new(&scene.body_target)?)?;
+        let metrics = scene_metrics(&scene, &draped.positions)?;
         let name = garment.name();
         write_obj(&draped, &out_dir.join(format!("{name}_{}.obj", stages.name())))?;
         write_obj(&scene.garment, &out_dir.join(format!("{name}_template.obj")))?;

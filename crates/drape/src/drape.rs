@@ -2,9 +2,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
 
-use gensim_arap::{ArapConfig, lbs_frames, lbs_skinned, prepare_arap, run_arap};
+use gensim_arap::{ArapConfig, bind_to_body, lbs_frames, lbs_skinned, place_bindings, prepare_arap, run_arap};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
-use gensim_metrics::drape_metrics;
+use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
 
 use crate::{DrapeError, DrapeInput, DrapeReport, Stages};
@@ -33,8 +33,7 @@ pub fn drape(
     }
     stage_ms.insert("total".to_string(), ms(t0));
     // Metrics are not part of the timed pipeline.
-    let body = BodyQuery::new(&scene.body_target)?;
-    let metrics = drape_metrics(&scene.garment, &draped.positions, &body)?;
+    let metrics = scene_metrics(&scene, &draped.positions)?;
     let report = DrapeReport {
         stages: stages.name().into(),
         stage_ms,
@@ -74,6 +73,17 @@ pub fn run_stages(
             Ok((result.positions, prep.data.handles.len(), Some(result.step_energies)))
         }
     }
+}
+
+/// Metrics of draped positions in a scene; pin targets are the pins carried by the body (their
+/// binding to the template body, placed on the target body).
+pub fn scene_metrics(scene: &Scene, draped: &[Vec3]) -> Result<DrapeMetrics, DrapeError> {
+    let template = BodyQuery::new(&scene.body_template)?;
+    let bindings = bind_to_body(&scene.garment, &scene.pins, &scene.body_template, &template)?;
+    let pin_targets = place_bindings(&bindings, &scene.body_target.positions, &scene.body_target.faces);
+    let body = BodyQuery::new(&scene.body_target)?;
+    let ctx = MetricContext { fabric: &scene.fabric, pins: &scene.pins, pin_targets: &pin_targets };
+    Ok(drape_metrics(&scene.garment, draped, &body, &ctx)?)
 }
 
 pub(crate) fn ms(t: Instant) -> f64 {

@@ -9,9 +9,9 @@ mod drape_report;
 mod error;
 mod stages;
 
-pub use bench::{BenchRow, bench_arap, bench_query, median};
+pub use bench::{BenchRow, bench_arap, bench_losses, bench_query, median};
 pub use demo::{BODY_RGB, DemoGarment, GARMENT_RGB, run_demo};
-pub use drape::{drape, run_stages};
+pub use drape::{drape, run_stages, scene_metrics};
 pub use drape_input::{DrapeInput, read_pins};
 pub use drape_report::DrapeReport;
 pub use error::DrapeError;

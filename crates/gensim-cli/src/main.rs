@@ -141,6 +141,15 @@ enum BenchWhat {
         #[arg(long)]
         json: bool,
     },
+    /// Forward evaluation of the six physics losses (CPU, burn-ndarray).
+    Losses {
+        #[arg(long, value_delimiter = ',', default_value = "3000")]
+        vertices: Vec<usize>,
+        #[arg(long, default_value_t = 15)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Closest-point / signed-distance queries against the mannequin.
     Query {
         #[arg(long, default_value_t = 10_000)]
@@ -239,6 +248,7 @@ fn run(cli: Cli) -> Result<()> {
                 BenchWhat::Arap { vertices, runs, arap_config, json: _ } => {
                     gensim_drape::bench_arap(&vertices, runs, &load_arap_config(arap_config.as_deref())?)?
                 }
+                BenchWhat::Losses { vertices, runs, json: _ } => gensim_drape::bench_losses(&vertices, runs)?,
                 BenchWhat::Query { points, body_vertices, runs, json: _ } => {
                     gensim_drape::bench_query(points, body_vertices, runs)?
                 }

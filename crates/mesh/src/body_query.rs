@@ -35,8 +35,6 @@ pub struct BodyQuery {
     /// Per face and edge k (opposite corner k): normalised sum of the normals of its faces.
     edge_normal: Vec<[Vec3; 3]>,
     vertex_normal: Vec<Vec3>,
-    /// Bounding sphere of each face (centre, radius), for cheap rejection.
-    face_sphere: Vec<(Vec3, f64)>,
     grid: Grid,
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
 }
@@ -45,9 +43,9 @@ struct Grid {
     origin: Vec3,
     cell: f64,
     dims: [usize; 3],
-    /// CSR over cells (x fastest): cell c holds faces cell_faces[start[c]..start[c+1]].
+    /// CSR over cells (x fastest): cell c holds entries[start[c]..start[c+1]].
     start: Vec<u32>,
-    cell_faces: Vec<u32>,
+    entries: Vec<CellEntry>,
     /// Per cell, a face of the nearest non-empty cell (chessboard BFS): a first upper bound.
     hint: Vec<u32>,
 }
@@ -93,14 +91,13 @@ impl BodyQuery {
                 (c, p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max))
             })
             .collect();
-        let grid = Grid::new(body);
+        let grid = Grid::new(body, &face_sphere);
         Ok(Self {
             positions: body.positions.clone(),
             faces: body.faces.clone(),
             face_normal,
             edge_normal,
             vertex_normal,
-            face_sphere,
             grid,
             parry: OnceLock::new(),
         })
@@ -226,39 +223,46 @@ impl BodyQuery {
         let g = &self.grid;
         let mut best_d2 = max_dist * max_dist;
         let mut best_face = usize::MAX;
-        let mut consider = |f: usize, best_d2: &mut f64, best_face: &mut usize| {
+        let mut best_d = max_dist;
+        // Exact test of one face (deduplicated across cells by `stamp`).
+        let mut exact = |f: usize, best_d2: &mut f64, best_d: &mut f64, best_face: &mut usize| {
             if stamp[f] == tick {
                 return;
             }
             stamp[f] = tick;
-            // Bounding-sphere rejection: |p − c| ≥ r + best  ⇒  the face cannot be closer.
-            let (c, r) = self.face_sphere[f];
-            let dc2 = (p - c).norm_squared();
-            if best_d2.is_finite() && dc2 > r * r {
-                let lim = best_d2.sqrt() + r;
-                if dc2 >= lim * lim {
-                    return;
-                }
-            }
             let [a, b, cc] = self.faces[f].map(|i| self.positions[i as usize]);
             let (w, _) = closest_point_on_triangle(p, &a, &b, &cc);
             let d2 = (a * w[0] + b * w[1] + cc * w[2] - p).norm_squared();
             if d2 < *best_d2 || (*best_face == usize::MAX && !best_d2.is_finite()) {
                 *best_d2 = d2;
+                *best_d = d2.sqrt();
                 *best_face = f;
+            }
+        };
+        let (px, py, pz) = (p.x as f32, p.y as f32, p.z as f32);
+        // Bounding-sphere rejection on the cell's inline copy: |p − c| ≥ r + best ⇒ not closer.
+        let mut scan = |entries: &[CellEntry], best_d2: &mut f64, best_d: &mut f64, best_face: &mut usize| {
+            for e in entries {
+                if best_d2.is_finite() {
+                    let (dx, dy, dz) = (px - e.centre[0], py - e.centre[1], pz - e.centre[2]);
+                    let lim = *best_d as f32 + e.radius;
+                    if dx * dx + dy * dy + dz * dz >= lim * lim {
+                        continue;
+                    }
+                }
+                exact(e.face as usize, best_d2, best_d, best_face);
             }
         };
         // A first bound from the home cell (or its hint: a face of the nearest non-empty cell).
         let home = g.cell_of(p);
-        let home_faces = g.faces_in(home);
-        if home_faces.is_empty() {
+        let home_entries = g.entries_in(home);
+        if home_entries.is_empty() {
             if !best_d2.is_finite() {
-                consider(g.hint[g.index(home)] as usize, &mut best_d2, &mut best_face);
+                let hint = [CellEntry { face: g.hint[g.index(home)], centre: [0.0; 3], radius: f32::INFINITY }];
+                scan(&hint, &mut best_d2, &mut best_d, &mut best_face);
             }
         } else {
-            for &f in home_faces {
-                consider(f as usize, &mut best_d2, &mut best_face);
-            }
+            scan(home_entries, &mut best_d2, &mut best_d, &mut best_face);
         }
         if !best_d2.is_finite() {
             return None;
@@ -275,9 +279,7 @@ impl BodyQuery {
             }
             g.for_ring(home, ring, |cell| {
                 if g.box_distance2(p, cell) < best_d2 {
-                    for &f in g.faces_in(cell) {
-                        consider(f as usize, &mut best_d2, &mut best_face);
-                    }
+                    scan(g.entries_in(cell), &mut best_d2, &mut best_d, &mut best_face);
                 }
             });
         }
@@ -292,11 +294,20 @@ fn check_queries(points: &[Vec3]) -> Result<(), MeshError> {
     }
 }
 
+/// A face in a grid cell, with an f32 copy of its bounding sphere (radius padded by 10 µm so
+/// the f32 rejection test stays conservative) for cache-friendly rejection.
+#[derive(Debug, Clone, Copy)]
+struct CellEntry {
+    face: u32,
+    centre: [f32; 3],
+    radius: f32,
+}
+
 /// Grid cell size in mean body edge lengths.
 const CELL_EDGES: f64 = 2.0;
 
 impl Grid {
-    fn new(body: &TriMesh) -> Self {
+    fn new(body: &TriMesh, spheres: &[(Vec3, f64)]) -> Self {
         let (lo, hi) = bounding_box(&body.positions);
         let mut edge_sum = 0.0;
         for f in 0..body.n_faces() {
@@ -311,7 +322,7 @@ impl Grid {
         let dims = std::array::from_fn(|k| ((extent[k] / cell).floor() as usize + 1).max(1));
         let n_cells = dims[0] * dims[1] * dims[2];
         let mut grid =
-            Self { origin: lo, cell, dims, start: vec![0; n_cells + 1], cell_faces: Vec::new(), hint: Vec::new() };
+            Self { origin: lo, cell, dims, start: vec![0; n_cells + 1], entries: Vec::new(), hint: Vec::new() };
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(body.n_faces() * 4);
         for f in 0..body.n_faces() {
             let tri = body.triangle(f);
@@ -332,9 +343,15 @@ impl Grid {
             grid.start[c + 1] += grid.start[c];
         }
         let mut fill = grid.start.clone();
-        grid.cell_faces = vec![0; pairs.len()];
+        let blank = CellEntry { face: 0, centre: [0.0; 3], radius: 0.0 };
+        grid.entries = vec![blank; pairs.len()];
         for (c, f) in pairs {
-            grid.cell_faces[fill[c as usize] as usize] = f;
+            let (centre, r) = spheres[f as usize];
+            grid.entries[fill[c as usize] as usize] = CellEntry {
+                face: f,
+                centre: [centre.x as f32, centre.y as f32, centre.z as f32],
+                radius: r as f32 + 1e-5,
+            };
             fill[c as usize] += 1;
         }
         grid.hint = grid.nearest_face_hints();
@@ -348,7 +365,7 @@ impl Grid {
         let mut queue = std::collections::VecDeque::new();
         for c in 0..n {
             if self.start[c + 1] > self.start[c] {
-                hint[c] = self.cell_faces[self.start[c] as usize];
+                hint[c] = self.entries[self.start[c] as usize].face;
                 queue.push_back(c);
             }
         }
@@ -448,9 +465,9 @@ impl Grid {
         c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
     }
 
-    fn faces_in(&self, c: [usize; 3]) -> &[u32] {
+    fn entries_in(&self, c: [usize; 3]) -> &[CellEntry] {
         let i = self.index(c);
-        &self.cell_faces[self.start[i] as usize..self.start[i + 1] as usize]
+        &self.entries[self.start[i] as usize..self.start[i + 1] as usize]
     }
 }
 

@@ -1,25 +1,58 @@
 use gensim_mesh::{BodyQuery, MeshError, Topology, TriMesh, Vec3};
+use gensim_scene::Fabric;
 use serde::Serialize;
 
-use crate::{collision_metrics, edge_metrics};
+use crate::{BodyContact, LossWeights, PhysicsTerms, collision_metrics, edge_metrics, physics_terms};
 
 /// The metrics object of `gensim drape --json` (keys are stable; later stages add more).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DrapeMetrics {
+    /// Mean |l − l0| over edges, mm.
     pub edge_error_mm: f64,
+    /// 99th percentile of |φ|.
     pub stretch_p99: f64,
+    /// The smoothing term (area-weighted mean squared cot-Laplacian, m⁻²).
+    pub smoothness: f64,
+    /// Percentage of vertices inside the body, and the deepest penetration.
     pub collision_pct: f64,
     pub penetration_mm_max: f64,
+    /// Mean dihedral change, radians.
+    pub bending: f64,
+    /// Weighted sum of the six physics terms (default training weights), and the parts.
+    pub energy_total: f64,
+    pub energy: PhysicsTerms,
+}
+
+/// What the physics terms need beyond the meshes.
+#[derive(Debug, Clone, Copy)]
+pub struct MetricContext<'a> {
+    pub fabric: &'a Fabric,
+    pub pins: &'a [u32],
+    /// Where the pins should be on the target body.
+    pub pin_targets: &'a [Vec3],
 }
 
 /// Metrics of a draped garment (`deformed`, same topology as `rest`) on a body.
-pub fn drape_metrics(rest: &TriMesh, deformed: &[Vec3], body: &BodyQuery) -> Result<DrapeMetrics, MeshError> {
+pub fn drape_metrics(
+    rest: &TriMesh,
+    deformed: &[Vec3],
+    body: &BodyQuery,
+    ctx: &MetricContext<'_>,
+) -> Result<DrapeMetrics, MeshError> {
     let e = edge_metrics(&Topology::new(rest), &rest.positions, deformed);
     let c = collision_metrics(body, deformed)?;
+    let contacts: Vec<BodyContact> =
+        body.closest_many(deformed)?.iter().map(|k| BodyContact { point: k.point, normal: k.normal }).collect();
+    let w = LossWeights::default();
+    let terms = physics_terms(rest, deformed, ctx.fabric, ctx.pins, ctx.pin_targets, &contacts, w.collision_margin_m);
     Ok(DrapeMetrics {
         edge_error_mm: e.edge_error_mm,
         stretch_p99: e.stretch_p99,
+        smoothness: terms.smoothing,
         collision_pct: c.collision_pct,
         penetration_mm_max: c.penetration_mm_max,
+        bending: terms.mean_dihedral_change,
+        energy_total: terms.total(&w),
+        energy: terms,
     })
 }

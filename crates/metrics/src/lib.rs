@@ -5,7 +5,13 @@
 mod collision_metrics;
 mod drape_metrics;
 mod edge_metrics;
+mod loss_weights;
+mod physics_terms;
 
 pub use collision_metrics::{CollisionMetrics, collision_metrics};
-pub use drape_metrics::{DrapeMetrics, drape_metrics};
+pub use drape_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 pub use edge_metrics::{EdgeMetrics, edge_metrics};
+pub use loss_weights::LossWeights;
+pub use physics_terms::{
+    BodyContact, GRAVITY, PIN_SCALE_M, PhysicsTerms, boundary_vertices, hinge_cos_sin, physics_terms,
+};

@@ -1,0 +1,176 @@
+use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges};
+use gensim_scene::Fabric;
+use serde::Serialize;
+
+/// Gravity, m/s² (y up).
+pub const GRAVITY: f64 = 9.81;
+/// Length scale of the pin term: a pin 1 cm off its target costs 1.
+pub const PIN_SCALE_M: f64 = 0.01;
+
+/// The six physics terms of one garment, in plain f64: the reference the tensor losses are
+/// tested against, and the energy parts of `drape --json`. Definitions (per garment):
+///
+/// - `gravity` = Σ_i m_i g (y_i − ŷ_i), J (ŷ: template heights, so the template scores 0).
+/// - `restrain` = mean_e relu(|φ_e − μ| − σ)² / σ², φ_e = (l_e − l̂_e)/l̂_e: stretch within one σ
+///   of the fabric's rest stretch μ is free, beyond it the cost is quadratic in units of σ.
+/// - `pin` = mean_p |x_p − t_p|² / (1 cm)² (0 without pins).
+/// - `bending` = Σ_h k_h · 2(1 − cos(θ_h − θ̂_h)), k_h = 3B|ê_h|²/(Â_0 + Â_1) (discrete shells,
+///   Grinspun et al. 2003, with 2(1 − cos Δθ) ≈ Δθ² that stays smooth at folds θ ≈ π), J.
+/// - `smoothing` = Σ_{i interior} A_i |Δx_i|² / Σ A_i, Δx_i = (1/2A_i) Σ_j (cot α + cot β)(x_j − x_i)
+///   with rest weights and areas (seed's Eq. 7, normalised by area so resolution does not
+///   matter), m⁻².
+/// - `collision` = mean_i relu(ε − d_i)² / ε², d_i = (x_i − c_i)·n_i against the closest body
+///   point c_i and its outward normal n_i.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct PhysicsTerms {
+    /// Mean |θ − θ̂| over interior edges, radians (a readable bending measure, not a loss).
+    #[serde(skip)]
+    pub mean_dihedral_change: f64,
+    pub gravity: f64,
+    pub restrain: f64,
+    pub pin: f64,
+    pub bending: f64,
+    pub smoothing: f64,
+    pub collision: f64,
+}
+
+/// Closest body point and outward normal per garment vertex (computed outside autodiff).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyContact {
+    pub point: Vec3,
+    pub normal: Vec3,
+}
+
+/// # Parameters
+/// - `rest`: in, the garment template (#V).
+/// - `x`: in, #V deformed positions.
+/// - `pins`, `pin_targets`: in, pinned vertices and where they should be.
+/// - `contacts`: in, #V closest body points and normals (empty: no collision term).
+/// - `collision_margin_m`: in, ε.
+pub fn physics_terms(
+    rest: &TriMesh,
+    x: &[Vec3],
+    fabric: &Fabric,
+    pins: &[u32],
+    pin_targets: &[Vec3],
+    contacts: &[BodyContact],
+    collision_margin_m: f64,
+) -> PhysicsTerms {
+    let topo = Topology::new(rest);
+    let r = &rest.positions;
+    let areas = face_areas(rest);
+    let mut vertex_area = vec![0.0; rest.n_vertices()];
+    for (t, a) in rest.faces.iter().zip(&areas) {
+        for &v in t {
+            vertex_area[v as usize] += a / 3.0;
+        }
+    }
+    let gravity = (0..x.len()).map(|i| fabric.density_kg_m2 * vertex_area[i] * GRAVITY * (x[i].y - r[i].y)).sum();
+    let (mu, sigma) = (fabric.stretch_mean, fabric.stretch_std);
+    let restrain = topo
+        .edges
+        .iter()
+        .map(|&[a, b]| {
+            let l0 = (r[a as usize] - r[b as usize]).norm().max(1e-9);
+            let phi = ((x[a as usize] - x[b as usize]).norm() - l0) / l0;
+            ((phi - mu).abs() - sigma).max(0.0).powi(2) / (sigma * sigma)
+        })
+        .sum::<f64>()
+        / topo.edges.len().max(1) as f64;
+    let pin = if pins.is_empty() {
+        0.0
+    } else {
+        pins.iter().zip(pin_targets).map(|(&p, t)| (x[p as usize] - t).norm_squared()).sum::<f64>()
+            / (pins.len() as f64 * PIN_SCALE_M * PIN_SCALE_M)
+    };
+    let hinges = interior_edges(rest, &topo);
+    let mean_dihedral_change = hinges
+        .iter()
+        .map(|h| {
+            let [a, b] = h.edge.map(|i| i as usize);
+            let [c, d] = h.opposite.map(|i| i as usize);
+            let (c0, s0) = hinge_cos_sin(r[a], r[b], r[c], r[d]);
+            let (c1, s1) = hinge_cos_sin(x[a], x[b], x[c], x[d]);
+            (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0).abs()
+        })
+        .sum::<f64>()
+        / hinges.len().max(1) as f64;
+    let bending = hinges
+        .iter()
+        .map(|h| {
+            let [a, b] = h.edge.map(|i| i as usize);
+            let [c, d] = h.opposite.map(|i| i as usize);
+            let (cos0, sin0) = hinge_cos_sin(r[a], r[b], r[c], r[d]);
+            let (cos1, sin1) = hinge_cos_sin(x[a], x[b], x[c], x[d]);
+            let area = areas[h.faces[0] as usize] + areas[h.faces[1] as usize];
+            let k = 3.0 * fabric.bending_stiffness_nm * (r[b] - r[a]).norm_squared() / area.max(1e-18);
+            k * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0))
+        })
+        .sum();
+    let cot = cotan_weights(rest);
+    let mut lap = vec![Vec3::zeros(); x.len()];
+    for (t, c) in rest.faces.iter().zip(&cot.cot) {
+        for k in 0..3 {
+            let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+            let w = 0.5 * c[k];
+            lap[i] += (x[j] - x[i]) * w;
+            lap[j] += (x[i] - x[j]) * w;
+        }
+    }
+    let boundary = boundary_vertices(rest, &topo);
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..x.len() {
+        if boundary[i] || vertex_area[i] <= 0.0 {
+            continue;
+        }
+        let delta = lap[i] / (2.0 * vertex_area[i].max(1e-18));
+        num += vertex_area[i] * delta.norm_squared();
+        den += vertex_area[i];
+    }
+    let smoothing = if den > 0.0 { num / den } else { 0.0 };
+    let collision = if contacts.is_empty() {
+        0.0
+    } else {
+        let eps = collision_margin_m.max(1e-9);
+        contacts
+            .iter()
+            .zip(x)
+            .map(|(c, p)| (eps - (p - c.point).dot(&c.normal)).max(0.0).powi(2) / (eps * eps))
+            .sum::<f64>()
+            / x.len() as f64
+    };
+    PhysicsTerms { mean_dihedral_change, gravity, restrain, pin, bending, smoothing, collision }
+}
+
+impl PhysicsTerms {
+    /// `Σ γ_k L_k` with the training weights.
+    pub fn total(&self, w: &crate::LossWeights) -> f64 {
+        w.gravity * self.gravity
+            + w.restrain * self.restrain
+            + w.pin * self.pin
+            + w.bending * self.bending
+            + w.smoothing * self.smoothing
+            + w.collision * self.collision
+    }
+}
+
+/// cos θ and sin θ of a hinge (a, b) with opposite vertices c (face a,b,c) and d (face b,a,d),
+/// θ the signed angle between the face normals about a→b; zero-area faces give (0, 0).
+pub fn hinge_cos_sin(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> (f64, f64) {
+    let n0 = (b - a).cross(&(c - a));
+    let n1 = (a - b).cross(&(d - b));
+    let l = (n0.norm() * n1.norm()).max(1e-16); // the floor of the tensor version (bending.rs)
+    let e = (b - a) / (b - a).norm().max(1e-12);
+    (n0.dot(&n1) / l, n0.cross(&n1).dot(&e) / l)
+}
+
+/// Vertices on a boundary edge.
+pub fn boundary_vertices(mesh: &TriMesh, topo: &Topology) -> Vec<bool> {
+    let mut b = vec![false; mesh.n_vertices()];
+    for e in topo.boundary_edges() {
+        for v in topo.edges[e] {
+            b[v as usize] = true;
+        }
+    }
+    b
+}
