@@ -20,6 +20,19 @@ pub struct BenchRow {
     pub info: BTreeMap<String, f64>,
 }
 
+/// The benchmarks' scene: a long cotton skirt of `n` vertices, mannequin in the walk pose.
+fn walk_skirt(n: usize, fabrics: &FabricLibrary) -> Result<gensim_scene::Scene, DrapeError> {
+    let spec = SceneSpec {
+        garment: GarmentType::SkirtLong,
+        vertices: n,
+        pose: "walk".into(),
+        shape: "default".into(),
+        fabric: "cotton".into(),
+        seed: 0,
+    };
+    Ok(generate_scene(&spec, fabrics)?)
+}
+
 pub fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -34,15 +47,7 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
     let fabrics = FabricLibrary::embedded();
     let mut rows = Vec::new();
     for &n in sizes {
-        let spec = SceneSpec {
-            garment: GarmentType::SkirtLong,
-            vertices: n,
-            pose: "walk".into(),
-            shape: "default".into(),
-            fabric: "cotton".into(),
-            seed: 0,
-        };
-        let scene = generate_scene(&spec, &fabrics)?;
+        let scene = walk_skirt(n, &fabrics)?;
         let (mut pre, mut solve, mut total) = (Vec::new(), Vec::new(), Vec::new());
         let mut handles = 0;
         for _ in 0..runs.max(1) {
@@ -133,15 +138,7 @@ pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, Drape
     let weights = LossWeights::default();
     let mut rows = Vec::new();
     for &n in sizes {
-        let spec = SceneSpec {
-            garment: GarmentType::SkirtLong,
-            vertices: n,
-            pose: "walk".into(),
-            shape: "default".into(),
-            fabric: "cotton".into(),
-            seed: 0,
-        };
-        let scene = generate_scene(&spec, &fabrics)?;
+        let scene = walk_skirt(n, &fabrics)?;
         let cfg = ArapConfig::default();
         let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg)?;
         let x = run_arap(&prep, &scene.body_target, &cfg)?.positions;

@@ -2,10 +2,7 @@ use burn::tensor::Tensor;
 
 use crate::GarmentGraph;
 
-/// Floor of |n0|·|n1| (m⁴, i.e. two faces of about 5e-9 m² each): below it a hinge counts as
-/// degenerate (cos = sin ≈ 0) instead of dividing by zero. Chosen so that its square is still a
-/// normal f32, or the backward pass of the division overflows.
-pub const NORMAL_PRODUCT_FLOOR: f64 = 1e-16;
+use gensim_metrics::NORMAL_PRODUCT_FLOOR;
 
 /// Bending: `Σ_h k_h · 2(1 − cos(θ_h − θ̂_h))` per garment (J), k_h = 3B|ê_h|²/(Â_0 + Â_1)
 /// (discrete shells, Grinspun et al. 2003; B the fabric's bending stiffness). 2(1 − cos Δθ)

@@ -1,5 +1,6 @@
 use burn::tensor::{Device, Int, Tensor};
-use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges};
+use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
+use gensim_metrics::{boundary_vertices, hinge_cos_sin};
 use gensim_scene::Fabric;
 
 use crate::{LossError, floats, ints, positions};
@@ -109,12 +110,7 @@ impl GarmentGraph {
             let m = g.rest;
             let topo = Topology::new(m);
             let areas = face_areas(m);
-            let mut vertex_area = vec![0.0; m.n_vertices()];
-            for (t, a) in m.faces.iter().zip(&areas) {
-                for &v in t {
-                    vertex_area[v as usize] += a / 3.0;
-                }
-            }
+            let vertex_area = vertex_areas(m);
             rest.extend_from_slice(&m.positions);
             gw.extend(vertex_area.iter().map(|a| g.fabric.density_kg_m2 * a * crate::gravity::GRAVITY * g_inv));
             let ne = topo.edges.len().max(1) as f64;
@@ -143,19 +139,14 @@ impl GarmentGraph {
                     list.push(v + off);
                 }
                 let p = |i: u32| m.positions[i as usize];
-                let (cos0, sin0) = rest_cos_sin(p(a), p(b), p(c), p(d));
+                let (cos0, sin0) = hinge_cos_sin(p(a), p(b), p(c), p(d));
                 hc.push(cos0);
                 hs.push(sin0);
                 let area = areas[h.faces[0] as usize] + areas[h.faces[1] as usize];
                 let k = 3.0 * g.fabric.bending_stiffness_nm * (p(b) - p(a)).norm_squared() / area.max(1e-18);
                 bw.push(2.0 * k * g_inv);
             }
-            let mut boundary = vec![false; m.n_vertices()];
-            for e in topo.boundary_edges() {
-                for v in topo.edges[e] {
-                    boundary[v as usize] = true;
-                }
-            }
+            let boundary = boundary_vertices(m, &topo);
             let den: f64 =
                 (0..m.n_vertices()).filter(|&i| !boundary[i] && vertex_area[i] > 0.0).map(|i| vertex_area[i]).sum();
             sw.extend((0..m.n_vertices()).map(|i| {
@@ -199,13 +190,4 @@ impl GarmentGraph {
             vertex_weight: floats(&vw, device),
         })
     }
-}
-
-/// cos and sin of a rest dihedral angle (same convention as the tensor version).
-fn rest_cos_sin(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> (f64, f64) {
-    let n0 = (b - a).cross(&(c - a));
-    let n1 = (a - b).cross(&(d - b));
-    let l = (n0.norm() * n1.norm()).max(crate::bending::NORMAL_PRODUCT_FLOOR);
-    let e = (b - a) / (b - a).norm().max(1e-12);
-    (n0.dot(&n1) / l, n0.cross(&n1).dot(&e) / l)
 }

@@ -2,8 +2,7 @@ use burn::tensor::Tensor;
 
 use crate::{GarmentGraph, LossInputs};
 
-/// Length scale of the pin term: a pin 1 cm off its target costs 1.
-pub const PIN_SCALE_M: f64 = 0.01;
+pub use gensim_metrics::PIN_SCALE_M;
 
 /// Pin: `mean_p |x_p − t_p|² / ℓ²` per garment, ℓ = 1 cm; 0 for a batch without pins.
 ///

@@ -115,29 +115,18 @@ impl BodyQuery {
 
     /// Closest points for many points, in parallel. Errors on a non-finite point.
     pub fn closest_many(&self, points: &[Vec3]) -> Result<Vec<ClosestPoint>, MeshError> {
-        check_queries(points)?;
-        Ok(points
-            .par_iter()
-            .with_min_len(256)
-            .map_init(
-                || (vec![0u32; self.faces.len()], 0u32),
-                |(stamp, tick), p| {
-                    *tick = tick.wrapping_add(1);
-                    if *tick == 0 {
-                        stamp.iter_mut().for_each(|s| *s = 0);
-                        *tick = 1;
-                    }
-                    self.closest_with(p, stamp, *tick)
-                },
-            )
+        // Unbounded search always finds a face (the mesh is not empty).
+        Ok(self
+            .search_many(points, f64::INFINITY)?
+            .into_iter()
+            .zip(points)
+            .map(|(c, p)| c.unwrap_or_else(|| self.on_face(p, 0)))
             .collect())
     }
 
-    /// Closest points for the points within `max_dist` of the surface (exact), `None` for the
-    /// others. Much cheaper than [`BodyQuery::closest_many`] for points far from the body.
-    pub fn closest_many_within(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
+    /// Parallel grid searches with one deduplication stamp buffer per worker.
+    fn search_many(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
         check_queries(points)?;
-        let max_dist = if max_dist.is_nan() { 0.0 } else { max_dist.max(0.0) };
         Ok(points
             .par_iter()
             .with_min_len(256)
@@ -153,6 +142,12 @@ impl BodyQuery {
                 },
             )
             .collect())
+    }
+
+    /// Closest points for the points within `max_dist` of the surface (exact), `None` for the
+    /// others. Much cheaper than [`BodyQuery::closest_many`] for points far from the body.
+    pub fn closest_many_within(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
+        self.search_many(points, if max_dist.is_nan() { 0.0 } else { max_dist.max(0.0) })
     }
 
     /// Inside test (pseudo-normal sign of the closest feature).

@@ -32,7 +32,7 @@ pub use manifold::{ManifoldReport, manifold_report};
 pub use obj::{parse_obj, read_obj, write_obj, write_obj_to};
 pub use topology::Topology;
 pub use tri_mesh::TriMesh;
-pub use vertex_mass::vertex_masses;
+pub use vertex_mass::{vertex_areas, vertex_masses};
 pub use winding_number::winding_number;
 
 /// Positions are f64 3-vectors throughout the geometry crates.

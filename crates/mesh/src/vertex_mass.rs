@@ -1,15 +1,20 @@
 use crate::{TriMesh, face_areas};
 
-/// Lumped vertex masses in kg (#V): each face gives a third of `density_kg_m2 × area` to each
-/// of its corners. Mass is therefore proportional to the area around a vertex.
-pub fn vertex_masses(mesh: &TriMesh, density_kg_m2: f64) -> Vec<f64> {
-    let mut m = vec![0.0; mesh.n_vertices()];
+/// Barycentric vertex areas in m² (#V): a third of the area of each incident face.
+pub fn vertex_areas(mesh: &TriMesh) -> Vec<f64> {
+    let mut area = vec![0.0; mesh.n_vertices()];
     for (t, a) in mesh.faces.iter().zip(face_areas(mesh)) {
         for &v in t {
-            m[v as usize] += density_kg_m2 * a / 3.0;
+            area[v as usize] += a / 3.0;
         }
     }
-    m
+    area
+}
+
+/// Lumped vertex masses in kg (#V): `density_kg_m2 ×` [`vertex_areas`]. Mass is therefore
+/// proportional to the area around a vertex.
+pub fn vertex_masses(mesh: &TriMesh, density_kg_m2: f64) -> Vec<f64> {
+    vertex_areas(mesh).into_iter().map(|a| density_kg_m2 * a).collect()
 }
 
 #[cfg(test)]

@@ -7,11 +7,14 @@ mod drape_metrics;
 mod edge_metrics;
 mod loss_weights;
 mod physics_terms;
+mod vertex_distance;
 
 pub use collision_metrics::{CollisionMetrics, collision_metrics};
 pub use drape_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 pub use edge_metrics::{EdgeMetrics, edge_metrics};
 pub use loss_weights::LossWeights;
 pub use physics_terms::{
-    BodyContact, GRAVITY, PIN_SCALE_M, PhysicsTerms, boundary_vertices, hinge_cos_sin, physics_terms,
+    BodyContact, GRAVITY, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, PhysicsTerms, boundary_vertices, hinge_cos_sin,
+    physics_terms,
 };
+pub use vertex_distance::{VertexDistance, vertex_distance};

@@ -1,4 +1,4 @@
-use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges};
+use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
 use gensim_scene::Fabric;
 use serde::Serialize;
 
@@ -6,6 +6,10 @@ use serde::Serialize;
 pub const GRAVITY: f64 = 9.81;
 /// Length scale of the pin term: a pin 1 cm off its target costs 1.
 pub const PIN_SCALE_M: f64 = 0.01;
+/// Floor of |n0|·|n1| (m⁴, two faces of about 5e-9 m² each) in dihedral angles: below it a hinge
+/// counts as degenerate (cos = sin ≈ 0) instead of dividing by zero. Its square is still a normal
+/// f32, so the backward pass of the tensor version cannot overflow.
+pub const NORMAL_PRODUCT_FLOOR: f64 = 1e-16;
 
 /// The six physics terms of one garment, in plain f64: the reference the tensor losses are
 /// tested against, and the energy parts of `drape --json`. Definitions (per garment):
@@ -59,12 +63,7 @@ pub fn physics_terms(
     let topo = Topology::new(rest);
     let r = &rest.positions;
     let areas = face_areas(rest);
-    let mut vertex_area = vec![0.0; rest.n_vertices()];
-    for (t, a) in rest.faces.iter().zip(&areas) {
-        for &v in t {
-            vertex_area[v as usize] += a / 3.0;
-        }
-    }
+    let vertex_area = vertex_areas(rest);
     let gravity = (0..x.len()).map(|i| fabric.density_kg_m2 * vertex_area[i] * GRAVITY * (x[i].y - r[i].y)).sum();
     let (mu, sigma) = (fabric.stretch_mean, fabric.stretch_std);
     let restrain = topo
@@ -159,7 +158,7 @@ impl PhysicsTerms {
 pub fn hinge_cos_sin(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> (f64, f64) {
     let n0 = (b - a).cross(&(c - a));
     let n1 = (a - b).cross(&(d - b));
-    let l = (n0.norm() * n1.norm()).max(1e-16); // the floor of the tensor version (bending.rs)
+    let l = (n0.norm() * n1.norm()).max(NORMAL_PRODUCT_FLOOR);
     let e = (b - a) / (b - a).norm().max(1e-12);
     (n0.dot(&n1) / l, n0.cross(&n1).dot(&e) / l)
 }
