@@ -16,7 +16,8 @@ pub fn bending_loss(graph: &GarmentGraph, x: Tensor<2>) -> Tensor<1> {
     if h == 0 {
         return x.sum() * 0.0;
     }
-    let [a, b, c, d] = graph.hinge.clone().map(|i| x.clone().select(0, i)); // 4 × [H, 3]
+    let all = x.clone().select(0, graph.hinge.clone()); // [4H, 3]
+    let [a, b, c, d] = [0, 1, 2, 3].map(|k| all.clone().narrow(0, k * h, h)); // 4 × [H, 3]
     let ab = b.clone() - a.clone();
     let n0 = ab.clone().cross(c - a.clone(), 1); // [H, 3]
     let n1 = (a - b.clone()).cross(d - b, 1); // [H, 3]

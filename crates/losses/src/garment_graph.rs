@@ -36,14 +36,20 @@ pub struct GarmentGraph {
     pub stretch_mean: Tensor<1>,
     pub stretch_std: Tensor<1>,
     pub restrain_weight: Tensor<1>,
-    /// [H] hinge vertices: edge (a, b), opposite c (face a,b,c) and d (face b,a,d).
-    pub hinge: [Tensor<1, Int>; 4],
+    /// [4H] hinge vertices, stacked a | b | c | d: edge (a, b), opposite c (face a,b,c) and d
+    /// (face b,a,d), so one gather fetches them all.
+    pub hinge: Tensor<1, Int>,
     /// [H] cos and sin of the rest dihedral angles, and 2 k_h / G.
     pub hinge_rest_cos: Tensor<1>,
     pub hinge_rest_sin: Tensor<1>,
     pub bending_weight: Tensor<1>,
-    /// [E] Laplacian edges with ½(cot α + cot β) weights (rest).
-    pub lap_weight: Tensor<1>,
+    /// Cotangent Laplacian as padded neighbour lists: [N·K] neighbour rows (padding points at the
+    /// vertex itself with weight 0), [N, K] weights ½(cot α + cot β) (rest), [N, 1] their sums.
+    pub lap_neighbours: Tensor<1, Int>,
+    pub lap_weight: Tensor<2>,
+    pub lap_weight_sum: Tensor<2>,
+    /// K, the largest vertex degree of the batch.
+    pub lap_width: usize,
     /// [N] interior_i / (4 A_i Σ_interior A G): |L x|_i² times this sums to the smoothing term.
     pub smoothing_weight: Tensor<1>,
     /// [P] pinned rows and 1/(P_g G ℓ²).
@@ -98,9 +104,10 @@ impl GarmentGraph {
         let g_inv = 1.0 / garments.len() as f64;
         let mut rest = Vec::new();
         let mut offsets = Vec::new();
-        let (mut gw, mut ea, mut eb, mut l0, mut mu, mut sigma, mut rw, mut lw) =
-            (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+        let (mut gw, mut ea, mut eb, mut l0, mut mu, mut sigma, mut rw) =
+            (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
         let mut hinge: [Vec<u32>; 4] = Default::default();
+        let mut lap_rows: Vec<Vec<(u32, f64)>> = Vec::new();
         let (mut hc, mut hs, mut bw) = (vec![], vec![], vec![]);
         let (mut sw, mut pins, mut pw, mut vw) = (vec![], vec![], vec![], vec![]);
         for (gi, g) in garments.iter().enumerate() {
@@ -131,7 +138,12 @@ impl GarmentGraph {
                     edge_w[topo.face_edges[f][k] as usize] += 0.5 * c[k];
                 }
             }
-            lw.extend(edge_w);
+            let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); m.n_vertices()];
+            for (&[a, b], &w) in topo.edges.iter().zip(&edge_w) {
+                rows[a as usize].push((b + off, w));
+                rows[b as usize].push((a + off, w));
+            }
+            lap_rows.extend(rows);
             for h in interior_edges(m, &topo) {
                 let [a, b] = h.edge;
                 let [c, d] = h.opposite;
@@ -166,6 +178,20 @@ impl GarmentGraph {
             vw.extend(std::iter::repeat_n(g_inv / m.n_vertices() as f64, m.n_vertices()));
         }
         let n_pins = pins.len();
+        let lap_width = lap_rows.iter().map(Vec::len).max().unwrap_or(1).max(1);
+        let mut nbr = Vec::with_capacity(lap_rows.len() * lap_width);
+        let mut lap_w = Vec::with_capacity(lap_rows.len() * lap_width);
+        let mut lap_sum = Vec::with_capacity(lap_rows.len());
+        for (i, row) in lap_rows.iter().enumerate() {
+            for k in 0..lap_width {
+                let (j, w) = row.get(k).copied().unwrap_or((i as u32, 0.0));
+                nbr.push(j);
+                lap_w.push(w);
+            }
+            lap_sum.push(row.iter().map(|r| r.1).sum::<f64>());
+        }
+        let hinge_all: Vec<u32> = hinge.concat();
+        let n_rows = lap_rows.len();
         Ok(Self {
             n_vertices: rest.len(),
             n_garments: garments.len(),
@@ -178,11 +204,14 @@ impl GarmentGraph {
             stretch_mean: floats(&mu, device),
             stretch_std: floats(&sigma, device),
             restrain_weight: floats(&rw, device),
-            hinge: hinge.map(|h| ints(&h, device)),
+            hinge: ints(&hinge_all, device),
             hinge_rest_cos: floats(&hc, device),
             hinge_rest_sin: floats(&hs, device),
             bending_weight: floats(&bw, device),
-            lap_weight: floats(&lw, device),
+            lap_neighbours: ints(&nbr, device),
+            lap_weight: floats(&lap_w, device).reshape([n_rows, lap_width]),
+            lap_weight_sum: floats(&lap_sum, device).reshape([n_rows, 1]),
+            lap_width,
             smoothing_weight: floats(&sw, device),
             pins: ints(&pins, device),
             pin_weight: floats(&pw, device),

@@ -1,4 +1,4 @@
-use burn::tensor::{IndexingUpdateOp, Tensor};
+use burn::tensor::Tensor;
 
 use crate::GarmentGraph;
 
@@ -11,17 +11,10 @@ use crate::GarmentGraph;
 /// # Shapes
 /// - `x`: [N, 3]. Returns [1].
 pub fn smoothing_loss(graph: &GarmentGraph, x: Tensor<2>) -> Tensor<1> {
-    let n = graph.n_vertices;
-    let e = graph.lap_weight.dims()[0];
-    let xa = x.clone().select(0, graph.edge_a.clone()); // [E, 3]
-    let xb = x.clone().select(0, graph.edge_b.clone()); // [E, 3]
-    let w = graph.lap_weight.clone().reshape([e, 1]); // [E, 1]
-    let flow = (xb - xa) * w; // [E, 3]: w_ab (x_b − x_a)
-    let lap = x.zeros_like().select_assign(0, graph.edge_a.clone(), flow.clone(), IndexingUpdateOp::Add).select_assign(
-        0,
-        graph.edge_b.clone(),
-        -flow,
-        IndexingUpdateOp::Add,
-    ); // [N, 3]
+    let (n, k) = (graph.n_vertices, graph.lap_width);
+    // (L x)_i = Σ_k w_ik x_{j_ik} − (Σ_k w_ik) x_i, as one gather (faster than two scatters).
+    let neighbours = x.clone().select(0, graph.lap_neighbours.clone()).reshape([n, k, 3]); // [N, K, 3]
+    let weighted = neighbours * graph.lap_weight.clone().reshape([n, k, 1]); // [N, K, 3]
+    let lap = weighted.sum_dim(1).reshape([n, 3]) - x * graph.lap_weight_sum.clone(); // [N, 3]
     (lap.powi_scalar(2).sum_dim(1).reshape([n]) * graph.smoothing_weight.clone()).sum()
 }
