@@ -15,36 +15,38 @@ fn main() {
         seed: 0,
     };
     let scene = gensim_scene::generate_scene(&spec, &fabrics).expect("scene");
-    let device = cpu_device();
-    let graph = GarmentGraph::new(
-        &[GarmentSpec { rest: &scene.garment, fabric: scene.fabric, pins: scene.pins.clone() }],
-        &device,
-    )
-    .expect("graph");
-    let x = scene.garment.positions.clone();
-    let pts: Vec<Vec3> = x.iter().map(|p| p - Vec3::new(0.0, 0.0, 0.01)).collect();
-    let nrm = vec![Vec3::z(); x.len()];
-    let targets: Vec<Vec3> = scene.pins.iter().map(|&p| x[p as usize]).collect();
-    let inputs = LossInputs::new(&graph, &targets, &pts, &nrm, &device).expect("inputs");
-    let xt = positions(&x, &device);
-    type Term<'a> = Box<dyn Fn(Tensor2) -> burn::tensor::Tensor<1> + 'a>;
-    type Tensor2 = burn::tensor::Tensor<2>;
-    let terms: Vec<(&str, Term)> = vec![
-        ("gravity", Box::new(|x| gravity_loss(&graph, x))),
-        ("restrain", Box::new(|x| restrain_loss(&graph, x))),
-        ("pin", Box::new(|x| pin_loss(&graph, x, &inputs))),
-        ("bending", Box::new(|x| bending_loss(&graph, x))),
-        ("smoothing", Box::new(|x| smoothing_loss(&graph, x))),
-        ("collision", Box::new(|x| collision_loss(&graph, x, &inputs, 0.003))),
-    ];
-    for (name, f) in &terms {
-        let mut t = Vec::new();
-        for _ in 0..15 {
-            let t0 = Instant::now();
-            std::hint::black_box(to_vec(f(xt.clone())));
-            t.push(t0.elapsed().as_secs_f64() * 1e3);
+    for (backend, device) in [("flex", cpu_device()), ("ndarray", ndarray_device())] {
+        eprintln!("{backend}:");
+        let graph = GarmentGraph::new(
+            &[GarmentSpec { rest: &scene.garment, fabric: scene.fabric, pins: scene.pins.clone() }],
+            &device,
+        )
+        .expect("graph");
+        let x = scene.garment.positions.clone();
+        let pts: Vec<Vec3> = x.iter().map(|p| p - Vec3::new(0.0, 0.0, 0.01)).collect();
+        let nrm = vec![Vec3::z(); x.len()];
+        let targets: Vec<Vec3> = scene.pins.iter().map(|&p| x[p as usize]).collect();
+        let inputs = LossInputs::new(&graph, &targets, &pts, &nrm, &device).expect("inputs");
+        let xt = positions(&x, &device);
+        type Term<'a> = Box<dyn Fn(Tensor2) -> burn::tensor::Tensor<1> + 'a>;
+        type Tensor2 = burn::tensor::Tensor<2>;
+        let terms: Vec<(&str, Term)> = vec![
+            ("gravity", Box::new(|x| gravity_loss(&graph, x))),
+            ("restrain", Box::new(|x| restrain_loss(&graph, x))),
+            ("pin", Box::new(|x| pin_loss(&graph, x, &inputs))),
+            ("bending", Box::new(|x| bending_loss(&graph, x))),
+            ("smoothing", Box::new(|x| smoothing_loss(&graph, x))),
+            ("collision", Box::new(|x| collision_loss(&graph, x, &inputs, 0.003))),
+        ];
+        for (name, f) in &terms {
+            let mut t = Vec::new();
+            for _ in 0..15 {
+                let t0 = Instant::now();
+                std::hint::black_box(to_vec(f(xt.clone())));
+                t.push(t0.elapsed().as_secs_f64() * 1e3);
+            }
+            t.sort_by(f64::total_cmp);
+            eprintln!("{name:10} {:.2} ms", t[7]);
         }
-        t.sort_by(f64::total_cmp);
-        eprintln!("{name:10} {:.2} ms", t[7]);
     }
 }

@@ -129,47 +129,55 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
 }
 
 /// `gensim bench losses`: forward evaluation of the six physics losses for long skirts of each
-/// size in one batch on the CPU (burn-ndarray), with the walk-pose ARAP result as positions.
+/// size in one batch on the CPU, on burn's flex (the default) and ndarray backends, with the
+/// walk-pose ARAP result as positions.
 /// `setup` is building the constant graph (once per garment in training).
 pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, DrapeError> {
     use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossWeights, physics_losses, positions, to_vec};
     let fabrics = FabricLibrary::embedded();
-    let device = gensim_losses::cpu_device();
     let weights = LossWeights::default();
     let mut rows = Vec::new();
-    for &n in sizes {
-        let scene = walk_skirt(n, &fabrics)?;
-        let cfg = ArapConfig::default();
-        let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg)?;
-        let x = run_arap(&prep, &scene.body_target, &cfg)?.positions;
-        let body = BodyQuery::new(&scene.body_target)?;
-        let contacts = body.closest_many(&x)?;
-        let pts: Vec<Vec3> = contacts.iter().map(|c| c.point).collect();
-        let nrm: Vec<Vec3> = contacts.iter().map(|c| c.normal).collect();
-        let targets: Vec<Vec3> = scene.pins.iter().map(|&p| x[p as usize]).collect();
-        let (mut setup, mut forward) = (Vec::new(), Vec::new());
-        for _ in 0..runs.max(1) {
-            let t0 = Instant::now();
-            let graph = GarmentGraph::new(
-                &[GarmentSpec { rest: &scene.garment, fabric: scene.fabric, pins: scene.pins.clone() }],
-                &device,
-            )
-            .map_err(|e| DrapeError::Invalid(e.to_string()))?;
-            let inputs = LossInputs::new(&graph, &targets, &pts, &nrm, &device)
+    for (backend, device) in [("flex", gensim_losses::cpu_device()), ("ndarray", gensim_losses::ndarray_device())] {
+        for &n in sizes {
+            let scene = walk_skirt(n, &fabrics)?;
+            let cfg = ArapConfig::default();
+            let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg)?;
+            let x = run_arap(&prep, &scene.body_target, &cfg)?.positions;
+            let body = BodyQuery::new(&scene.body_target)?;
+            let contacts = body.closest_many(&x)?;
+            let pts: Vec<Vec3> = contacts.iter().map(|c| c.point).collect();
+            let nrm: Vec<Vec3> = contacts.iter().map(|c| c.normal).collect();
+            let targets: Vec<Vec3> = scene.pins.iter().map(|&p| x[p as usize]).collect();
+            let (mut setup, mut forward) = (Vec::new(), Vec::new());
+            for _ in 0..runs.max(1) {
+                let t0 = Instant::now();
+                let graph = GarmentGraph::new(
+                    &[GarmentSpec { rest: &scene.garment, fabric: scene.fabric, pins: scene.pins.clone() }],
+                    &device,
+                )
                 .map_err(|e| DrapeError::Invalid(e.to_string()))?;
-            let xt = positions(&x, &device);
-            setup.push(ms(t0));
-            let t1 = Instant::now();
-            let total = physics_losses(&graph, xt, &inputs, &weights).total(&weights);
-            std::hint::black_box(to_vec(total));
-            forward.push(ms(t1));
+                let inputs = LossInputs::new(&graph, &targets, &pts, &nrm, &device)
+                    .map_err(|e| DrapeError::Invalid(e.to_string()))?;
+                let xt = positions(&x, &device);
+                setup.push(ms(t0));
+                let t1 = Instant::now();
+                let total = physics_losses(&graph, xt, &inputs, &weights).total(&weights);
+                std::hint::black_box(to_vec(total));
+                forward.push(ms(t1));
+            }
+            rows.push(BenchRow {
+                vertices: n,
+                runs: runs.max(1),
+                median_ms: BTreeMap::from([
+                    ("setup".to_string(), median(setup)),
+                    ("forward".to_string(), median(forward)),
+                ]),
+                info: BTreeMap::from([
+                    ("actual_vertices".to_string(), scene.garment.n_vertices() as f64),
+                    (format!("backend_{backend}"), 1.0),
+                ]),
+            });
         }
-        rows.push(BenchRow {
-            vertices: n,
-            runs: runs.max(1),
-            median_ms: BTreeMap::from([("setup".to_string(), median(setup)), ("forward".to_string(), median(forward))]),
-            info: BTreeMap::from([("actual_vertices".to_string(), scene.garment.n_vertices() as f64)]),
-        });
     }
     Ok(rows)
 }

@@ -26,10 +26,15 @@ pub fn to_vec<const D: usize>(t: Tensor<D>) -> Vec<f64> {
     t.into_data().convert::<f32>().try_to_vec::<f32>().unwrap_or_default().into_iter().map(f64::from).collect()
 }
 
-/// The CPU device: burn-ndarray, the backend the project was specified with. (burn 0.22 marks
-/// it deprecated in favour of `Device::flex()`; which of the two is faster for the network is
-/// measured with the PEN model.)
-#[allow(deprecated)]
+/// The default CPU device: burn's flex backend. `gensim bench losses --vertices 3000` measured
+/// the forward pass of the six losses at 1.5 ms on flex against 19–24 ms on burn-ndarray (this
+/// 2-core machine), and burn 0.22 deprecates ndarray in favour of flex.
 pub fn cpu_device() -> Device {
+    Device::flex()
+}
+
+/// burn-ndarray, the backend the project was first specified with; kept, tested and measured.
+#[allow(deprecated)]
+pub fn ndarray_device() -> Device {
     Device::ndarray()
 }

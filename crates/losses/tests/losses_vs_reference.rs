@@ -3,7 +3,8 @@
 
 use burn::tensor::{Device, Tensor};
 use gensim_losses::{
-    GarmentGraph, GarmentSpec, LossInputs, LossTerms, LossWeights, cpu_device, physics_losses, positions, to_vec,
+    GarmentGraph, GarmentSpec, LossInputs, LossTerms, LossWeights, cpu_device, ndarray_device, physics_losses,
+    positions, to_vec,
 };
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_metrics::{BodyContact, PhysicsTerms, physics_terms};
@@ -103,8 +104,14 @@ fn wobble(x: &[Vec3], amp: f64) -> Vec<Vec3> {
 }
 
 #[test]
-fn tensor_terms_match_the_f64_reference() {
-    let device = cpu_device();
+fn tensor_terms_match_the_f64_reference_on_both_cpu_backends() {
+    for device in [cpu_device(), ndarray_device()] {
+        terms_match_reference(&device);
+    }
+}
+
+fn terms_match_reference(device: &Device) {
+    let device = device.clone();
     let w = LossWeights::default();
     for case in [sheet_case("cotton"), sheet_case("leather"), skirt_case()] {
         for amp in [0.0, 0.002, 0.01] {

@@ -1,4 +1,4 @@
-//! The losses on burn-wgpu agree with burn-ndarray (values and gradients), so training and
+//! The losses on burn-wgpu agree with the CPU backend (values and gradients), so training and
 //! inference can run on a GPU. Compiled only with `--features wgpu`; `.ci/run` runs it on
 //! Mesa's lavapipe (software Vulkan), which is slow: one small forward and backward.
 #![cfg(feature = "wgpu")]
@@ -47,14 +47,14 @@ fn evaluate(device: &Device) -> (Vec<f64>, Vec<f64>) {
 }
 
 #[test]
-fn wgpu_matches_ndarray() {
+fn wgpu_matches_the_cpu_backend() {
     let (v_cpu, g_cpu) = evaluate(&cpu_device().autodiff());
     let (v_gpu, g_gpu) = evaluate(&Device::wgpu(DeviceKind::DefaultDevice).autodiff());
     for (a, b) in v_cpu.iter().zip(&v_gpu) {
-        assert!((a - b).abs() <= 1e-4 * a.abs().max(1.0), "value: ndarray {a} vs wgpu {b}");
+        assert!((a - b).abs() <= 1e-4 * a.abs().max(1.0), "value: cpu {a} vs wgpu {b}");
     }
     let scale = g_cpu.iter().map(|g| g.abs()).fold(0.0, f64::max).max(1e-12);
     for (a, b) in g_cpu.iter().zip(&g_gpu) {
-        assert!((a - b).abs() <= 1e-4 * scale, "gradient: ndarray {a} vs wgpu {b}");
+        assert!((a - b).abs() <= 1e-4 * scale, "gradient: cpu {a} vs wgpu {b}");
     }
 }
