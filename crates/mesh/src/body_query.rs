@@ -244,6 +244,10 @@ impl BodyQuery {
                     if dx * dx + dy * dy + dz * dz >= lim * lim {
                         continue;
                     }
+                    let plane = px * e.normal[0] + py * e.normal[1] + pz * e.normal[2] - e.offset;
+                    if plane.abs() >= *best_d as f32 + 1e-5 {
+                        continue;
+                    }
                 }
                 exact(e.face as usize, best_d2, best_d, best_face);
             }
@@ -253,7 +257,13 @@ impl BodyQuery {
         let home_entries = g.entries_in(home);
         if home_entries.is_empty() {
             if !best_d2.is_finite() {
-                let hint = [CellEntry { face: g.hint[g.index(home)], centre: [0.0; 3], radius: f32::INFINITY }];
+                let hint = [CellEntry {
+                    face: g.hint[g.index(home)],
+                    centre: [0.0; 3],
+                    radius: f32::INFINITY,
+                    normal: [0.0; 3],
+                    offset: 0.0,
+                }];
                 scan(&hint, &mut best_d2, &mut best_d, &mut best_face);
             }
         } else {
@@ -296,6 +306,10 @@ struct CellEntry {
     face: u32,
     centre: [f32; 3],
     radius: f32,
+    /// Unit face normal and n·a: |n·p − offset| is a lower bound of the distance to the face
+    /// (zero normal for a degenerate face, so it never rejects one).
+    normal: [f32; 3],
+    offset: f32,
 }
 
 /// Grid cell size in mean body edge lengths.
@@ -338,14 +352,19 @@ impl Grid {
             grid.start[c + 1] += grid.start[c];
         }
         let mut fill = grid.start.clone();
-        let blank = CellEntry { face: 0, centre: [0.0; 3], radius: 0.0 };
+        let blank = CellEntry { face: 0, centre: [0.0; 3], radius: 0.0, normal: [0.0; 3], offset: 0.0 };
+        let normals = crate::face_normals(body);
         grid.entries = vec![blank; pairs.len()];
         for (c, f) in pairs {
             let (centre, r) = spheres[f as usize];
+            let n = normals[f as usize];
+            let a = body.positions[body.faces[f as usize][0] as usize];
             grid.entries[fill[c as usize] as usize] = CellEntry {
                 face: f,
                 centre: [centre.x as f32, centre.y as f32, centre.z as f32],
                 radius: r as f32 + 1e-5,
+                normal: [n.x as f32, n.y as f32, n.z as f32],
+                offset: n.dot(&a) as f32,
             };
             fill[c as usize] += 1;
         }
