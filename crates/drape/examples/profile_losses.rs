@@ -6,15 +6,7 @@ use gensim_mesh::Vec3;
 
 fn main() {
     let fabrics = gensim_scene::FabricLibrary::embedded();
-    let spec = gensim_scene::SceneSpec {
-        garment: gensim_scene::GarmentType::SkirtLong,
-        vertices: 3000,
-        pose: "walk".into(),
-        shape: "default".into(),
-        fabric: "cotton".into(),
-        seed: 0,
-    };
-    let scene = gensim_scene::generate_scene(&spec, &fabrics).expect("scene");
+    let scene = gensim_drape::walk_skirt_scene(3000, &fabrics).expect("scene");
     for (backend, device) in [("flex", cpu_device()), ("ndarray", ndarray_device())] {
         eprintln!("{backend}:");
         let graph = GarmentGraph::new(

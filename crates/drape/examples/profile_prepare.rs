@@ -1,15 +1,7 @@
 use std::time::Instant;
 fn main() {
     let fabrics = gensim_scene::FabricLibrary::embedded();
-    let spec = gensim_scene::SceneSpec {
-        garment: gensim_scene::GarmentType::SkirtLong,
-        vertices: 7000,
-        pose: "walk".into(),
-        shape: "default".into(),
-        fabric: "cotton".into(),
-        seed: 0,
-    };
-    let scene = gensim_scene::generate_scene(&spec, &fabrics).expect("profiling setup");
+    let scene = gensim_drape::walk_skirt_scene(7000, &fabrics).expect("scene");
     for _ in 0..3 {
         let t = Instant::now();
         let topo = gensim_mesh::Topology::new(&scene.body_template);

@@ -21,7 +21,7 @@ pub struct BenchRow {
 }
 
 /// The benchmarks' scene: a long cotton skirt of `n` vertices, mannequin in the walk pose.
-fn walk_skirt(n: usize, fabrics: &FabricLibrary) -> Result<gensim_scene::Scene, DrapeError> {
+pub fn walk_skirt_scene(n: usize, fabrics: &FabricLibrary) -> Result<gensim_scene::Scene, DrapeError> {
     let spec = SceneSpec {
         garment: GarmentType::SkirtLong,
         vertices: n,
@@ -47,7 +47,7 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
     let fabrics = FabricLibrary::embedded();
     let mut rows = Vec::new();
     for &n in sizes {
-        let scene = walk_skirt(n, &fabrics)?;
+        let scene = walk_skirt_scene(n, &fabrics)?;
         let (mut pre, mut solve, mut total) = (Vec::new(), Vec::new(), Vec::new());
         let mut handles = 0;
         for _ in 0..runs.max(1) {
@@ -139,7 +139,7 @@ pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, Drape
     let mut rows = Vec::new();
     for (backend, device) in [("flex", gensim_losses::cpu_device()), ("ndarray", gensim_losses::ndarray_device())] {
         for &n in sizes {
-            let scene = walk_skirt(n, &fabrics)?;
+            let scene = walk_skirt_scene(n, &fabrics)?;
             let cfg = ArapConfig::default();
             let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg)?;
             let x = run_arap(&prep, &scene.body_target, &cfg)?.positions;

@@ -9,7 +9,7 @@ mod drape_report;
 mod error;
 mod stages;
 
-pub use bench::{BenchRow, bench_arap, bench_losses, bench_query, median};
+pub use bench::{BenchRow, bench_arap, bench_losses, bench_query, median, walk_skirt_scene};
 pub use demo::{BODY_RGB, DemoGarment, GARMENT_RGB, run_demo};
 pub use drape::{drape, run_stages, scene_metrics};
 pub use drape_input::{DrapeInput, read_pins};
