@@ -91,7 +91,7 @@ impl BodyQuery {
                 (c, p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max))
             })
             .collect();
-        let grid = Grid::new(body, &face_sphere);
+        let grid = Grid::new(body, &face_sphere, &face_normal);
         Ok(Self {
             positions: body.positions.clone(),
             faces: body.faces.clone(),
@@ -316,7 +316,7 @@ struct CellEntry {
 const CELL_EDGES: f64 = 2.0;
 
 impl Grid {
-    fn new(body: &TriMesh, spheres: &[(Vec3, f64)]) -> Self {
+    fn new(body: &TriMesh, spheres: &[(Vec3, f64)], normals: &[Vec3]) -> Self {
         let (lo, hi) = bounding_box(&body.positions);
         let mut edge_sum = 0.0;
         for f in 0..body.n_faces() {
@@ -353,7 +353,6 @@ impl Grid {
         }
         let mut fill = grid.start.clone();
         let blank = CellEntry { face: 0, centre: [0.0; 3], radius: 0.0, normal: [0.0; 3], offset: 0.0 };
-        let normals = crate::face_normals(body);
         grid.entries = vec![blank; pairs.len()];
         for (c, f) in pairs {
             let (centre, r) = spheres[f as usize];

@@ -1,4 +1,4 @@
-use gensim_mesh::{BodyQuery, MeshError, Vec3};
+use gensim_mesh::ClosestPoint;
 
 /// How much of a garment is inside the body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -9,12 +9,12 @@ pub struct CollisionMetrics {
     pub penetration_mm_max: f64,
 }
 
-pub fn collision_metrics(body: &BodyQuery, garment: &[Vec3]) -> Result<CollisionMetrics, MeshError> {
-    let cps = body.closest_many(garment)?;
+/// From the closest body points of the garment vertices (one per vertex).
+pub fn collision_metrics(cps: &[ClosestPoint]) -> CollisionMetrics {
     let inside = cps.iter().filter(|c| c.signed_distance < 0.0).count();
     let deepest = cps.iter().map(|c| -c.signed_distance).fold(0.0, f64::max);
-    Ok(CollisionMetrics {
-        collision_pct: 100.0 * inside as f64 / garment.len().max(1) as f64,
+    CollisionMetrics {
+        collision_pct: 100.0 * inside as f64 / cps.len().max(1) as f64,
         penetration_mm_max: 1e3 * deepest,
-    })
+    }
 }

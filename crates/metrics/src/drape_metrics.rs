@@ -40,9 +40,10 @@ pub fn drape_metrics(
     ctx: &MetricContext<'_>,
 ) -> Result<DrapeMetrics, MeshError> {
     let e = edge_metrics(&Topology::new(rest), &rest.positions, deformed);
-    let c = collision_metrics(body, deformed)?;
-    let contacts: Vec<BodyContact> =
-        body.closest_many(deformed)?.iter().map(|k| BodyContact { point: k.point, normal: k.normal }).collect();
+    // One body query serves both the collision metrics and the collision term.
+    let closest = body.closest_many(deformed)?;
+    let c = collision_metrics(&closest);
+    let contacts: Vec<BodyContact> = closest.iter().map(|k| BodyContact { point: k.point, normal: k.normal }).collect();
     let w = LossWeights::default();
     let terms = physics_terms(rest, deformed, ctx.fabric, ctx.pins, ctx.pin_targets, &contacts, w.collision_margin_m);
     Ok(DrapeMetrics {
