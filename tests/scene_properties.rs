@@ -156,3 +156,17 @@ fn scenes_for_every_type_and_pose_round_trip_through_folders() {
     assert!(Scene::load(&sub, &fabrics).is_err(), "mismatched bodies accepted");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn garment_and_body_builds_are_bit_identical_run_to_run() {
+    // Each build uses fresh hash maps (randomly seeded per map), so any dependence of the
+    // float sums on map order shows up as a difference here; the ARAP cache keys need bits.
+    let m = mannequin();
+    let a = build_garment(GarmentType::Top, 1000, &m.shape, &m.mesh).expect("garment");
+    let b = build_garment(GarmentType::Top, 1000, &m.shape, &m.mesh).expect("garment");
+    assert_eq!(a.mesh.positions, b.mesh.positions);
+    assert_eq!(a.mesh.faces, b.mesh.faces);
+    let c = gensim_scene::Mannequin::build(0.05).expect("coarse mannequin");
+    let d = gensim_scene::Mannequin::build(0.05).expect("coarse mannequin");
+    assert_eq!(c.mesh.positions, d.mesh.positions);
+}

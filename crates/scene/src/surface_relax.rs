@@ -109,6 +109,11 @@ pub fn relax(
             bnbr[b as usize].push(a);
         }
     }
+    // The map's iteration order differs between processes; sorted rings make the float sums
+    // (and so the mesh, bit for bit) the same on every run.
+    for list in nbr.iter_mut().chain(bnbr.iter_mut()) {
+        list.sort_unstable();
+    }
     for _ in 0..iterations {
         let old = mesh.positions.clone();
         mesh.positions.par_iter_mut().enumerate().for_each(|(v, p)| {
