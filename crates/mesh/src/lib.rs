@@ -31,7 +31,7 @@ pub use interior_edges::{Hinge, interior_edges};
 pub use manifold::{ManifoldReport, manifold_report};
 pub use obj::{parse_obj, read_obj, write_obj, write_obj_to};
 pub use topology::Topology;
-pub use tri_mesh::TriMesh;
+pub use tri_mesh::{TriMesh, bounding_box};
 pub use vertex_mass::{vertex_areas, vertex_masses};
 pub use winding_number::winding_number;
 

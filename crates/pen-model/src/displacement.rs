@@ -1,0 +1,52 @@
+use burn::tensor::{
+    Tensor,
+    activation::{sigmoid, softplus},
+};
+
+/// The decoder's raw outputs turned into a displacement that never points into the body.
+///
+/// For vertex i with closest-body frame (n, t1, t2) (outward normal, downhill tangent, n × t1)
+/// and raw outputs (r_w, b1, b2, r_ρ):
+/// - magnitude w = min(s · softplus(r_w − 4), w_max) ≥ 0;
+/// - tangent vector b = b1 t1 + b2 t2 (any length, so it can vanish smoothly);
+/// - convex factor ρ = sigmoid(r_ρ) ∈ [0, 1];
+/// - direction d = u / sqrt(|u|² + 1e-12) with u = (1 − ρ) b + ρ n.
+///
+/// Since b ⟂ n, d · n = ρ / sqrt(|u|² + 1e-12) ≥ 0: the displacement w d has a non-negative
+/// component along the body normal, i.e. it never points into the local body surface.
+/// Output = aligned + w d.
+#[derive(Debug, Clone)]
+pub struct Displacement {
+    /// [N] magnitudes w.
+    pub magnitude: Tensor<1>,
+    /// [N, 3] unit (or zero) directions d.
+    pub direction: Tensor<2>,
+}
+
+/// # Shapes
+/// - `raw`: [N, 4] (r_w, b1, b2, r_ρ); `normal`, `tangent1`, `tangent2`: [N, 3].
+pub fn displacement(
+    raw: Tensor<2>,
+    normal: &Tensor<2>,
+    tangent1: &Tensor<2>,
+    tangent2: &Tensor<2>,
+    scale_m: f64,
+    max_m: f64,
+) -> Displacement {
+    let n = raw.dims()[0];
+    let col = |k: usize| raw.clone().slice([0..n, k..k + 1]); // [N, 1]
+    let magnitude = (softplus(col(0) - 4.0, 1.0) * scale_m).clamp_max(max_m).reshape([n]);
+    let rho = sigmoid(col(3)); // [N, 1]
+    let b = tangent1.clone() * col(1) + tangent2.clone() * col(2); // [N, 3]
+    let u = b * (-rho.clone() + 1.0) + normal.clone() * rho; // [N, 3]
+    let len = (u.clone().powi_scalar(2).sum_dim(1) + 1e-12).sqrt(); // [N, 1]
+    Displacement { magnitude, direction: u / len }
+}
+
+impl Displacement {
+    /// aligned + w d. Shapes: `aligned` [N, 3] → [N, 3].
+    pub fn apply(&self, aligned: Tensor<2>) -> Tensor<2> {
+        let n = self.magnitude.dims()[0];
+        aligned + self.direction.clone() * self.magnitude.clone().reshape([n, 1])
+    }
+}

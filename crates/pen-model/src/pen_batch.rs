@@ -1,0 +1,121 @@
+use burn::tensor::{Device, Int, Tensor, TensorData};
+
+use crate::{EDGE_FEATURES, GROUP_FEATURES, NODE_FEATURES, PenError, PointGroups, SampleFeatures};
+
+/// A batch of samples as one disjoint graph on a device. Vertex `v` of sample `s` is row
+/// `offsets[s] + v`. Shapes: N vertices, E edges, S centres, K group size, k interpolation.
+#[derive(Debug, Clone)]
+pub struct PenBatch {
+    pub n_vertices: usize,
+    pub offsets: Vec<usize>,
+    /// [N, NODE_FEATURES], [E, EDGE_FEATURES], [E] end points, [N, 1] 1/degree.
+    pub node: Tensor<2>,
+    pub edge: Tensor<2>,
+    pub edge_a: Tensor<1, Int>,
+    pub edge_b: Tensor<1, Int>,
+    pub inv_degree: Tensor<2>,
+    /// [N, 3] aligned positions, body normal and tangents at the closest body point.
+    pub aligned: Tensor<2>,
+    pub normal: Tensor<2>,
+    pub tangent1: Tensor<2>,
+    pub tangent2: Tensor<2>,
+    pub garment_points: GroupTensors,
+    pub body_points: GroupTensors,
+}
+
+/// One encoder's inputs for the whole batch.
+#[derive(Debug, Clone)]
+pub struct GroupTensors {
+    /// Total centres S and group size K.
+    pub n_centres: usize,
+    pub group_size: usize,
+    pub interp_k: usize,
+    /// [S·K, GROUP_FEATURES], [S, 3].
+    pub groups: Tensor<2>,
+    pub centres: Tensor<2>,
+    /// [N·k] batch-global centre rows, [N, k, 1] weights.
+    pub interp_index: Tensor<1, Int>,
+    pub interp_weight: Tensor<3>,
+}
+
+impl PenBatch {
+    pub fn new(samples: &[&SampleFeatures], device: &Device) -> Result<Self, PenError> {
+        if samples.is_empty() {
+            return Err(PenError::EmptyBatch);
+        }
+        let mut offsets = Vec::with_capacity(samples.len());
+        let mut n = 0;
+        let (mut node, mut edge, mut ea, mut eb, mut inv) = (vec![], vec![], vec![], vec![], vec![]);
+        let (mut aligned, mut normal, mut t1, mut t2) = (vec![], vec![], vec![], vec![]);
+        for s in samples {
+            offsets.push(n);
+            let off = n as u32;
+            node.extend_from_slice(&s.node);
+            edge.extend_from_slice(&s.edge);
+            ea.extend(s.edge_a.iter().map(|&a| a + off));
+            eb.extend(s.edge_b.iter().map(|&b| b + off));
+            inv.extend_from_slice(&s.inv_degree);
+            aligned.extend_from_slice(&s.aligned);
+            normal.extend_from_slice(&s.normal);
+            t1.extend_from_slice(&s.tangent1);
+            t2.extend_from_slice(&s.tangent2);
+            n += s.n_vertices;
+        }
+        let ne = ea.len();
+        Ok(Self {
+            n_vertices: n,
+            node: float2(node, [n, NODE_FEATURES], device),
+            edge: float2(edge, [ne, EDGE_FEATURES], device),
+            edge_a: int1(&ea, device),
+            edge_b: int1(&eb, device),
+            inv_degree: float2(inv, [n, 1], device),
+            aligned: float2(aligned, [n, 3], device),
+            normal: float2(normal, [n, 3], device),
+            tangent1: float2(t1, [n, 3], device),
+            tangent2: float2(t2, [n, 3], device),
+            garment_points: GroupTensors::new(samples.iter().map(|s| &s.garment_points), n, device)?,
+            body_points: GroupTensors::new(samples.iter().map(|s| &s.body_points), n, device)?,
+            offsets,
+        })
+    }
+}
+
+impl GroupTensors {
+    fn new<'a>(parts: impl Iterator<Item = &'a PointGroups>, n: usize, device: &Device) -> Result<Self, PenError> {
+        let parts: Vec<&PointGroups> = parts.collect();
+        let (k, ik) = (parts[0].group_size, parts[0].interp_k);
+        let (mut groups, mut centres, mut idx, mut w) = (vec![], vec![], vec![], vec![]);
+        let mut s_total = 0u32;
+        for p in &parts {
+            if p.group_size != k || p.interp_k != ik {
+                return Err(PenError::Shape { what: "group size of a batched sample", expected: k, got: p.group_size });
+            }
+            groups.extend_from_slice(&p.groups);
+            centres.extend_from_slice(&p.centres);
+            idx.extend(p.interp_index.iter().map(|&i| i + s_total));
+            w.extend_from_slice(&p.interp_weight);
+            s_total += p.n_centres as u32;
+        }
+        let s = s_total as usize;
+        if idx.len() != n * ik {
+            return Err(PenError::Shape { what: "interpolation rows", expected: n * ik, got: idx.len() });
+        }
+        Ok(Self {
+            n_centres: s,
+            group_size: k,
+            interp_k: ik,
+            groups: float2(groups, [s * k, GROUP_FEATURES], device),
+            centres: float2(centres, [s, 3], device),
+            interp_index: int1(&idx, device),
+            interp_weight: Tensor::from_data(TensorData::new(w, [n, ik, 1]), device),
+        })
+    }
+}
+
+fn float2(v: Vec<f32>, shape: [usize; 2], device: &Device) -> Tensor<2> {
+    Tensor::from_data(TensorData::new(v, shape), device)
+}
+
+fn int1(v: &[u32], device: &Device) -> Tensor<1, Int> {
+    gensim_losses::ints(v, device)
+}

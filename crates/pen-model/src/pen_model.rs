@@ -1,0 +1,77 @@
+use burn::module::Module;
+use burn::tensor::{Device, Tensor};
+
+use crate::displacement::{Displacement, displacement};
+use crate::{EDGE_FEATURES, MessagePassing, Mlp, NODE_FEATURES, PenBatch, PenConfig, PointNetEncoder};
+
+/// The physics enforcing network: PointNet++ encoders of the aligned garment and of the body
+/// near it, node and edge encoders to the latent width, L message-passing steps and the
+/// body-aware displacement decoder ([`displacement`]).
+#[derive(Module, Debug)]
+pub struct PenModel {
+    pub garment_encoder: PointNetEncoder,
+    pub body_encoder: PointNetEncoder,
+    pub node_encoder: Mlp,
+    pub edge_encoder: Mlp,
+    pub steps: Vec<MessagePassing>,
+    pub decoder: Mlp,
+    /// s and w_max of the magnitude (not trained).
+    pub displacement_scale_m: f64,
+    pub max_displacement_m: f64,
+}
+
+/// What a forward pass returns.
+#[derive(Debug, Clone)]
+pub struct PenOutput {
+    /// [N, 3] corrected positions = aligned + w d.
+    pub positions: Tensor<2>,
+    pub displacement: Displacement,
+}
+
+impl PenModel {
+    pub fn new(c: &PenConfig, device: &Device) -> Self {
+        let (h, p) = (c.latent.max(1), c.point_features.max(1));
+        Self {
+            garment_encoder: PointNetEncoder::new(p, device),
+            body_encoder: PointNetEncoder::new(p, device),
+            node_encoder: Mlp::new(NODE_FEATURES + 2 * p, h, h, device),
+            edge_encoder: Mlp::new(EDGE_FEATURES, h, h, device),
+            steps: (0..c.message_steps).map(|_| MessagePassing::new(h, device)).collect(),
+            decoder: Mlp::new(h, h, 4, device),
+            displacement_scale_m: c.displacement_scale_m,
+            max_displacement_m: c.max_displacement_m,
+        }
+    }
+
+    /// Geometry encoders and node/edge encoders: (η [N, H], π [E, H]).
+    pub fn encode(&self, batch: &PenBatch) -> (Tensor<2>, Tensor<2>) {
+        let g = self.garment_encoder.forward(&batch.garment_points); // [N, C]
+        let b = self.body_encoder.forward(&batch.body_points); // [N, C]
+        let nodes = self.node_encoder.forward(Tensor::cat(vec![batch.node.clone(), g, b], 1)); // [N, H]
+        let edges = self.edge_encoder.forward(batch.edge.clone()); // [E, H]
+        (nodes, edges)
+    }
+
+    /// The whole network. Shapes: see [`PenBatch`]; returns positions [N, 3].
+    pub fn forward(&self, batch: &PenBatch) -> PenOutput {
+        let (mut nodes, mut edges) = self.encode(batch);
+        for step in &self.steps {
+            (edges, nodes) = step.forward(edges, nodes, &batch.edge_a, &batch.edge_b, &batch.inv_degree);
+        }
+        let raw = self.decoder.forward(nodes); // [N, 4]
+        let d = displacement(
+            raw,
+            &batch.normal,
+            &batch.tangent1,
+            &batch.tangent2,
+            self.displacement_scale_m,
+            self.max_displacement_m,
+        );
+        PenOutput { positions: d.apply(batch.aligned.clone()), displacement: d }
+    }
+
+    /// Number of trained scalars.
+    pub fn n_parameters(&self) -> usize {
+        self.num_params()
+    }
+}

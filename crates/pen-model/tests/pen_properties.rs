@@ -1,0 +1,209 @@
+//! Properties of the physics enforcing network: zero magnitude gives the aligned input back,
+//! no displacement points into the body, the output follows any renumbering of the garment,
+//! model files round-trip exactly, and the CPU backends agree.
+
+mod common;
+
+use burn::module::Param;
+use burn::tensor::{Device, Tensor, TensorData};
+use common::{Scene, small_config};
+use gensim_losses::{cpu_device, ndarray_device, to_vec};
+use gensim_mesh::{TriMesh, Vec3};
+use gensim_pen::{
+    ModelFormat, PenBatch, PenConfig, PenError, PenModel, PenSample, SampleFeatures, displacement, load_model,
+    save_model,
+};
+
+fn forward(model: &PenModel, f: &SampleFeatures, device: &Device) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let batch = PenBatch::new(&[f], device).expect("batch");
+    let out = model.forward(&batch);
+    (to_vec(out.positions), to_vec(out.displacement.magnitude), to_vec(out.displacement.direction))
+}
+
+#[test]
+fn zero_magnitude_returns_the_aligned_input() {
+    let device = cpu_device();
+    let config = small_config();
+    let scene = Scene::new(6, 24);
+    let f = scene.features(&config);
+    let mut model = config.init(&device);
+    // Decoder magnitude head forced to −∞: softplus underflows to exactly 0.
+    let h = model.decoder.second.weight.dims()[0];
+    model.decoder.second.weight = Param::from_tensor(Tensor::zeros([h, 4], &device));
+    model.decoder.second.bias =
+        Some(Param::from_tensor(Tensor::from_data(TensorData::new(vec![-1e4f32, 0.3, -0.2, 0.0], [4]), &device)));
+    let (x, w, _) = forward(&model, &f, &device);
+    assert!(w.iter().all(|&w| w == 0.0));
+    for (i, p) in scene.aligned.iter().enumerate() {
+        for k in 0..3 {
+            assert!((x[3 * i + k] - p[k]).abs() < 1e-6, "vertex {i}: {} vs {}", x[3 * i + k], p[k]);
+        }
+    }
+    // And a default model does move the garment (the test above is not vacuous).
+    let (x, _, _) = forward(&config.init(&device), &f, &device);
+    let moved = scene
+        .aligned
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (0..3).map(|k| (x[3 * i + k] - p[k]).abs()).sum::<f64>())
+        .sum::<f64>();
+    assert!(moved > 0.0);
+}
+
+#[test]
+fn directions_never_point_into_the_body() {
+    let device = cpu_device();
+    let config = small_config();
+    let scene = Scene::new(6, 24);
+    let f = scene.features(&config);
+    for seed in 0..3 {
+        let model = config.init(&device);
+        let (_, w, d) = forward(&model, &f, &device);
+        for i in 0..f.n_vertices {
+            let n = &f.normal[3 * i..3 * i + 3];
+            let dn: f64 = (0..3).map(|k| d[3 * i + k] * n[k] as f64).sum();
+            assert!(dn >= -1e-6, "seed {seed} vertex {i}: d·n = {dn}");
+            assert!(w[i] >= 0.0 && w[i] <= config.max_displacement_m + 1e-9);
+        }
+    }
+    // Extreme raw outputs too (large coefficients, ρ → 0 and → 1).
+    let n = 64;
+    let raw: Vec<f32> = (0..n * 4).map(|i| (i as f32 * 1.7).sin() * 80.0).collect();
+    let normal: Vec<f32> = (0..n)
+        .flat_map(|i| {
+            let v = Vec3::new((i as f64).sin(), (i as f64 * 0.3).cos(), 0.4).normalize();
+            [v.x as f32, v.y as f32, v.z as f32]
+        })
+        .collect();
+    let mut t1 = Vec::new();
+    let mut t2 = Vec::new();
+    for i in 0..n {
+        let nv = Vec3::new(normal[3 * i] as f64, normal[3 * i + 1] as f64, normal[3 * i + 2] as f64);
+        let (a, b) = gensim_pen::body_tangents(&nv);
+        t1.extend([a.x as f32, a.y as f32, a.z as f32]);
+        t2.extend([b.x as f32, b.y as f32, b.z as f32]);
+    }
+    let t = |v: Vec<f32>, c: usize| Tensor::<2>::from_data(TensorData::new(v, [n, c]), &device);
+    let disp = displacement(t(raw, 4), &t(normal.clone(), 3), &t(t1, 3), &t(t2, 3), 0.01, 0.15);
+    let d = to_vec(disp.direction);
+    for i in 0..n {
+        let dn: f64 = (0..3).map(|k| d[3 * i + k] * normal[3 * i + k] as f64).sum();
+        assert!(dn >= -1e-6, "extreme raw {i}: d·n = {dn}");
+        assert!(d[3 * i..3 * i + 3].iter().all(|v| v.is_finite()));
+    }
+}
+
+/// Renumber the garment's vertices by `perm` (new index of old vertex i is perm[i]).
+fn permuted(scene: &Scene, perm: &[usize]) -> (TriMesh, Vec<Vec3>, Vec<u32>) {
+    let n = perm.len();
+    let mut pos = vec![Vec3::zeros(); n];
+    let mut aligned = vec![Vec3::zeros(); n];
+    for (old, &new) in perm.iter().enumerate() {
+        pos[new] = scene.garment.positions[old];
+        aligned[new] = scene.aligned[old];
+    }
+    let faces = scene.garment.faces.iter().map(|f| f.map(|v| perm[v as usize] as u32)).collect();
+    let pins = scene.pins.iter().map(|&p| perm[p as usize] as u32).collect();
+    (TriMesh::new(pos, faces).expect("mesh"), aligned, pins)
+}
+
+#[test]
+fn permuting_the_garment_permutes_the_output() {
+    let device = cpu_device();
+    let config = small_config();
+    let scene = Scene::new(6, 24);
+    let model = config.init(&device);
+    let (x, _, _) = forward(&model, &scene.features(&config), &device);
+    let n = scene.garment.n_vertices();
+    for seed in [3usize, 11] {
+        // A deterministic shuffle: multiply by a unit modulo n, then rotate.
+        let step = (1..n).map(|k| (k * 7919 + seed) % n).find(|&k| k > 1 && gcd(k, n) == 1).expect("unit");
+        let perm: Vec<usize> = (0..n).map(|i| (i * step + seed) % n).collect();
+        let (rest, aligned, pins) = permuted(&scene, &perm);
+        let sample = PenSample { rest: &rest, aligned: &aligned, pins: &pins, ..scene.sample() };
+        let f = SampleFeatures::new(&sample, &config).expect("features");
+        let (y, _, _) = forward(&model, &f, &device);
+        for (old, &new) in perm.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (x[3 * old + k], y[3 * new + k]);
+                assert!((a - b).abs() < 1e-5, "vertex {old}→{new}: {a} vs {b}");
+            }
+        }
+    }
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+#[test]
+fn model_files_round_trip_exactly_in_both_formats() {
+    let device = cpu_device();
+    let config = PenConfig { message_steps: 1, ..small_config() };
+    let scene = Scene::new(4, 16);
+    let f = scene.features(&config);
+    let model = config.init(&device);
+    let (x, _, _) = forward(&model, &f, &device);
+    let dir = std::env::temp_dir().join(format!("gensim-pen-roundtrip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    for (format, name) in [(ModelFormat::Burnpack, "m.bpk"), (ModelFormat::Safetensors, "m.safetensors")] {
+        let path = dir.join(name);
+        save_model(&model, &config, &path, format).expect("save");
+        save_model(&model, &config, &path, format).expect("overwrite"); // atomic replace works
+        let (loaded, loaded_config) = load_model(&path, &device).expect("load");
+        assert_eq!(loaded_config, config);
+        let (y, _, _) = forward(&loaded, &f, &device);
+        assert_eq!(x, y, "{name}");
+    }
+    assert!(matches!(load_model(&dir.join("absent.bpk"), &device), Err(PenError::MissingCheckpoint { .. })));
+    let junk = dir.join("junk.bpk");
+    std::fs::write(&junk, b"not a model").expect("write");
+    assert!(matches!(load_model(&junk, &device), Err(PenError::Checkpoint { .. })));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn flex_and_ndarray_agree() {
+    let config = small_config();
+    let scene = Scene::new(6, 24);
+    let f = scene.features(&config);
+    let flex = cpu_device();
+    let model = config.init(&flex);
+    let dir = std::env::temp_dir().join(format!("gensim-pen-backends-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("m.bpk");
+    save_model(&model, &config, &path, ModelFormat::Burnpack).expect("save");
+    let nd = ndarray_device();
+    let (on_nd, _) = load_model(&path, &nd).expect("load");
+    let (a, _, _) = forward(&model, &f, &flex);
+    let (b, _, _) = forward(&on_nd, &f, &nd);
+    for (a, b) in a.iter().zip(&b) {
+        assert!((a - b).abs() < 1e-4, "flex {a} vs ndarray {b}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn default_model_is_under_one_megabyte() {
+    let model = PenConfig::default().init(&cpu_device());
+    let bytes = model.n_parameters() * 4;
+    assert!(bytes <= 1_000_000, "{bytes} bytes");
+}
+
+#[test]
+fn bad_samples_are_errors() {
+    let config = small_config();
+    let scene = Scene::new(4, 16);
+    let short = &scene.aligned[..5];
+    let s = PenSample { aligned: short, ..scene.sample() };
+    assert!(matches!(SampleFeatures::new(&s, &config), Err(PenError::Shape { .. })));
+    let pins = [9999u32];
+    let s = PenSample { pins: &pins, ..scene.sample() };
+    assert!(matches!(SampleFeatures::new(&s, &config), Err(PenError::PinOutOfRange { .. })));
+    assert!(matches!(PenBatch::new(&[], &cpu_device()), Err(PenError::EmptyBatch)));
+    // Tiny, near-degenerate triangles still give finite features.
+    let tiny: Vec<Vec3> = scene.aligned.iter().map(|p| p * 1e-4 + Vec3::new(0.0, 0.2, 0.0)).collect();
+    let s = PenSample { aligned: &tiny, ..scene.sample() };
+    let f = SampleFeatures::new(&s, &config).expect("features");
+    assert!(f.node.iter().chain(&f.edge).all(|v| v.is_finite()));
+}
