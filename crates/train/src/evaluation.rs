@@ -1,0 +1,228 @@
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use gensim_arap::ArapConfig;
+use gensim_drape::{DrapeOptions, PenRuntime, Stages, run_stages, scene_metrics};
+use gensim_metrics::vertex_distance;
+use gensim_render::{LinePlot, Series, write_png};
+use gensim_scene::FabricLibrary;
+use serde::{Deserialize, Serialize};
+
+use crate::{DataConfig, Split, TrainConfig, TrainError, draw_specs, scene_of};
+
+/// `gensim eval --config configs/eval.toml`: the error-against-run-time report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EvalConfig {
+    /// Seeds the scene draw (differs from training's, so bodies and poses are unseen).
+    pub seed: u64,
+    /// Held-out scenes: types, resolutions, fabrics and the pose/shape mix (as in training).
+    pub scenes: usize,
+    pub garments: Vec<String>,
+    pub resolutions: Vec<usize>,
+    pub fabrics: Vec<String>,
+    pub library_pose_share: f64,
+    pub pose_strength: [f64; 2],
+    pub random_shape_share: f64,
+    /// Pipelines without refinement.
+    pub methods: Vec<String>,
+    /// K of the `arap+pen+refine` rows.
+    pub refine_iters: Vec<usize>,
+    /// K of the converged reference (`arap+pen+refine`), the target of `distance_mm`.
+    pub reference_iters: usize,
+    /// Timed repetitions of each pipeline (refinement rows with K ≥ 1000 run once).
+    pub runs: usize,
+    /// Model file; the shipped model when absent.
+    pub checkpoint: Option<PathBuf>,
+    /// Where `eval.md`, `eval.json` and `error_vs_time.png` go.
+    pub out_dir: PathBuf,
+    pub arap: ArapConfig,
+}
+
+impl Default for EvalConfig {
+    fn default() -> Self {
+        Self {
+            seed: 2026,
+            scenes: 10,
+            garments: ["pants", "shorts", "tank", "dress", "t-shirt"].map(String::from).to_vec(),
+            resolutions: vec![3000],
+            fabrics: ["silk", "cotton", "denim", "leather"].map(String::from).to_vec(),
+            library_pose_share: 0.3,
+            pose_strength: [0.3, 0.8],
+            random_shape_share: 0.7,
+            methods: ["lbs", "arap", "lbs+pen", "arap+pen"].map(String::from).to_vec(),
+            refine_iters: vec![10, 100, 1000],
+            reference_iters: 2000,
+            runs: 3,
+            checkpoint: None,
+            out_dir: PathBuf::from("docs/results"),
+            arap: ArapConfig::default(),
+        }
+    }
+}
+
+impl EvalConfig {
+    pub fn load(path: &Path) -> Result<Self, TrainError> {
+        let text = std::fs::read_to_string(path).map_err(|source| TrainError::Io { path: path.into(), source })?;
+        toml::from_str(&text).map_err(|e| TrainError::Config { path: path.into(), message: e.to_string() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_eval_config_parses_and_typos_fail() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/eval.toml");
+        let c = EvalConfig::load(&path).expect("configs/eval.toml");
+        assert_eq!(c.refine_iters, vec![10, 100, 1000]);
+        assert!(toml::from_str::<EvalConfig>("scenez = 3").is_err());
+    }
+}
+
+/// One row of the report: a pipeline's median run time and mean metrics over the scenes.
+#[derive(Debug, Clone, Serialize)]
+pub struct EvalRow {
+    pub method: String,
+    pub median_ms: f64,
+    pub edge_error_mm: f64,
+    pub smoothness: f64,
+    pub collision_pct: f64,
+    pub energy_total: f64,
+    /// Mean vertex distance to the converged reference, mm.
+    pub distance_mm: f64,
+    pub scenes: usize,
+}
+
+/// Runs the report: every pipeline on every held-out scene.
+pub fn evaluate_methods(
+    config: &EvalConfig,
+    pen: &PenRuntime,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<EvalRow>, TrainError> {
+    let fabrics = FabricLibrary::embedded();
+    let draw = TrainConfig {
+        seed: config.seed,
+        data: DataConfig {
+            val_samples: config.scenes.max(1),
+            val_garments: config.garments.clone(),
+            resolutions: config.resolutions.clone(),
+            fabrics: config.fabrics.clone(),
+            library_pose_share: config.library_pose_share,
+            pose_strength: config.pose_strength,
+            random_shape_share: config.random_shape_share,
+            ..DataConfig::default()
+        },
+        ..TrainConfig::default()
+    };
+    let specs = draw_specs(&draw, Split::Validation)?;
+    let mut methods: Vec<(String, Stages, usize)> = Vec::new();
+    for m in &config.methods {
+        methods.push((m.clone(), Stages::parse(m)?, 0));
+    }
+    for &k in &config.refine_iters {
+        methods.push((format!("arap+pen+refine K={k}"), Stages::parse("arap+pen+refine")?, k));
+    }
+    let mut per: BTreeMap<String, Vec<[f64; 6]>> = BTreeMap::new();
+    for (i, spec) in specs.iter().enumerate() {
+        progress(&format!("scene {}/{}: {}", i + 1, specs.len(), spec.describe()));
+        let scene = scene_of(spec, &fabrics)?;
+        let opts = |stages: Stages, k: usize| {
+            let mut o = DrapeOptions::new(stages, Some(pen));
+            o.arap = config.arap.clone();
+            o.refine.iterations = k;
+            o
+        };
+        let reference = run_stages(&scene, &opts(Stages::parse("arap+pen+refine")?, config.reference_iters))?.positions;
+        for (name, stages, k) in &methods {
+            let runs = if *k >= 1000 { 1 } else { config.runs.max(1) };
+            let mut times = Vec::new();
+            let mut positions = Vec::new();
+            for _ in 0..runs {
+                let t = Instant::now();
+                positions = run_stages(&scene, &opts(*stages, *k))?.positions;
+                times.push(t.elapsed().as_secs_f64() * 1e3);
+            }
+            let m = scene_metrics(&scene, &positions)?;
+            let d = vertex_distance(&positions, &reference).map(|d| d.mean_mm).unwrap_or(f64::NAN);
+            per.entry(name.clone()).or_default().push([
+                gensim_drape::median(times),
+                m.edge_error_mm,
+                m.smoothness,
+                m.collision_pct,
+                m.energy_total,
+                d,
+            ]);
+        }
+    }
+    let mut rows = Vec::new();
+    for (name, _, _) in &methods {
+        let v = &per[name];
+        let mean = |k: usize| v.iter().map(|r| r[k]).sum::<f64>() / v.len().max(1) as f64;
+        rows.push(EvalRow {
+            method: name.clone(),
+            median_ms: gensim_drape::median(v.iter().map(|r| r[0]).collect()),
+            edge_error_mm: mean(1),
+            smoothness: mean(2),
+            collision_pct: mean(3),
+            energy_total: mean(4),
+            distance_mm: mean(5),
+            scenes: v.len(),
+        });
+    }
+    Ok(rows)
+}
+
+/// Writes `eval.md` (the table), `eval.json` and `error_vs_time.png` into `dir`.
+pub fn write_report(rows: &[EvalRow], config: &EvalConfig, command: &str, dir: &Path) -> Result<(), TrainError> {
+    std::fs::create_dir_all(dir).map_err(|source| TrainError::Io { path: dir.into(), source })?;
+    let mut md = format!(
+        "# Error against run time\n\n{} held-out scenes (garment types {}; unseen body shapes and poses), \
+         {} vertices. Run time: median over scenes of each scene's median of {} runs (one run for K ≥ 1000), \
+         whole pipeline (ARAP or LBS, network, refinement), this machine's CPU. Metrics: means over scenes. \
+         `distance_mm`: mean vertex distance to `arap+pen+refine` with K = {}.\n\nReproduce: `{command}`\n\n",
+        rows.first().map(|r| r.scenes).unwrap_or(0),
+        config.garments.join(", "),
+        config.resolutions.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("/"),
+        config.runs,
+        config.reference_iters,
+    );
+    md.push_str(
+        "| method | median ms | edge error mm | smoothness | collision % | energy total | distance to converged mm |\n",
+    );
+    md.push_str("|---|---:|---:|---:|---:|---:|---:|\n");
+    for r in rows {
+        md.push_str(&format!(
+            "| {} | {:.1} | {:.3} | {:.1} | {:.2} | {:.3} | {:.2} |\n",
+            r.method, r.median_ms, r.edge_error_mm, r.smoothness, r.collision_pct, r.energy_total, r.distance_mm
+        ));
+    }
+    let io = |path: PathBuf| move |source| TrainError::Io { path: path.clone(), source };
+    std::fs::write(dir.join("eval.md"), md).map_err(io(dir.join("eval.md")))?;
+    let json = serde_json::to_string_pretty(rows).unwrap_or_default();
+    std::fs::write(dir.join("eval.json"), json).map_err(io(dir.join("eval.json")))?;
+    let colours =
+        [[120, 120, 120], [40, 160, 60], [200, 120, 30], [30, 60, 200], [150, 60, 200], [200, 40, 120], [220, 40, 40]];
+    let plot = LinePlot {
+        title: "error against run time".into(),
+        x_label: "median run time, ms (log)".into(),
+        y_label: "distance to converged, mm (log)".into(),
+        log_x: true,
+        log_y: true,
+        series: rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Series {
+                name: r.method.clone(),
+                points: vec![(r.median_ms, r.distance_mm.max(1e-3))],
+                rgb: colours[i % colours.len()],
+                markers: true,
+            })
+            .collect(),
+    };
+    let png = dir.join("error_vs_time.png");
+    let img = plot.render(900, 560);
+    write_png(&img, &png).map_err(|e| TrainError::Checkpoint { path: png.clone(), message: e.to_string() })
+}

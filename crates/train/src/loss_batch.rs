@@ -1,0 +1,108 @@
+use std::collections::BTreeMap;
+
+use burn::tensor::{Device, Tensor};
+use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossTerms, LossWeights, physics_losses, positions, to_vec};
+use gensim_pen::{PenBatch, PenModel};
+
+use crate::{TrainError, TrainSample};
+
+/// Loss term values by name (`gravity` … `collision`, and `total` = Σ γ_k L_k).
+pub type TermValues = BTreeMap<String, f64>;
+
+/// The network's batch and the losses' constant data for a set of samples.
+pub struct LossBatch {
+    pub pen: PenBatch,
+    pub graph: GarmentGraph,
+    pub inputs: LossInputs,
+    /// [N, 3] the aligned (ARAP) positions.
+    pub aligned: Tensor<2>,
+}
+
+impl LossBatch {
+    pub fn new(samples: &[&TrainSample], device: &Device) -> Result<Self, TrainError> {
+        let feats: Vec<_> = samples.iter().map(|s| &s.features).collect();
+        let pen = PenBatch::new(&feats, device)?;
+        let specs: Vec<GarmentSpec<'_>> =
+            samples.iter().map(|s| GarmentSpec { rest: &s.rest, fabric: s.fabric, pins: s.pins.clone() }).collect();
+        let graph = GarmentGraph::new(&specs, device)?;
+        let cat = |f: &dyn Fn(&TrainSample) -> &[gensim_mesh::Vec3]| -> Vec<gensim_mesh::Vec3> {
+            samples.iter().flat_map(|s| f(s).iter().copied()).collect()
+        };
+        let inputs = LossInputs::new(
+            &graph,
+            &cat(&|s| &s.pin_targets),
+            &cat(&|s| &s.features.contact_points),
+            &cat(&|s| &s.features.contact_normals),
+            device,
+        )?;
+        let aligned = positions(&cat(&|s| &s.aligned), device);
+        Ok(Self { pen, graph, inputs, aligned })
+    }
+
+    /// Loss terms of the network's output (`Some(model)`) or of the aligned input (`None`).
+    /// Returns the terms and the weighted total, both [1].
+    pub fn losses(&self, model: Option<&PenModel>, weights: &LossWeights) -> (LossTerms, Tensor<1>) {
+        let x = match model {
+            Some(m) => m.forward(&self.pen).positions,
+            None => self.aligned.clone(),
+        };
+        let terms = physics_losses(&self.graph, x, &self.inputs, weights);
+        let total = terms.total(weights);
+        (terms, total)
+    }
+}
+
+/// Reads the term values back (one device sync per term).
+pub fn term_values(terms: &LossTerms, total: &Tensor<1>) -> TermValues {
+    let mut v: TermValues = terms.named().iter().map(|(n, t)| (n.to_string(), first(t))).collect();
+    v.insert("total".into(), first(total));
+    v
+}
+
+fn first(t: &Tensor<1>) -> f64 {
+    to_vec(t.clone()).first().copied().unwrap_or(f64::NAN)
+}
+
+/// Running means of term values.
+#[derive(Debug, Clone, Default)]
+pub struct RunningMeans {
+    sums: TermValues,
+    count: usize,
+}
+
+impl RunningMeans {
+    pub fn add(&mut self, v: &TermValues) {
+        for (k, x) in v {
+            *self.sums.entry(k.clone()).or_default() += x;
+        }
+        self.count += 1;
+    }
+
+    pub fn means(&self) -> TermValues {
+        let n = self.count.max(1) as f64;
+        self.sums.iter().map(|(k, s)| (k.clone(), s / n)).collect()
+    }
+
+    pub fn get(&self, key: &str) -> f64 {
+        self.sums.get(key).copied().unwrap_or(0.0) / self.count.max(1) as f64
+    }
+}
+
+/// Mean term values of the network (or the aligned input) over `samples`, in batches of
+/// `batch_size`, without autodiff.
+pub fn evaluate(
+    model: Option<&PenModel>,
+    samples: &[TrainSample],
+    batch_size: usize,
+    weights: &LossWeights,
+    device: &Device,
+) -> Result<TermValues, TrainError> {
+    let mut means = RunningMeans::default();
+    for chunk in samples.chunks(batch_size.max(1)) {
+        let refs: Vec<&TrainSample> = chunk.iter().collect();
+        let batch = LossBatch::new(&refs, device)?;
+        let (terms, total) = batch.losses(model, weights);
+        means.add(&term_values(&terms, &total));
+    }
+    Ok(means.means())
+}

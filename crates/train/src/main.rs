@@ -1,0 +1,51 @@
+//! `train --config configs/train.toml [--resume]`: trains the physics enforcing network.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use gensim_train::{TrainConfig, TrainOptions, train};
+
+#[derive(Parser)]
+#[command(about = "Unsupervised training of the GenSim physics enforcing network")]
+struct Args {
+    /// Training config (TOML; every key has a default, unknown keys are errors).
+    #[arg(long, default_value = "configs/train.toml")]
+    config: PathBuf,
+    /// Continue the run in the config's out_dir from its last checkpoint.
+    #[arg(long)]
+    resume: bool,
+    /// Override the config's out_dir.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// No progress bars.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let run = || -> anyhow::Result<()> {
+        let mut config = TrainConfig::load(&args.config)?;
+        if let Some(out) = &args.out {
+            config.out_dir = out.clone();
+        }
+        let s = train(&config, &TrainOptions { resume: args.resume, quiet: args.quiet })?;
+        println!(
+            "{}",
+            serde_json::json!({
+                "epochs": s.epochs_done, "steps": s.steps, "bad_steps": s.bad_steps, "seconds": s.seconds,
+                "model": s.model_path, "val_arap": s.val_arap, "val_arap_pen": s.val_pen,
+                "best_epoch": s.best_epoch, "best_val": s.best_val,
+            })
+        );
+        Ok(())
+    };
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
