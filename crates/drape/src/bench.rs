@@ -7,8 +7,8 @@ use gensim_scene::{FabricLibrary, GarmentType, Mannequin, SceneSpec, generate_sc
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
 
-use crate::DrapeError;
 use crate::drape::ms;
+use crate::{DrapeError, PenRuntime};
 
 /// One row of a benchmark: medians over `runs` repetitions, milliseconds.
 #[derive(Debug, Clone, Serialize)]
@@ -178,6 +178,76 @@ pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, Drape
                 ]),
             });
         }
+    }
+    Ok(rows)
+}
+
+/// `gensim bench pen`: the network on a long skirt of each size (ARAP result of the walk pose)
+/// on a mannequin built with about `body_vertices` vertices. Medians of:
+/// `features` (closest body points, node/edge features, sampling and grouping, in Rust),
+/// `batch` (upload to the device), `encode` (the network's geometry, node and edge encoders),
+/// `forward` (the whole network, encoders included), `total` (features + batch + forward + read
+/// back), and `query_build` (the target body's closest-point structure, built once per body).
+pub fn bench_pen(
+    sizes: &[usize],
+    body_vertices: usize,
+    runs: usize,
+    pen: &PenRuntime,
+) -> Result<Vec<BenchRow>, DrapeError> {
+    use gensim_pen::{PenBatch, PenSample, SampleFeatures};
+    let spacing = (0.025 * (11_146.0 / body_vertices.max(1000) as f64).sqrt()).clamp(0.005, 0.05);
+    let m = Mannequin::build(spacing)?;
+    let target = m.body(&m.shape, &gensim_scene::Pose::library("walk")?)?;
+    let fabric = FabricLibrary::embedded().get("cotton")?;
+    let cfg = ArapConfig::default();
+    let mut rows = Vec::new();
+    for &n in sizes {
+        let g = gensim_scene::build_garment(GarmentType::SkirtLong, n, &m.shape, &m.mesh)?;
+        let prep = prepare_arap(&g.mesh, &m.mesh, &g.pins, &cfg)?;
+        let aligned = run_arap(&prep, &target, &cfg)?.positions;
+        let mut t: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
+        for _ in 0..runs.max(1) {
+            let t0 = Instant::now();
+            let body = BodyQuery::new(&target)?;
+            t.entry("query_build").or_default().push(ms(t0));
+            let t1 = Instant::now();
+            let sample = PenSample {
+                rest: &g.mesh,
+                aligned: &aligned,
+                pins: &g.pins,
+                fabric: &fabric,
+                fabric_name: Some("cotton"),
+                body: &target,
+                body_query: &body,
+            };
+            let f = SampleFeatures::new(&sample, &pen.config)?;
+            let features_ms = ms(t1);
+            let t2 = Instant::now();
+            let batch = PenBatch::new(&[&f], &pen.device)?;
+            let batch_ms = ms(t2);
+            let t3 = Instant::now();
+            let (nodes, edges) = pen.model.encode(&batch);
+            std::hint::black_box((gensim_losses::to_vec(nodes), gensim_losses::to_vec(edges)));
+            t.entry("encode").or_default().push(ms(t3));
+            let t4 = Instant::now();
+            let out = gensim_losses::to_vec(pen.model.forward(&batch).positions);
+            std::hint::black_box(out);
+            let forward_ms = ms(t4);
+            t.entry("features").or_default().push(features_ms);
+            t.entry("batch").or_default().push(batch_ms);
+            t.entry("forward").or_default().push(forward_ms);
+            t.entry("total").or_default().push(features_ms + batch_ms + forward_ms);
+        }
+        rows.push(BenchRow {
+            vertices: n,
+            runs: runs.max(1),
+            median_ms: t.into_iter().map(|(k, v)| (k.to_string(), median(v))).collect(),
+            info: BTreeMap::from([
+                ("actual_vertices".into(), g.mesh.n_vertices() as f64),
+                ("body_vertices".into(), target.n_vertices() as f64),
+                ("parameters".into(), pen.model.n_parameters() as f64),
+            ]),
+        });
     }
     Ok(rows)
 }

@@ -7,25 +7,50 @@ use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
 
-use crate::{DrapeError, DrapeInput, DrapeReport, Stages};
+use crate::{Alignment, DrapeError, DrapeInput, DrapeReport, PenRuntime, RefineConfig, Stages, refine};
+
+/// Everything a drape needs besides its input.
+#[derive(Debug, Clone)]
+pub struct DrapeOptions<'a> {
+    pub stages: Stages,
+    pub arap: ArapConfig,
+    /// The network, required when `stages.pen`.
+    pub pen: Option<&'a PenRuntime>,
+    pub refine: RefineConfig,
+}
+
+impl<'a> DrapeOptions<'a> {
+    pub fn new(stages: Stages, pen: Option<&'a PenRuntime>) -> Self {
+        Self { stages, arap: ArapConfig::default(), pen, refine: RefineConfig::default() }
+    }
+}
+
+/// What the stages produced.
+#[derive(Debug, Clone)]
+pub struct StagesResult {
+    pub positions: Vec<Vec3>,
+    pub n_handles: usize,
+    /// ARAP energy at the end of each step (ARAP only).
+    pub arap_step_energies: Option<Vec<f64>>,
+    /// Milliseconds per stage run (`lbs` or `arap`, `pen`, `refine`).
+    pub stage_ms: BTreeMap<String, f64>,
+}
 
 /// Loads the inputs, runs the stages, measures, and writes the draped garment to `out` (when
 /// given). Returns the report and the draped garment.
 pub fn drape(
     input: &DrapeInput,
     fabrics: &FabricLibrary,
-    stages: Stages,
-    arap: &ArapConfig,
+    opts: &DrapeOptions<'_>,
     out: Option<&Path>,
 ) -> Result<(DrapeReport, TriMesh), DrapeError> {
     let t0 = Instant::now();
     let scene = input.load(fabrics)?;
     let mut stage_ms = BTreeMap::new();
     stage_ms.insert("load".to_string(), ms(t0));
-    let t1 = Instant::now();
-    let (positions, n_handles, energies) = run_stages(&scene, stages, arap)?;
-    stage_ms.insert(stages.name().to_string(), ms(t1));
-    let draped = scene.garment.with_positions(positions)?;
+    let result = run_stages(&scene, opts)?;
+    stage_ms.extend(result.stage_ms);
+    let draped = scene.garment.with_positions(result.positions)?;
     if let Some(path) = out {
         let t2 = Instant::now();
         write_obj(&draped, path)?;
@@ -35,24 +60,23 @@ pub fn drape(
     // Metrics are not part of the timed pipeline.
     let metrics = scene_metrics(&scene, &draped.positions)?;
     let report = DrapeReport {
-        stages: stages.name().into(),
+        stages: opts.stages.name(),
         stage_ms,
         n_vertices: draped.n_vertices(),
-        n_handles,
+        n_handles: result.n_handles,
         metrics,
-        arap_step_energies: energies,
+        arap_step_energies: result.arap_step_energies,
     };
     Ok((report, draped))
 }
 
-/// Runs the alignment stages on a loaded scene: (positions, handle count, ARAP step energies).
-pub fn run_stages(
-    scene: &Scene,
-    stages: Stages,
-    arap: &ArapConfig,
-) -> Result<(Vec<Vec3>, usize, Option<Vec<f64>>), DrapeError> {
-    match stages {
-        Stages::Lbs => {
+/// Runs the stages on a loaded scene.
+pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult, DrapeError> {
+    let stages = opts.stages;
+    let mut stage_ms = BTreeMap::new();
+    let t = Instant::now();
+    let (mut positions, n_handles, energies) = match stages.alignment {
+        Alignment::Lbs => {
             let positions = match &scene.skin {
                 Some(skin) => {
                     let maps: Vec<_> = (0..scene.body_template.n_vertices())
@@ -65,22 +89,47 @@ pub fn run_stages(
                 }
                 None => lbs_frames(&scene.garment, &scene.body_template, &scene.body_target)?,
             };
-            Ok((positions, 0, None))
+            (positions, 0, None)
         }
-        Stages::Arap => {
-            let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, arap)?;
-            let result = run_arap(&prep, &scene.body_target, arap)?;
-            Ok((result.positions, prep.data.handles.len(), Some(result.step_energies)))
+        Alignment::Arap => {
+            let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &opts.arap)?;
+            let result = run_arap(&prep, &scene.body_target, &opts.arap)?;
+            (result.positions, prep.data.handles.len(), Some(result.step_energies))
+        }
+    };
+    stage_ms.insert(stages.alignment_name().to_string(), ms(t));
+    if stages.pen || stages.refine {
+        let t = Instant::now();
+        let body = BodyQuery::new(&scene.body_target)?;
+        let query_ms = ms(t);
+        if stages.pen {
+            let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
+            let t = Instant::now();
+            positions = rt.correct(scene, &positions, &body)?;
+            stage_ms.insert("pen".to_string(), ms(t) + query_ms);
+        }
+        if stages.refine {
+            let t = Instant::now();
+            let targets = pin_targets(scene)?;
+            let device = opts.pen.map(|p| p.device.clone()).unwrap_or_else(gensim_losses::cpu_device);
+            positions = refine(scene, &positions, &targets, &body, &opts.refine, &device)?;
+            let extra = if stages.pen { 0.0 } else { query_ms };
+            stage_ms.insert("refine".to_string(), ms(t) + extra);
         }
     }
+    Ok(StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms })
 }
 
-/// Metrics of draped positions in a scene; pin targets are the pins carried by the body (their
-/// binding to the template body, placed on the target body).
-pub fn scene_metrics(scene: &Scene, draped: &[Vec3]) -> Result<DrapeMetrics, DrapeError> {
+/// The pins carried by the body: each pin's binding to the template body, placed on the target.
+pub fn pin_targets(scene: &Scene) -> Result<Vec<Vec3>, DrapeError> {
     let template = BodyQuery::new(&scene.body_template)?;
     let bindings = bind_to_body(&scene.garment, &scene.pins, &scene.body_template, &template)?;
-    let pin_targets = place_bindings(&bindings, &scene.body_target.positions, &scene.body_target.faces);
+    Ok(place_bindings(&bindings, &scene.body_target.positions, &scene.body_target.faces))
+}
+
+/// Metrics of draped positions in a scene; pin targets as in [`pin_targets`].
+pub fn scene_metrics(scene: &Scene, draped: &[Vec3]) -> Result<DrapeMetrics, DrapeError> {
+    let pin_targets = pin_targets(scene)?;
     let body = BodyQuery::new(&scene.body_target)?;
     let ctx = MetricContext { fabric: &scene.fabric, pins: &scene.pins, pin_targets: &pin_targets };
     Ok(drape_metrics(&scene.garment, draped, &body, &ctx)?)

@@ -7,7 +7,9 @@ pub enum DrapeError {
     Scene(#[from] gensim_scene::SceneError),
     #[error(transparent)]
     Arap(#[from] gensim_arap::ArapError),
-    #[error("unknown stages '{0}' (this build has: lbs, arap)")]
+    #[error(transparent)]
+    Pen(#[from] gensim_pen::PenError),
+    #[error("unknown stages '{0}' (one of lbs, arap, then optionally +pen, then optionally +refine)")]
     UnknownStages(String),
     #[error("cannot read pins file {path}: {message}")]
     Pins { path: String, message: String },

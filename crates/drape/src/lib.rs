@@ -3,16 +3,22 @@
 
 mod bench;
 mod demo;
+mod device;
 mod drape;
 mod drape_input;
 mod drape_report;
 mod error;
+mod pen_runtime;
+mod refine;
 mod stages;
 
-pub use bench::{BenchRow, bench_arap, bench_losses, bench_query, median, walk_skirt_scene};
-pub use demo::{BODY_RGB, DemoGarment, GARMENT_RGB, run_demo};
-pub use drape::{drape, run_stages, scene_metrics};
+pub use bench::{BenchRow, bench_arap, bench_losses, bench_pen, bench_query, median, walk_skirt_scene};
+pub use demo::{BODY_RGB, DemoGarment, GARMENT_RGB, run_demo, stages_file_name};
+pub use device::pick_device;
+pub use drape::{DrapeOptions, StagesResult, drape, pin_targets, run_stages, scene_metrics};
 pub use drape_input::{DrapeInput, read_pins};
 pub use drape_report::DrapeReport;
 pub use error::DrapeError;
-pub use stages::Stages;
+pub use pen_runtime::PenRuntime;
+pub use refine::{RefineConfig, refine};
+pub use stages::{Alignment, Stages};

@@ -1,27 +1,82 @@
 use crate::DrapeError;
 
-/// Which pipeline runs. PEN-based stages arrive with the network crate.
+/// The alignment that starts a drape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Stages {
+pub enum Alignment {
     /// Direct linear blend skinning (baseline).
     Lbs,
     /// Motion-aware ARAP.
     Arap,
 }
 
+/// Which pipeline runs: an alignment, optionally the network, optionally test-time refinement.
+/// Written `lbs`, `arap`, `lbs+pen`, `arap+pen`, `arap+pen+refine`, `arap+refine`, ...
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stages {
+    pub alignment: Alignment,
+    pub pen: bool,
+    pub refine: bool,
+}
+
 impl Stages {
+    pub const LBS: Stages = Stages { alignment: Alignment::Lbs, pen: false, refine: false };
+    pub const ARAP: Stages = Stages { alignment: Alignment::Arap, pen: false, refine: false };
+    pub const ARAP_PEN: Stages = Stages { alignment: Alignment::Arap, pen: true, refine: false };
+
     pub fn parse(text: &str) -> Result<Self, DrapeError> {
-        match text {
-            "lbs" => Ok(Stages::Lbs),
-            "arap" => Ok(Stages::Arap),
-            other => Err(DrapeError::UnknownStages(other.into())),
+        let bad = || DrapeError::UnknownStages(text.into());
+        let mut parts = text.split('+');
+        let alignment = match parts.next() {
+            Some("lbs") => Alignment::Lbs,
+            Some("arap") => Alignment::Arap,
+            _ => return Err(bad()),
+        };
+        let mut s = Stages { alignment, pen: false, refine: false };
+        for p in parts {
+            match p {
+                "pen" if !s.pen && !s.refine => s.pen = true,
+                "refine" if !s.refine => s.refine = true,
+                _ => return Err(bad()),
+            }
         }
+        Ok(s)
     }
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Stages::Lbs => "lbs",
-            Stages::Arap => "arap",
+    pub fn name(self) -> String {
+        let mut n = match self.alignment {
+            Alignment::Lbs => "lbs",
+            Alignment::Arap => "arap",
+        }
+        .to_string();
+        if self.pen {
+            n.push_str("+pen");
+        }
+        if self.refine {
+            n.push_str("+refine");
+        }
+        n
+    }
+
+    /// The alignment stage's key in `stage_ms`.
+    pub fn alignment_name(self) -> &'static str {
+        match self.alignment {
+            Alignment::Lbs => "lbs",
+            Alignment::Arap => "arap",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_every_pipeline_and_rejects_others() {
+        for s in ["lbs", "arap", "lbs+pen", "arap+pen", "arap+pen+refine", "arap+refine", "lbs+pen+refine"] {
+            assert_eq!(Stages::parse(s).expect(s).name(), s);
+        }
+        for s in ["", "pen", "arap+pen+pen", "arap+refine+pen", "arap+", "ARAP"] {
+            assert!(Stages::parse(s).is_err(), "{s}");
         }
     }
 }

@@ -21,9 +21,15 @@ enum Command {
     Demo {
         #[arg(short, long, default_value = "out/demo")]
         out: PathBuf,
-        /// lbs or arap.
-        #[arg(long, default_value = "arap")]
-        stages: String,
+        /// Pipelines to run, comma separated (see `drape --stages`).
+        #[arg(long, value_delimiter = ',', default_value = "arap,arap+pen")]
+        stages: Vec<String>,
+        /// Model file (burnpack or safetensors); defaults to the shipped model.
+        #[arg(long)]
+        checkpoint: Option<PathBuf>,
+        /// cpu or gpu (gpu needs a build with `--features wgpu`).
+        #[arg(long, default_value = "cpu")]
+        device: String,
     },
     /// Drapes a garment on a target body and writes it as OBJ.
     Drape {
@@ -48,9 +54,19 @@ enum Command {
         /// Pins file: one garment vertex index per line (with --garment).
         #[arg(long)]
         pins: Option<PathBuf>,
-        /// lbs or arap.
-        #[arg(long, default_value = "arap")]
+        /// Pipeline: lbs or arap, then optionally +pen, then optionally +refine
+        /// (lbs, arap, lbs+pen, arap+pen, arap+pen+refine, arap+refine, ...).
+        #[arg(long, default_value = "arap+pen")]
         stages: String,
+        /// Iterations K of +refine (test-time minimisation of the physics energy).
+        #[arg(long, default_value_t = 100)]
+        refine_iters: usize,
+        /// Model file (burnpack or safetensors); defaults to the shipped model.
+        #[arg(long)]
+        checkpoint: Option<PathBuf>,
+        /// cpu or gpu (gpu needs a build with `--features wgpu`).
+        #[arg(long, default_value = "cpu")]
+        device: String,
         /// TOML with ARAP settings (keys of configs/arap.toml).
         #[arg(long)]
         arap_config: Option<PathBuf>,
@@ -64,6 +80,27 @@ enum Command {
     Bench {
         #[command(subcommand)]
         what: BenchWhat,
+    },
+    /// The error-against-run-time report over held-out scenes (markdown table, JSON and a plot).
+    Eval {
+        #[arg(long, default_value = "configs/eval.toml")]
+        config: PathBuf,
+        /// Override the config's out_dir.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, default_value = "cpu")]
+        device: String,
+    },
+    /// Converts a trained model (a training run folder, its checkpoint folder, or a model file)
+    /// to a model file in another format.
+    Export {
+        #[arg(long)]
+        checkpoint: PathBuf,
+        /// safetensors or burnpack.
+        #[arg(long, default_value = "safetensors")]
+        format: String,
+        #[arg(short, long)]
+        out: PathBuf,
     },
     /// Writes a scene folder (template body, target body, garment, scene.toml), or lists what
     /// scenes can be made of.
@@ -141,7 +178,23 @@ enum BenchWhat {
         #[arg(long)]
         json: bool,
     },
-    /// Forward evaluation of the six physics losses (CPU, burn-ndarray).
+    /// The physics enforcing network on long skirts (ARAP result, walk pose).
+    Pen {
+        #[arg(long, value_delimiter = ',', default_value = "3000")]
+        vertices: Vec<usize>,
+        /// Vertices of the mannequin the skirt is fitted on.
+        #[arg(long, default_value_t = 14_000)]
+        body_vertices: usize,
+        #[arg(long, default_value_t = 15)]
+        runs: usize,
+        #[arg(long)]
+        checkpoint: Option<PathBuf>,
+        #[arg(long, default_value = "cpu")]
+        device: String,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward evaluation of the six physics losses (CPU: flex and burn-ndarray).
     Losses {
         #[arg(long, value_delimiter = ',', default_value = "3000")]
         vertices: Vec<usize>,
@@ -171,6 +224,33 @@ fn load_arap_config(path: Option<&std::path::Path>) -> Result<gensim_arap::ArapC
     Ok(cfg)
 }
 
+/// The network for `--checkpoint` (a model file) or the shipped one, on `--device`.
+fn load_pen(checkpoint: Option<&std::path::Path>, device: &str) -> Result<gensim_drape::PenRuntime> {
+    let device = gensim_drape::pick_device(device)?;
+    Ok(match checkpoint {
+        Some(path) => gensim_drape::PenRuntime::load(&resolve_model(path)?, &device)?,
+        None => gensim_drape::PenRuntime::shipped(&device)?,
+    })
+}
+
+/// A model file from a path that may also be a training run folder or its checkpoint folder.
+fn resolve_model(path: &std::path::Path) -> Result<PathBuf> {
+    if path.is_dir() {
+        for dir in [path.join("checkpoint"), path.to_path_buf()] {
+            let state = dir.join("state.json");
+            if state.is_file() {
+                let text = std::fs::read_to_string(&state).with_context(|| format!("reading {}", state.display()))?;
+                let v: serde_json::Value =
+                    serde_json::from_str(&text).with_context(|| format!("in {}", state.display()))?;
+                let file = v["model_file"].as_str().context("state.json has no model_file")?;
+                return Ok(dir.join(file));
+            }
+        }
+        anyhow::bail!("{} is a folder without a checkpoint (no state.json)", path.display());
+    }
+    Ok(path.to_path_buf())
+}
+
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
@@ -183,11 +263,13 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Demo { out, stages } => {
-            let rows = gensim_drape::run_demo(&out, gensim_drape::Stages::parse(&stages)?)?;
+        Command::Demo { out, stages, checkpoint, device } => {
+            let stages = stages.iter().map(|s| gensim_drape::Stages::parse(s)).collect::<Result<Vec<_>, _>>()?;
+            let pen = if stages.iter().any(|s| s.pen) { Some(load_pen(checkpoint.as_deref(), &device)?) } else { None };
+            let rows = gensim_drape::run_demo(&out, &stages, pen.as_ref())?;
             for r in &rows {
                 println!(
-                    "{:<10} {}: {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, stretch p99 {:.3}, {:.2}% inside the body",
+                    "{:<10} {:<9} {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, stretch p99 {:.3}, {:.2}% inside the body, energy {:.3}",
                     r.garment,
                     r.stages,
                     r.n_vertices,
@@ -195,7 +277,8 @@ fn run(cli: Cli) -> Result<()> {
                     r.drape_ms,
                     r.metrics.edge_error_mm,
                     r.metrics.stretch_p99,
-                    r.metrics.collision_pct
+                    r.metrics.collision_pct,
+                    r.metrics.energy_total
                 );
             }
             println!("wrote OBJs and pictures to {}", out.display());
@@ -209,6 +292,9 @@ fn run(cli: Cli) -> Result<()> {
             garment_type,
             pins,
             stages,
+            refine_iters,
+            checkpoint,
+            device,
             arap_config,
             out,
             json,
@@ -225,10 +311,13 @@ fn run(cli: Cli) -> Result<()> {
                 },
                 _ => anyhow::bail!("give either --scene DIR or --garment, --body-template and --body-target"),
             };
-            let cfg = load_arap_config(arap_config.as_deref())?;
             let stages = gensim_drape::Stages::parse(&stages)?;
+            let pen = if stages.pen { Some(load_pen(checkpoint.as_deref(), &device)?) } else { None };
+            let mut opts = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
+            opts.arap = load_arap_config(arap_config.as_deref())?;
+            opts.refine.iterations = refine_iters;
             let fabrics = gensim_scene::FabricLibrary::embedded();
-            let (report, _) = gensim_drape::drape(&input, &fabrics, stages, &cfg, out.as_deref())?;
+            let (report, _) = gensim_drape::drape(&input, &fabrics, &opts, out.as_deref())?;
             if json {
                 println!("{}", serde_json::to_string(&report)?);
             } else {
@@ -249,11 +338,35 @@ fn run(cli: Cli) -> Result<()> {
                     gensim_drape::bench_arap(&vertices, runs, &load_arap_config(arap_config.as_deref())?)?
                 }
                 BenchWhat::Losses { vertices, runs, json: _ } => gensim_drape::bench_losses(&vertices, runs)?,
+                BenchWhat::Pen { vertices, body_vertices, runs, checkpoint, device, json: _ } => {
+                    let pen = load_pen(checkpoint.as_deref(), &device)?;
+                    gensim_drape::bench_pen(&vertices, body_vertices, runs, &pen)?
+                }
                 BenchWhat::Query { points, body_vertices, runs, json: _ } => {
                     gensim_drape::bench_query(points, body_vertices, runs)?
                 }
             };
             println!("{}", serde_json::to_string_pretty(&rows)?);
+        }
+        Command::Eval { config, out, device } => {
+            let mut cfg = gensim_train::EvalConfig::load(&config)?;
+            if let Some(out) = out {
+                cfg.out_dir = out;
+            }
+            let pen = load_pen(cfg.checkpoint.as_deref(), &device)?;
+            let rows = gensim_train::evaluate_methods(&cfg, &pen, &|msg| eprintln!("{msg}"))?;
+            let command = format!("gensim eval --config {}", config.display());
+            gensim_train::write_report(&rows, &cfg, &command, &cfg.out_dir)?;
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+            println!("wrote {}/eval.md, eval.json, error_vs_time.png", cfg.out_dir.display());
+        }
+        Command::Export { checkpoint, format, out } => {
+            let format = gensim_pen::ModelFormat::parse(&format)
+                .with_context(|| format!("unknown format '{format}' (safetensors or burnpack)"))?;
+            let device = gensim_drape::pick_device("cpu")?;
+            let (model, config) = gensim_pen::load_model(&resolve_model(&checkpoint)?, &device)?;
+            gensim_pen::save_model(&model, &config, &out, format)?;
+            println!("wrote {} ({} parameters)", out.display(), model.n_parameters());
         }
         Command::Scene { garment, vertices, pose, shape, fabric, seed, fabrics, out, list } => {
             let fabrics = match fabrics {

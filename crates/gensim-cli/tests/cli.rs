@@ -60,13 +60,34 @@ fn scene_then_drape_prints_the_json_report() {
     for f in ["body_template.obj", "body_target.obj", "garment_template.obj", "scene.toml"] {
         assert!(scene.join(f).exists(), "{f} missing");
     }
-    for stages in ["arap", "lbs"] {
+    for (stages, keys) in [
+        ("arap", &["arap"][..]),
+        ("lbs", &["lbs"][..]),
+        ("arap+pen", &["arap", "pen"][..]),
+        ("lbs+pen+refine", &["lbs", "pen", "refine"][..]),
+    ] {
         let obj = dir.join(format!("{stages}.obj"));
-        let out = gensim(&["drape", "--scene", s, "--stages", stages, "-o", obj.to_str().expect("utf-8"), "--json"]);
+        let out = gensim(&[
+            "drape",
+            "--scene",
+            s,
+            "--stages",
+            stages,
+            "--refine-iters",
+            "5",
+            "-o",
+            obj.to_str().expect("utf-8"),
+            "--json",
+        ]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
-        for key in ["load", stages, "write", "total"] {
-            assert!(v["stage_ms"][key].as_f64().is_some_and(|x| x >= 0.0), "stage_ms.{key}");
+        for key in keys.iter().chain(&["load", "write", "total"]) {
+            assert!(v["stage_ms"][key].as_f64().is_some_and(|x| x >= 0.0), "{stages}: stage_ms.{key}");
+        }
+        for absent in ["pen", "refine"] {
+            if !keys.contains(&absent) {
+                assert!(v["stage_ms"].get(absent).is_none(), "{stages}: stage {absent} did not run");
+            }
         }
         assert!(v["n_vertices"].as_u64().is_some_and(|n| n > 800));
         assert!(v["metrics"]["edge_error_mm"].as_f64().is_some_and(f64::is_finite));
@@ -116,8 +137,38 @@ fn bad_input_gives_a_message_and_a_non_zero_exit() {
         "unknown field",
     );
     fails_with(&gensim(&["scene", "--garment", "cape", "--out", &d("s")]), "unknown garment type");
+    fails_with(&gensim(&["drape", "--scene", &d("x"), "--checkpoint", &d("missing.bpk")]), "does not exist");
+    std::fs::write(dir.join("junk.bpk"), "not a model").expect("write");
+    fails_with(&gensim(&["export", "--checkpoint", &d("junk.bpk"), "-o", &d("m.safetensors")]), "junk.bpk");
+    fails_with(
+        &gensim(&["export", "--checkpoint", &d("junk.bpk"), "--format", "onnx", "-o", &d("m")]),
+        "unknown format",
+    );
     fails_with(&gensim(&["scene", "--pose", "moonwalk", "--out", &d("s")]), "unknown pose");
     fails_with(&gensim(&["scene", "--fabric", "tweed", "--out", &d("s")]), "unknown fabric");
     fails_with(&gensim(&["scene", "--vertices", "5", "--out", &d("s")]), "resolution");
     let _ = std::fs::remove_dir_all(Path::new(&dir));
+}
+
+#[test]
+fn export_converts_the_model_and_drape_reads_both_formats() {
+    let dir = tmp("export");
+    let d = |f: &str| dir.join(f).to_str().expect("utf-8").to_string();
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../checkpoints/pen.bpk");
+    let m = model.to_str().expect("utf-8");
+    for (format, file) in [("safetensors", "m.safetensors"), ("burnpack", "m.bpk")] {
+        let out = gensim(&["export", "--checkpoint", m, "--format", format, "-o", &d(file)]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let out = gensim(&["scene", "--garment", "shorts", "--vertices", "900", "--pose", "sit", "--out", &d("scene")]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut results = Vec::new();
+    for file in ["m.safetensors", "m.bpk"] {
+        let out =
+            gensim(&["drape", "--scene", &d("scene"), "--checkpoint", &d(file), "-o", &d(&format!("{file}.obj"))]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        results.push(std::fs::read_to_string(dir.join(format!("{file}.obj"))).expect("obj"));
+    }
+    assert_eq!(results[0], results[1], "both formats give the same drape");
+    let _ = std::fs::remove_dir_all(&dir);
 }

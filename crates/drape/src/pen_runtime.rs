@@ -1,0 +1,64 @@
+use std::path::Path;
+
+use burn::tensor::Device;
+use gensim_losses::to_vec;
+use gensim_mesh::{BodyQuery, Vec3};
+use gensim_pen::{PenBatch, PenConfig, PenModel, PenSample, SampleFeatures, load_model, load_model_static};
+use gensim_scene::Scene;
+
+use crate::DrapeError;
+
+/// The shipped model (`checkpoints/pen.bpk`, trained by the `train` binary), compiled in so a
+/// binary runs with no file at hand, and its config.
+/// Aligned, because the CPU backend reads the tensors in place as f32 (a plain
+/// `include_bytes!` is only byte-aligned).
+static SHIPPED_MODEL: Aligned<{ include_bytes!("../../../checkpoints/pen.bpk").len() }> =
+    Aligned(*include_bytes!("../../../checkpoints/pen.bpk"));
+
+#[repr(C, align(256))]
+struct Aligned<const N: usize>([u8; N]);
+const SHIPPED_CONFIG: &str = include_str!("../../../checkpoints/pen.toml");
+
+/// A loaded network on a device.
+#[derive(Debug, Clone)]
+pub struct PenRuntime {
+    pub model: PenModel,
+    pub config: PenConfig,
+    pub device: Device,
+}
+
+impl PenRuntime {
+    /// The model shipped in `checkpoints/`.
+    pub fn shipped(device: &Device) -> Result<Self, DrapeError> {
+        let config = PenConfig::parse(SHIPPED_CONFIG, Path::new("checkpoints/pen.toml"))?;
+        let model = load_model_static(&SHIPPED_MODEL.0, &config, device)?;
+        Ok(Self { model, config, device: device.clone() })
+    }
+
+    /// A model file written by `train` or `gensim export` (burnpack or safetensors).
+    pub fn load(path: &Path, device: &Device) -> Result<Self, DrapeError> {
+        let (model, config) = load_model(path, device)?;
+        Ok(Self { model, config, device: device.clone() })
+    }
+
+    /// Corrects `aligned` (one position per garment vertex) on the scene's target body.
+    pub fn correct(&self, scene: &Scene, aligned: &[Vec3], body: &BodyQuery) -> Result<Vec<Vec3>, DrapeError> {
+        let sample = PenSample {
+            rest: &scene.garment,
+            aligned,
+            pins: &scene.pins,
+            fabric: &scene.fabric,
+            fabric_name: Some(&scene.config.fabric),
+            body: &scene.body_target,
+            body_query: body,
+        };
+        let features = SampleFeatures::new(&sample, &self.config)?;
+        let batch = PenBatch::new(&[&features], &self.device)?;
+        let out = to_vec(self.model.forward(&batch).positions);
+        let corrected: Vec<Vec3> = out.chunks(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+        if corrected.len() != aligned.len() || corrected.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(DrapeError::Invalid("the network returned non-finite positions".into()));
+        }
+        Ok(corrected)
+    }
+}
