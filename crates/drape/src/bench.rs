@@ -187,7 +187,8 @@ pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, Drape
 /// `features` (closest body points, node/edge features, sampling and grouping, in Rust),
 /// `batch` (upload to the device), `encode` (the network's geometry, node and edge encoders),
 /// `forward` (the whole network, encoders included), `total` (features + batch + forward + read
-/// back), and `query_build` (the target body's closest-point structure, built once per body).
+/// back), `query_build` (the target body's closest-point structure, built once per body), and
+/// `features_whole_body` (features without culling the body to the garment's neighbourhood).
 pub fn bench_pen(
     sizes: &[usize],
     body_vertices: usize,
@@ -222,6 +223,11 @@ pub fn bench_pen(
             };
             let f = SampleFeatures::new(&sample, &pen.config)?;
             let features_ms = ms(t1);
+            // What body culling saves: the same features with the whole body encoded.
+            let whole = gensim_pen::PenConfig { body_margin_m: 1e3, ..pen.config.clone() };
+            let t5 = Instant::now();
+            std::hint::black_box(SampleFeatures::new(&sample, &whole)?);
+            t.entry("features_whole_body").or_default().push(ms(t5));
             let t2 = Instant::now();
             let batch = PenBatch::new(&[&f], &pen.device)?;
             let batch_ms = ms(t2);

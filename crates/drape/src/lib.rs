@@ -10,6 +10,7 @@ mod drape_report;
 mod error;
 mod pen_runtime;
 mod refine;
+mod stability;
 mod stages;
 
 pub use bench::{BenchRow, bench_arap, bench_losses, bench_pen, bench_query, median, walk_skirt_scene};
@@ -21,4 +22,5 @@ pub use drape_report::DrapeReport;
 pub use error::DrapeError;
 pub use pen_runtime::PenRuntime;
 pub use refine::{RefineConfig, refine};
+pub use stability::{StabilityRow, stability_suite};
 pub use stages::{Alignment, Stages};

@@ -90,6 +90,9 @@ enum Command {
         out: Option<PathBuf>,
         #[arg(long, default_value = "cpu")]
         device: String,
+        /// `methods` (the error-against-run-time table) or `stability` (the stability suite).
+        #[arg(long, default_value = "methods")]
+        suite: String,
     },
     /// Converts a trained model (a training run folder, its checkpoint folder, or a model file)
     /// to a model file in another format.
@@ -348,12 +351,42 @@ fn run(cli: Cli) -> Result<()> {
             };
             println!("{}", serde_json::to_string_pretty(&rows)?);
         }
-        Command::Eval { config, out, device } => {
+        Command::Eval { config, out, device, suite } => {
             let mut cfg = gensim_train::EvalConfig::load(&config)?;
             if let Some(out) = out {
                 cfg.out_dir = out;
             }
-            let pen = load_pen(cfg.checkpoint.as_deref(), &device)?;
+            let mut pen = load_pen(cfg.checkpoint.as_deref(), &device)?;
+            if let Some(k) = cfg.output_smoothing {
+                pen.model.output_smoothing = k;
+                pen.config.output_smoothing = k;
+            }
+            if suite == "stability" {
+                let rows = gensim_drape::stability_suite(&pen, false, 100)?;
+                let mut md = String::from(
+                    "# Stability suite\n\nEach case draped by `arap+pen+refine` (K = 100) on this machine's CPU. \
+                     Reproduce: `gensim eval --suite stability`.\n\n| case | outcome | vertices | ms | collision % | energy total | edge error mm |\n|---|---|---:|---:|---:|---:|---:|\n",
+                );
+                let f = |v: Option<f64>, d: usize| v.map(|x| format!("{x:.d$}")).unwrap_or_else(|| "-".into());
+                for r in &rows {
+                    md.push_str(&format!(
+                        "| {} | {} | {} | {:.0} | {} | {} | {} |\n",
+                        r.case,
+                        r.outcome,
+                        r.vertices,
+                        r.ms,
+                        f(r.collision_pct, 2),
+                        f(r.energy_total, 3),
+                        f(r.edge_error_mm, 3)
+                    ));
+                }
+                std::fs::create_dir_all(&cfg.out_dir)?;
+                std::fs::write(cfg.out_dir.join("stability.md"), md)?;
+                println!("{}", serde_json::to_string_pretty(&rows)?);
+                anyhow::ensure!(rows.iter().all(|r| r.is_acceptable()), "a stability case panicked");
+                return Ok(());
+            }
+            anyhow::ensure!(suite == "methods", "unknown suite '{suite}' (methods or stability)");
             let rows = gensim_train::evaluate_methods(&cfg, &pen, &|msg| eprintln!("{msg}"))?;
             let command = format!("gensim eval --config {}", config.display());
             gensim_train::write_report(&rows, &cfg, &command, &cfg.out_dir)?;

@@ -30,6 +30,10 @@ pub struct PenConfig {
     pub displacement_scale_m: f64,
     /// Upper clamp of w (m), so no input can throw a vertex far away.
     pub max_displacement_m: f64,
+    /// Low-pass filter of the displacement field: this many passes of averaging each vertex's
+    /// displacement with its 1-ring, then the inward normal component removed again (0 = the
+    /// decoder's displacement as is).
+    pub output_smoothing: usize,
 }
 
 impl Default for PenConfig {
@@ -45,6 +49,7 @@ impl Default for PenConfig {
             body_margin_m: 0.08,
             displacement_scale_m: 0.01,
             max_displacement_m: 0.15,
+            output_smoothing: 0,
         }
     }
 }

@@ -1,5 +1,5 @@
 use burn::module::Module;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, IndexingUpdateOp, Tensor};
 
 use crate::displacement::{Displacement, displacement};
 use crate::{EDGE_FEATURES, MessagePassing, Mlp, NODE_FEATURES, PenBatch, PenConfig, PointNetEncoder};
@@ -18,6 +18,8 @@ pub struct PenModel {
     /// s and w_max of the magnitude (not trained).
     pub displacement_scale_m: f64,
     pub max_displacement_m: f64,
+    /// Passes of the displacement low-pass filter (not trained).
+    pub output_smoothing: usize,
 }
 
 /// What a forward pass returns.
@@ -40,6 +42,7 @@ impl PenModel {
             decoder: Mlp::new(h, h, 4, device),
             displacement_scale_m: c.displacement_scale_m,
             max_displacement_m: c.max_displacement_m,
+            output_smoothing: c.output_smoothing,
         }
     }
 
@@ -67,7 +70,25 @@ impl PenModel {
             self.displacement_scale_m,
             self.max_displacement_m,
         );
-        PenOutput { positions: d.apply(batch.aligned.clone()), displacement: d }
+        if self.output_smoothing == 0 {
+            return PenOutput { positions: d.apply(batch.aligned.clone()), displacement: d };
+        }
+        let n = batch.n_vertices;
+        let mut delta = d.direction.clone() * d.magnitude.clone().reshape([n, 1]); // [N, 3]
+        let inv = batch.inv_degree.clone(); // [N, 1]
+        let ring_inv = inv.clone() / (inv + 1.0); // 1 / (degree + 1)
+        let (a, b) = (&batch.edge_a, &batch.edge_b);
+        for _ in 0..self.output_smoothing {
+            let sums = delta
+                .zeros_like()
+                .select_assign(0, a.clone(), delta.clone().select(0, b.clone()), IndexingUpdateOp::Add)
+                .select_assign(0, b.clone(), delta.clone().select(0, a.clone()), IndexingUpdateOp::Add); // [N, 3]
+            delta = (sums + delta) * ring_inv.clone();
+        }
+        // Averaging vectors of neighbouring frames can point slightly inward: project back.
+        let dn = (delta.clone() * batch.normal.clone()).sum_dim(1).clamp_max(0.0); // [N, 1]
+        delta = delta - batch.normal.clone() * dn;
+        PenOutput { positions: batch.aligned.clone() + delta, displacement: d }
     }
 
     /// Number of trained scalars.

@@ -207,3 +207,28 @@ fn bad_samples_are_errors() {
     let f = SampleFeatures::new(&s, &config).expect("features");
     assert!(f.node.iter().chain(&f.edge).all(|v| v.is_finite()));
 }
+
+#[test]
+fn smoothed_output_keeps_the_guarantees() {
+    let device = cpu_device();
+    let config = PenConfig { output_smoothing: 3, ..small_config() };
+    let scene = Scene::new(6, 24);
+    let f = scene.features(&config);
+    let model = config.init(&device);
+    let (x, _, _) = forward(&model, &f, &device);
+    for (i, p) in scene.aligned.iter().enumerate() {
+        let n = &f.normal[3 * i..3 * i + 3];
+        let dn: f64 = (0..3).map(|k| (x[3 * i + k] - p[k]) * n[k] as f64).sum();
+        assert!(dn >= -1e-6, "vertex {i}: smoothed displacement points inward ({dn})");
+    }
+    // Smoothing the zero field gives zero.
+    let mut zero = config.init(&device);
+    let h = zero.decoder.second.weight.dims()[0];
+    zero.decoder.second.weight = Param::from_tensor(Tensor::zeros([h, 4], &device));
+    zero.decoder.second.bias =
+        Some(Param::from_tensor(Tensor::from_data(TensorData::new(vec![-1e4f32, 0.0, 0.0, 0.0], [4]), &device)));
+    let (y, _, _) = forward(&zero, &f, &device);
+    for (i, p) in scene.aligned.iter().enumerate() {
+        assert!((0..3).all(|k| (y[3 * i + k] - p[k]).abs() < 1e-6));
+    }
+}

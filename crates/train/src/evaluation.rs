@@ -35,6 +35,8 @@ pub struct EvalConfig {
     pub runs: usize,
     /// Model file; the shipped model when absent.
     pub checkpoint: Option<PathBuf>,
+    /// Overrides the model's `output_smoothing` (passes of the displacement filter).
+    pub output_smoothing: Option<usize>,
     /// Where `eval.md`, `eval.json` and `error_vs_time.png` go.
     pub out_dir: PathBuf,
     pub arap: ArapConfig,
@@ -56,6 +58,7 @@ impl Default for EvalConfig {
             reference_iters: 2000,
             runs: 3,
             checkpoint: None,
+            output_smoothing: None,
             out_dir: PathBuf::from("docs/results"),
             arap: ArapConfig::default(),
         }
