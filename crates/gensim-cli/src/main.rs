@@ -27,7 +27,7 @@ enum Command {
         /// Model file (burnpack or safetensors); defaults to the shipped model.
         #[arg(long)]
         checkpoint: Option<PathBuf>,
-        /// cpu or gpu (gpu needs a build with `--features wgpu`).
+        /// cpu (burn flex), ndarray, or gpu (gpu needs a build with `--features wgpu`).
         #[arg(long, default_value = "cpu")]
         device: String,
     },
@@ -64,7 +64,7 @@ enum Command {
         /// Model file (burnpack or safetensors); defaults to the shipped model.
         #[arg(long)]
         checkpoint: Option<PathBuf>,
-        /// cpu or gpu (gpu needs a build with `--features wgpu`).
+        /// cpu (burn flex), ndarray, or gpu (gpu needs a build with `--features wgpu`).
         #[arg(long, default_value = "cpu")]
         device: String,
         /// TOML with ARAP settings (keys of configs/arap.toml).
