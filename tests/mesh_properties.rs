@@ -84,5 +84,12 @@ fn body_query_signs_match_winding_number() {
             // parry works in f32: agree to its precision.
             assert!((a.signed_distance.abs() - b.signed_distance.abs()).abs() < 1e-5, "{name}");
         }
+        // The hybrid query (grid near the body, BVH beyond) gives the same answers.
+        let hybrid = q.closest_many_hybrid(&pts, 0.03).expect("finite");
+        assert_eq!(hybrid.len(), pts.len());
+        for ((p, a), h) in pts.iter().zip(&fast).zip(&hybrid) {
+            assert!((a.signed_distance - h.signed_distance).abs() < 1e-5, "{name}: hybrid at {p:?}");
+            assert!((a.point - h.point).norm() < 1e-4, "{name}: hybrid point at {p:?}");
+        }
     }
 }

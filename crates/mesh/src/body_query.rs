@@ -150,6 +150,30 @@ impl BodyQuery {
         self.search_many(points, if max_dist.is_nan() { 0.0 } else { max_dist.max(0.0) })
     }
 
+    /// Closest points of all `points`: the grid search for those within `near_m` of the
+    /// surface, parry3d's BVH for the rest (where the grid search has to visit many empty
+    /// cells: 22–25 ms against 4.8 ms for a loose skirt's 3k vertices). Both answers are
+    /// exact up to parry's f32 arithmetic. Falls back to the grid when parry cannot take the
+    /// body (not oriented).
+    pub fn closest_many_hybrid(&self, points: &[Vec3], near_m: f64) -> Result<Vec<ClosestPoint>, MeshError> {
+        let near = self.closest_many_within(points, near_m)?;
+        let far: Vec<usize> = near.iter().enumerate().filter(|(_, c)| c.is_none()).map(|(i, _)| i).collect();
+        if far.is_empty() {
+            return Ok(near.into_iter().flatten().collect());
+        }
+        let far_points: Vec<Vec3> = far.iter().map(|&i| points[i]).collect();
+        let far_answers = if self.parry_mesh().is_some() {
+            self.closest_many_parry(&far_points)?
+        } else {
+            self.closest_many(&far_points)?
+        };
+        let mut out: Vec<Option<ClosestPoint>> = near;
+        for (&i, c) in far.iter().zip(far_answers) {
+            out[i] = Some(c);
+        }
+        Ok(out.into_iter().flatten().collect())
+    }
+
     /// Inside test (pseudo-normal sign of the closest feature).
     pub fn is_inside(&self, p: &Vec3) -> bool {
         self.closest(p).signed_distance < 0.0
