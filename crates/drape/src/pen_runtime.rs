@@ -1,7 +1,7 @@
 use std::path::Path;
 
 use burn::tensor::Device;
-use gensim_losses::to_vec;
+use gensim_losses::points;
 use gensim_mesh::{BodyQuery, Vec3};
 use gensim_pen::{PenBatch, PenConfig, PenModel, PenSample, SampleFeatures, load_model, load_model_static};
 use gensim_scene::Scene;
@@ -54,8 +54,7 @@ impl PenRuntime {
         };
         let features = SampleFeatures::new(&sample, &self.config)?;
         let batch = PenBatch::new(&[&features], &self.device)?;
-        let out = to_vec(self.model.forward(&batch).positions);
-        let corrected: Vec<Vec3> = out.chunks(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+        let corrected = points(self.model.forward(&batch).positions);
         if corrected.len() != aligned.len() || corrected.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
             return Err(DrapeError::Invalid("the network returned non-finite positions".into()));
         }

@@ -1,5 +1,5 @@
 use burn::tensor::{Device, Tensor};
-use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossWeights, physics_losses, positions, to_vec};
+use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossWeights, physics_losses, points, positions};
 use gensim_mesh::{BodyQuery, Vec3};
 use gensim_scene::Scene;
 
@@ -70,16 +70,12 @@ pub fn refine(
         let vhat = v.clone() / (1.0 - b2.powi(t));
         x = x - mhat / (vhat.sqrt() + eps) * cfg.step_m;
         if (it + 1) % cfg.contact_every.max(1) == 0 {
-            current = rows(&x);
+            current = points(x.clone());
         }
     }
-    let out = rows(&x);
+    let out = points(x);
     if out.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
         return Err(DrapeError::Invalid("refinement diverged (non-finite positions)".into()));
     }
     Ok(out)
-}
-
-fn rows(x: &Tensor<2>) -> Vec<Vec3> {
-    to_vec(x.clone()).chunks(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect()
 }

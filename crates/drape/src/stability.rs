@@ -2,7 +2,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
 
 use gensim_mesh::{TriMesh, Vec3};
-use gensim_scene::{BodySkin, FabricLibrary, GarmentType, Joint, Mannequin, Pose, Scene, SceneConfig, build_garment};
+use gensim_scene::{FabricLibrary, GarmentType, Joint, Mannequin, Pose, Scene, build_garment, mannequin_scene};
 use serde::Serialize;
 
 use crate::{DrapeError, DrapeOptions, PenRuntime, Stages, run_stages, scene_metrics};
@@ -44,13 +44,7 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
             Ok(s)
         }),
     ));
-    let pose = |list: &[(Joint, [f64; 3])]| {
-        let mut p = Pose::rest();
-        for (j, r) in list {
-            p.rotations_deg.insert(j.name().to_string(), *r);
-        }
-        p
-    };
+    let pose = Pose::from_list;
     let hip = pose(&[(Joint::LHip, [-150.0, 0.0, 0.0]), (Joint::RHip, [-150.0, 0.0, 0.0])]);
     let crossed = pose(&[(Joint::LHip, [-10.0, 0.0, -28.0]), (Joint::RHip, [10.0, 0.0, 28.0])]);
     let arms = pose(&[(Joint::LShoulder, [0.0, 0.0, -75.0]), (Joint::RShoulder, [0.0, 0.0, 75.0])]);
@@ -166,13 +160,7 @@ fn scene(
     edit: impl Fn(&mut TriMesh),
 ) -> Result<Scene, DrapeError> {
     let m = Mannequin::standard()?;
-    let g = build_garment(kind, n, &m.shape, &m.mesh)?;
-    let mut mesh = g.mesh.clone();
-    edit(&mut mesh);
-    let transforms = m.bone_transforms(&m.shape, pose)?;
-    let target = m.body(&m.shape, pose)?;
-    let config =
-        SceneConfig { garment_type: kind, fabric: fabric.into(), pins: Some(g.pins.clone()), generated_by: None };
-    let skin = BodySkin { weights: m.weights.clone(), template_to_target: transforms.to_vec() };
-    Ok(Scene::new(config, m.mesh.clone(), target, mesh, fabrics, Some(skin))?)
+    let mut g = build_garment(kind, n, &m.shape, &m.mesh)?;
+    edit(&mut g.mesh);
+    Ok(mannequin_scene(&g, &m.shape, pose, fabric, fabrics, None)?)
 }

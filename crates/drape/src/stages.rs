@@ -43,11 +43,7 @@ impl Stages {
     }
 
     pub fn name(self) -> String {
-        let mut n = match self.alignment {
-            Alignment::Lbs => "lbs",
-            Alignment::Arap => "arap",
-        }
-        .to_string();
+        let mut n = self.alignment_name().to_string();
         if self.pen {
             n.push_str("+pen");
         }

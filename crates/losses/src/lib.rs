@@ -31,4 +31,4 @@ pub use physics_losses::{LossTerms, physics_losses};
 pub use pin::pin_loss;
 pub use restrain::restrain_loss;
 pub use smoothing::smoothing_loss;
-pub use tensor_data::{cpu_device, floats, ints, ndarray_device, positions, to_vec};
+pub use tensor_data::{cpu_device, floats, ints, ndarray_device, points, positions, to_vec};

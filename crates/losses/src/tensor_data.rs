@@ -26,6 +26,11 @@ pub fn to_vec<const D: usize>(t: Tensor<D>) -> Vec<f64> {
     t.into_data().convert::<f32>().try_to_vec::<f32>().unwrap_or_default().into_iter().map(f64::from).collect()
 }
 
+/// An [n, 3] tensor's rows as points (the inverse of [`positions`]).
+pub fn points(t: Tensor<2>) -> Vec<Vec3> {
+    to_vec(t).chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect()
+}
+
 /// The default CPU device: burn's flex backend. `gensim bench losses --vertices 3000` measured
 /// the forward pass of the six losses at 1.5 ms on flex against 19–24 ms on burn-ndarray (this
 /// 2-core machine), and burn 0.22 deprecates ndarray in favour of flex.

@@ -36,4 +36,4 @@ mod scene;
 mod scene_generator;
 pub use fabric::{Fabric, FabricLibrary};
 pub use scene::{BODY_SKIN, BODY_TARGET, BODY_TEMPLATE, BodySkin, GARMENT_TEMPLATE, SCENE_TOML, Scene, SceneConfig};
-pub use scene_generator::{SceneSpec, generate_scene, parse_pose, parse_shape};
+pub use scene_generator::{SceneSpec, generate_scene, mannequin_scene, parse_pose, parse_shape};

@@ -58,7 +58,8 @@ impl Pose {
         Self { rotations_deg: BTreeMap::new(), root_translation_m: [0.0; 3] }
     }
 
-    fn from_list(list: &[(Joint, [f64; 3])]) -> Self {
+    /// The rest pose with the listed joints set (Euler degrees).
+    pub fn from_list(list: &[(Joint, [f64; 3])]) -> Self {
         let mut p = Self::rest();
         for (j, r) in list {
             p.rotations_deg.insert(j.name().to_string(), *r);

@@ -3,7 +3,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    BodyShape, BodySkin, FabricLibrary, GarmentType, Mannequin, Pose, Scene, SceneConfig, SceneError, build_garment,
+    BodyShape, BodySkin, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, Pose, Scene, SceneConfig, SceneError,
+    build_garment,
 };
 
 /// What to generate: a garment of a type and resolution on the rest mannequin (the template
@@ -55,22 +56,37 @@ pub fn generate_scene(spec: &SceneSpec, fabrics: &FabricLibrary) -> Result<Scene
     let shape = parse_shape(&spec.shape, spec.seed)?;
     let pose = parse_pose(&spec.pose, spec.seed)?;
     let garment = build_garment(spec.garment, spec.vertices, &m.shape, &m.mesh)?;
-    let transforms = m.bone_transforms(&shape, &pose)?;
-    let target = m.body(&shape, &pose)?;
+    let generated_by = format!(
+        "gensim scene --garment {} --vertices {} --pose {} --shape {} --fabric {} --seed {}",
+        spec.garment.name(),
+        spec.vertices,
+        spec.pose,
+        spec.shape,
+        spec.fabric,
+        spec.seed
+    );
+    mannequin_scene(&garment, &shape, &pose, &spec.fabric, fabrics, Some(generated_by))
+}
+
+/// The scene of a garment fitted on the rest mannequin (the template body) and the mannequin in
+/// `shape` and `pose` (the target), with its skinning for the LBS baseline.
+pub fn mannequin_scene(
+    garment: &GarmentTemplate,
+    shape: &BodyShape,
+    pose: &Pose,
+    fabric: &str,
+    fabrics: &FabricLibrary,
+    generated_by: Option<String>,
+) -> Result<Scene, SceneError> {
+    let m = Mannequin::standard()?;
+    let transforms = m.bone_transforms(shape, pose)?;
+    let target = m.body(shape, pose)?;
     let config = SceneConfig {
-        garment_type: spec.garment,
-        fabric: spec.fabric.clone(),
+        garment_type: garment.kind,
+        fabric: fabric.into(),
         pins: Some(garment.pins.clone()),
-        generated_by: Some(format!(
-            "gensim scene --garment {} --vertices {} --pose {} --shape {} --fabric {} --seed {}",
-            spec.garment.name(),
-            spec.vertices,
-            spec.pose,
-            spec.shape,
-            spec.fabric,
-            spec.seed
-        )),
+        generated_by,
     };
     let skin = BodySkin { weights: m.weights.clone(), template_to_target: transforms.to_vec() };
-    Scene::new(config, m.mesh.clone(), target, garment.mesh, fabrics, Some(skin))
+    Scene::new(config, m.mesh.clone(), target, garment.mesh.clone(), fabrics, Some(skin))
 }

@@ -5,8 +5,8 @@ use gensim_arap::{bind_to_body, place_bindings, prepare_arap, run_arap};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_pen::{PenConfig, PenSample, SampleFeatures};
 use gensim_scene::{
-    BodyShape, BodySkin, Fabric, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, POSE_NAMES, Pose, Scene,
-    SceneConfig, build_garment,
+    BodyShape, Fabric, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, POSE_NAMES, Pose, Scene, build_garment,
+    mannequin_scene,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -171,18 +171,9 @@ pub fn build_samples(
 /// baseline).
 pub fn scene_of(spec: &SampleSpec, fabrics: &FabricLibrary) -> Result<Scene, TrainError> {
     let m = Mannequin::standard()?;
-    let (shape, pose) = (shape_of(&spec.shape), pose_of(&spec.pose)?);
     let garment = build_garment(spec.garment, spec.vertices, &m.shape, &m.mesh)?;
-    let transforms = m.bone_transforms(&shape, &pose)?;
-    let target = m.body(&shape, &pose)?;
-    let config = SceneConfig {
-        garment_type: spec.garment,
-        fabric: spec.fabric.clone(),
-        pins: Some(garment.pins.clone()),
-        generated_by: Some(spec.describe()),
-    };
-    let skin = BodySkin { weights: m.weights.clone(), template_to_target: transforms.to_vec() };
-    Ok(Scene::new(config, m.mesh.clone(), target, garment.mesh, fabrics, Some(skin))?)
+    let (shape, pose) = (shape_of(&spec.shape), pose_of(&spec.pose)?);
+    Ok(mannequin_scene(&garment, &shape, &pose, &spec.fabric, fabrics, Some(spec.describe()))?)
 }
 
 impl SampleSpec {
