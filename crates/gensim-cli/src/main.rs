@@ -117,13 +117,25 @@ enum Command {
         /// Target pose: a library pose or `random`.
         #[arg(long, default_value = "walk")]
         pose: String,
-        /// Target shape: `default`, `random` or `girth:FACTOR`.
+        /// Target shape: `default`, `random` or `girth:FACTOR` (mannequin); `default` or
+        /// `random` (a seeded adult phenotype) for Anny.
         #[arg(long, default_value = "default")]
         shape: String,
         #[arg(long, default_value = "cotton")]
         fabric: String,
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Body: `mannequin` (procedural, offline) or `anny` (MakeHuman, needs
+        /// scripts/fetch-assets.sh).
+        #[arg(long, default_value = "mannequin")]
+        body: String,
+        /// A BVH clip with CMU joint names (e.g. assets/cmu-bvh/01_01.bvh): the target body is
+        /// its --frame, retargeted (Anny only; replaces --pose).
+        #[arg(long)]
+        motion: Option<PathBuf>,
+        /// Frame of --motion (0-based).
+        #[arg(long, default_value_t = 0, requires = "motion")]
+        frame: usize,
         /// Fabric library to check the fabric against (defaults to the embedded configs/fabrics.toml).
         #[arg(long)]
         fabrics: Option<PathBuf>,
@@ -401,7 +413,7 @@ fn run(cli: Cli) -> Result<()> {
             gensim_pen::save_model(&model, &config, &out, format)?;
             println!("wrote {} ({} parameters)", out.display(), model.n_parameters());
         }
-        Command::Scene { garment, vertices, pose, shape, fabric, seed, fabrics, out, list } => {
+        Command::Scene { garment, vertices, pose, shape, fabric, seed, body, motion, frame, fabrics, out, list } => {
             let fabrics = match fabrics {
                 Some(p) => gensim_scene::FabricLibrary::load(&p)?,
                 None => gensim_scene::FabricLibrary::embedded(),
@@ -409,14 +421,46 @@ fn run(cli: Cli) -> Result<()> {
             if list {
                 println!("garment types: {}", gensim_scene::GarmentType::ALL.map(|g| g.name()).join(", "));
                 println!("poses: {}, random", gensim_scene::POSE_NAMES.join(", "));
-                println!("shapes: default, random, girth:FACTOR");
+                println!("shapes: default, random, girth:FACTOR (mannequin); default, random (anny)");
+                println!("bodies: mannequin, anny (scripts/fetch-assets.sh; --motion CLIP.bvh --frame N)");
                 println!("fabrics: {}", fabrics.names().join(", "));
                 return Ok(());
             }
             let out = out.context("--out is required")?;
             let kind = gensim_scene::GarmentType::from_name(&garment)?;
-            let spec = gensim_scene::SceneSpec { garment: kind, vertices, pose, shape, fabric, seed };
-            let scene = gensim_scene::generate_scene(&spec, &fabrics)?;
+            let scene = match body.as_str() {
+                "mannequin" => {
+                    if motion.is_some() {
+                        anyhow::bail!("--motion needs --body anny (the mannequin takes library or random poses)");
+                    }
+                    let spec = gensim_scene::SceneSpec { garment: kind, vertices, pose, shape, fabric, seed };
+                    gensim_scene::generate_scene(&spec, &fabrics)?
+                }
+                "anny" => {
+                    let generated_by = format!(
+                        "gensim scene --body anny --garment {garment} --vertices {vertices} {} --shape {shape} --fabric {fabric} --seed {seed}",
+                        match &motion {
+                            Some(m) => format!("--motion {} --frame {frame}", m.display()),
+                            None => format!("--pose {pose}"),
+                        }
+                    );
+                    let motion = match &motion {
+                        Some(path) => gensim_import::AnnyMotion::from_bvh_file(path, frame)?,
+                        None => gensim_import::AnnyMotion::Pose(gensim_scene::parse_pose(&pose, seed)?),
+                    };
+                    let target_shape = match shape.as_str() {
+                        "default" => gensim_import::Phenotype::default(),
+                        "random" => gensim_train::phenotype_of(&format!("random:{seed}")),
+                        other => anyhow::bail!("unknown Anny shape '{other}' (known: default, random)"),
+                    };
+                    let anny = gensim_import::shared_anny()?;
+                    let template = anny.body(&gensim_import::Phenotype::default())?;
+                    let target = anny.body(&target_shape)?;
+                    let g = gensim_import::anny_garment(kind, vertices, &template)?;
+                    gensim_import::anny_scene(&g, &template, &target, &motion, &fabric, &fabrics, Some(generated_by))?
+                }
+                other => anyhow::bail!("unknown body '{other}' (known: mannequin, anny)"),
+            };
             scene.write(&out)?;
             println!(
                 "wrote scene {} (garment {} vertices, {} pins; body {} vertices)",

@@ -255,7 +255,7 @@ pub fn build_garment(
 
 /// Moves garment vertices that are inside the body or closer than [`MIN_CLEARANCE_M`] out along
 /// the body normal.
-fn push_outside(mesh: &mut TriMesh, body: &TriMesh) -> Result<(), SceneError> {
+pub fn push_outside(mesh: &mut TriMesh, body: &TriMesh) -> Result<(), SceneError> {
     let q = BodyQuery::new(body)?;
     for _ in 0..3 {
         let cps = q.closest_many(&mesh.positions)?;

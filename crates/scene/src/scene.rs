@@ -80,7 +80,8 @@ impl Scene {
             None => find_pins(config.garment_type, &garment),
         };
         if let Some(s) = &skin
-            && (s.weights.len() != body_template.n_vertices() || s.template_to_target.len() != crate::N_JOINTS)
+            && (s.weights.len() != body_template.n_vertices()
+                || s.weights.joints.iter().flatten().any(|&j| j as usize >= s.template_to_target.len()))
         {
             return Err(SceneError::Invalid("body_skin.json does not match the template body".into()));
         }

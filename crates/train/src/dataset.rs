@@ -4,6 +4,7 @@ use std::sync::Arc;
 use gensim_arap::{bind_to_body, place_bindings, prepare_arap, run_arap};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_pen::{PenConfig, PenSample, SampleFeatures};
+use gensim_import::{AnnyBody, AnnyMotion, Phenotype, anny_garment, anny_scene, pose_on_anny, shared_anny};
 use gensim_scene::{
     BodyShape, Fabric, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, POSE_NAMES, Pose, Scene, build_garment,
     mannequin_scene,
@@ -31,6 +32,24 @@ pub struct SampleSpec {
     pub pose: String,
     /// `default` or `random:SEED`.
     pub shape: String,
+    /// Which body: the procedural mannequin or the Anny (MakeHuman) body.
+    pub body: BodySource,
+}
+
+/// The body a scene is drawn on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BodySource {
+    Mannequin,
+    Anny,
+}
+
+impl BodySource {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Mannequin => "mannequin",
+            Self::Anny => "anny",
+        }
+    }
 }
 
 /// One training or validation scene, with everything the network and the losses need.
@@ -74,7 +93,13 @@ pub fn draw_specs(config: &TrainConfig, split: Split) -> Result<Vec<SampleSpec>,
         } else {
             "default".into()
         };
-        specs.push(SampleSpec { garment, vertices, fabric, pose, shape });
+        // Drawn only when Anny is in the mix, so offline configs keep their scenes.
+        let body = if d.anny_share > 0.0 && rng.random_bool(d.anny_share.min(1.0)) {
+            BodySource::Anny
+        } else {
+            BodySource::Mannequin
+        };
+        specs.push(SampleSpec { garment, vertices, fabric, pose, shape, body });
     }
     Ok(specs)
 }
@@ -88,6 +113,82 @@ pub fn pose_of(text: &str) -> Result<Pose, TrainError> {
         Ok(Pose::rest().lerp(&Pose::random(seed), strength))
     } else {
         Ok(Pose::library(text)?)
+    }
+}
+
+/// The Anny phenotype of a shape string: `random:SEED` draws an adult, else the default.
+pub fn phenotype_of(text: &str) -> Phenotype {
+    match text.strip_prefix("random:").and_then(|s| s.parse::<u64>().ok()) {
+        Some(seed) => Phenotype::random_adult(&mut ChaCha8Rng::seed_from_u64(seed)),
+        None => Phenotype::default(),
+    }
+}
+
+/// Template body, target body and garment of a spec.
+pub struct SpecGeometry {
+    pub template: Arc<TriMesh>,
+    pub target: TriMesh,
+    pub garment: Arc<GarmentTemplate>,
+}
+
+/// Garments built once per (body, type, resolution), and the template bodies.
+pub struct GarmentStore {
+    garments: HashMap<(BodySource, GarmentType, usize), Arc<GarmentTemplate>>,
+    mannequin: Arc<TriMesh>,
+    anny: Option<(Arc<AnnyBody>, Arc<TriMesh>)>,
+}
+
+impl GarmentStore {
+    pub fn new(specs: &[SampleSpec]) -> Result<Self, TrainError> {
+        let m = Mannequin::standard()?;
+        let anny = if specs.iter().any(|s| s.body == BodySource::Anny) {
+            let body = shared_anny()?.body(&Phenotype::default())?;
+            let mesh = Arc::new(body.mesh.clone());
+            Some((Arc::new(body), mesh))
+        } else {
+            None
+        };
+        let mut garments = HashMap::new();
+        for s in specs {
+            if let std::collections::hash_map::Entry::Vacant(e) = garments.entry((s.body, s.garment, s.vertices)) {
+                let g = match (&anny, s.body) {
+                    (Some((a, _)), BodySource::Anny) => anny_garment(s.garment, s.vertices, a)?,
+                    _ => build_garment(s.garment, s.vertices, &m.shape, &m.mesh)?,
+                };
+                e.insert(Arc::new(g));
+            }
+        }
+        Ok(Self { garments, mannequin: Arc::new(m.mesh.clone()), anny })
+    }
+
+    /// The Anny template body (when the specs use it).
+    pub fn anny_template(&self) -> Option<&AnnyBody> {
+        self.anny.as_ref().map(|(b, _)| b.as_ref())
+    }
+
+    pub fn template_mesh(&self, body: BodySource) -> Arc<TriMesh> {
+        match (&self.anny, body) {
+            (Some((_, mesh)), BodySource::Anny) => mesh.clone(),
+            _ => self.mannequin.clone(),
+        }
+    }
+
+    pub fn garment(&self, spec: &SampleSpec) -> Arc<GarmentTemplate> {
+        self.garments[&(spec.body, spec.garment, spec.vertices)].clone()
+    }
+
+    /// Template, target and garment of a spec.
+    pub fn geometry(&self, spec: &SampleSpec) -> Result<SpecGeometry, TrainError> {
+        let pose = pose_of(&spec.pose)?;
+        let target = match (self.anny_template(), spec.body) {
+            (Some(_), BodySource::Anny) => {
+                let body = shared_anny()?.body(&phenotype_of(&spec.shape))?;
+                let (g, t) = pose_on_anny(&body, &pose)?;
+                body.posed(&body.bone_transforms(&g, &t)?)?
+            }
+            _ => Mannequin::standard()?.body(&shape_of(&spec.shape), &pose)?,
+        };
+        Ok(SpecGeometry { template: self.template_mesh(spec.body), target, garment: self.garment(spec) })
     }
 }
 
@@ -107,12 +208,11 @@ pub fn build_samples(
     fabrics: &FabricLibrary,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<TrainSample>, TrainError> {
-    let m = Mannequin::standard()?;
-    let template_query = BodyQuery::new(&m.mesh)?;
-    let mut garments: HashMap<(GarmentType, usize), Arc<GarmentTemplate>> = HashMap::new();
-    for s in specs {
-        if let std::collections::hash_map::Entry::Vacant(e) = garments.entry((s.garment, s.vertices)) {
-            e.insert(Arc::new(build_garment(s.garment, s.vertices, &m.shape, &m.mesh)?));
+    let store = GarmentStore::new(specs)?;
+    let mut template_queries = HashMap::new();
+    for body in [BodySource::Mannequin, BodySource::Anny] {
+        if specs.iter().any(|s| s.body == body) {
+            template_queries.insert(body, BodyQuery::new(&store.template_mesh(body))?);
         }
     }
     let cache = ArapCache::new(&config.data.cache_dir);
@@ -120,27 +220,26 @@ pub fn build_samples(
     specs
         .par_iter()
         .map(|spec| {
-            let g = &garments[&(spec.garment, spec.vertices)];
+            let SpecGeometry { template, target: body, garment: g } = store.geometry(spec)?;
             let fabric = fabrics.get(&spec.fabric)?;
-            let body = m.body(&shape_of(&spec.shape), &pose_of(&spec.pose)?)?;
             let key = CacheKey::new()
                 .points(&g.mesh.positions)
                 .indices(g.mesh.faces.iter().flatten().copied())
                 .indices(g.pins.iter().copied())
-                .points(&m.mesh.positions)
+                .points(&template.positions)
                 .points(&body.positions)
                 .text(&arap_text)
                 .finish();
             let aligned = match cache.get(&key, g.mesh.n_vertices()) {
                 Some(a) => a,
                 None => {
-                    let prep = prepare_arap(&g.mesh, &m.mesh, &g.pins, &config.arap)?;
+                    let prep = prepare_arap(&g.mesh, &template, &g.pins, &config.arap)?;
                     let a = run_arap(&prep, &body, &config.arap)?.positions;
                     let _ = cache.put(&key, &a);
                     a
                 }
             };
-            let bindings = bind_to_body(&g.mesh, &g.pins, &m.mesh, &template_query)?;
+            let bindings = bind_to_body(&g.mesh, &g.pins, &template, &template_queries[&spec.body])?;
             let pin_targets = place_bindings(&bindings, &body.positions, &body.faces);
             let query = BodyQuery::new(&body)?;
             let sample = PenSample {
@@ -167,17 +266,37 @@ pub fn build_samples(
         .collect()
 }
 
-/// The scene kit's scene of a spec (template = rest mannequin, with its skinning for the LBS
-/// baseline).
+/// The scene kit's scene of a spec (template = the rest mannequin or the default Anny body, with
+/// the skinning for the LBS baseline where it applies).
 pub fn scene_of(spec: &SampleSpec, fabrics: &FabricLibrary) -> Result<Scene, TrainError> {
-    let m = Mannequin::standard()?;
-    let garment = build_garment(spec.garment, spec.vertices, &m.shape, &m.mesh)?;
-    let (shape, pose) = (shape_of(&spec.shape), pose_of(&spec.pose)?);
-    Ok(mannequin_scene(&garment, &shape, &pose, &spec.fabric, fabrics, Some(spec.describe()))?)
+    let pose = pose_of(&spec.pose)?;
+    match spec.body {
+        BodySource::Mannequin => {
+            let m = Mannequin::standard()?;
+            let garment = build_garment(spec.garment, spec.vertices, &m.shape, &m.mesh)?;
+            Ok(mannequin_scene(&garment, &shape_of(&spec.shape), &pose, &spec.fabric, fabrics, Some(spec.describe()))?)
+        }
+        BodySource::Anny => {
+            let anny = shared_anny()?;
+            let template = anny.body(&Phenotype::default())?;
+            let target = anny.body(&phenotype_of(&spec.shape))?;
+            let garment = anny_garment(spec.garment, spec.vertices, &template)?;
+            let motion = AnnyMotion::Pose(pose);
+            Ok(anny_scene(&garment, &template, &target, &motion, &spec.fabric, fabrics, Some(spec.describe()))?)
+        }
+    }
 }
 
 impl SampleSpec {
     pub fn describe(&self) -> String {
-        format!("{} {}v {} pose {} shape {}", self.garment.name(), self.vertices, self.fabric, self.pose, self.shape)
+        format!(
+            "{} {}v {} on {} pose {} shape {}",
+            self.garment.name(),
+            self.vertices,
+            self.fabric,
+            self.body.name(),
+            self.pose,
+            self.shape
+        )
     }
 }

@@ -11,6 +11,8 @@ pub enum TrainError {
     #[error(transparent)]
     Scene(#[from] gensim_scene::SceneError),
     #[error(transparent)]
+    Import(#[from] gensim_import::ImportError),
+    #[error(transparent)]
     Arap(#[from] gensim_arap::ArapError),
     #[error(transparent)]
     Mesh(#[from] gensim_mesh::MeshError),

@@ -25,6 +25,8 @@ pub struct EvalConfig {
     pub library_pose_share: f64,
     pub pose_strength: [f64; 2],
     pub random_shape_share: f64,
+    /// Share of scenes on the Anny body (needs `scripts/fetch-assets.sh`).
+    pub anny_share: f64,
     /// Pipelines without refinement.
     pub methods: Vec<String>,
     /// K of the `arap+pen+refine` rows.
@@ -53,6 +55,7 @@ impl Default for EvalConfig {
             library_pose_share: 0.3,
             pose_strength: [0.3, 0.8],
             random_shape_share: 0.7,
+            anny_share: 0.0,
             methods: ["lbs", "arap", "lbs+pen", "arap+pen"].map(String::from).to_vec(),
             refine_iters: vec![10, 100, 1000],
             reference_iters: 2000,
@@ -116,6 +119,7 @@ pub fn evaluate_methods(
             library_pose_share: config.library_pose_share,
             pose_strength: config.pose_strength,
             random_shape_share: config.random_shape_share,
+            anny_share: config.anny_share,
             ..DataConfig::default()
         },
         ..TrainConfig::default()

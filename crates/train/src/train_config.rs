@@ -46,6 +46,10 @@ pub struct DataConfig {
     pub pose_strength: [f64; 2],
     /// Share of scenes with a random body shape (the rest keep the default shape).
     pub random_shape_share: f64,
+    /// Share of scenes on the Anny (MakeHuman) body instead of the mannequin: template = the
+    /// default Anny phenotype, target = a random adult phenotype (or the default) in the pose.
+    /// Needs `scripts/fetch-assets.sh`; 0 keeps everything offline.
+    pub anny_share: f64,
     /// ARAP results are cached here, keyed by a hash of their inputs.
     pub cache_dir: PathBuf,
 }
@@ -93,6 +97,7 @@ impl Default for DataConfig {
             library_pose_share: 0.3,
             pose_strength: [0.3, 0.8],
             random_shape_share: 0.7,
+            anny_share: 0.0,
             cache_dir: PathBuf::from("runs/cache/arap"),
         }
     }
