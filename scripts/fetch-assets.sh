@@ -33,10 +33,19 @@ if [ -f "$dest/$ANNY_WHEEL" ] && [ "$(sha256sum "$dest/$ANNY_WHEEL" | cut -d' ' 
   echo "anny: $dest/$ANNY_WHEEL already present (checksum ok)"
 else
   pip=$(command -v pip3 || command -v pip || true)
-  [ -n "$pip" ] || fail "pip is not installed (needed to download the anny wheel from PyPI)"
-  echo "anny: pip download --no-deps anny==0.6.2"
-  "$pip" download --quiet --no-deps --only-binary=:all: anny==0.6.2 -d "$tmp" \
-    || fail "could not download anny==0.6.2 from PyPI (is the registry reachable?)"
+  if [ -n "$pip" ]; then
+    echo "anny: pip download --no-deps anny==0.6.2"
+    "$pip" download --quiet --no-deps --only-binary=:all: anny==0.6.2 -d "$tmp" \
+      || fail "could not download anny==0.6.2 from PyPI (is the registry reachable?)"
+  else
+    # No pip: ask PyPI's JSON API for the wheel's address and fetch it with curl.
+    command -v curl >/dev/null || fail "neither pip nor curl is installed (needed to download anny from PyPI)"
+    echo "anny: pip not found; fetching the wheel from PyPI with curl"
+    url=$(curl -fsSL https://pypi.org/pypi/anny/0.6.2/json | grep -o "https://files.pythonhosted.org/[^\"]*/$ANNY_WHEEL" | head -n1) \
+      || fail "could not reach PyPI (https://pypi.org/pypi/anny/0.6.2/json)"
+    [ -n "$url" ] || fail "PyPI lists no $ANNY_WHEEL"
+    curl -fsSL -o "$tmp/$ANNY_WHEEL" "$url" || fail "could not download $url"
+  fi
   [ -f "$tmp/$ANNY_WHEEL" ] || fail "pip did not produce $ANNY_WHEEL"
   verify "$tmp/$ANNY_WHEEL" "$ANNY_SHA256"
   mv "$tmp/$ANNY_WHEEL" "$dest/$ANNY_WHEEL"

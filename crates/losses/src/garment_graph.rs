@@ -1,6 +1,6 @@
 use burn::tensor::{Device, Int, Tensor};
 use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
-use gensim_metrics::{boundary_vertices, hinge_cos_sin};
+use gensim_metrics::{boundary_vertices, hinge_cos_sin, hinge_stiffness};
 use gensim_scene::Fabric;
 
 use crate::{LossError, floats, ints, positions};
@@ -155,7 +155,7 @@ impl GarmentGraph {
                 hc.push(cos0);
                 hs.push(sin0);
                 let area = areas[h.faces[0] as usize] + areas[h.faces[1] as usize];
-                let k = 3.0 * g.fabric.bending_stiffness_nm * (p(b) - p(a)).norm_squared() / area.max(1e-18);
+                let k = hinge_stiffness(g.fabric.bending_stiffness_nm, (p(b) - p(a)).norm_squared(), area);
                 bw.push(2.0 * k * g_inv);
             }
             let boundary = boundary_vertices(m, &topo);

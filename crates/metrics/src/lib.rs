@@ -14,7 +14,8 @@ pub use drape_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 pub use edge_metrics::{EdgeMetrics, edge_metrics};
 pub use loss_weights::LossWeights;
 pub use physics_terms::{
-    BodyContact, GRAVITY, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, PhysicsTerms, boundary_vertices, hinge_cos_sin,
+    BodyContact, GRAVITY, HINGE_AREA_FLOOR, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, PhysicsTerms, boundary_vertices,
+    hinge_cos_sin, hinge_stiffness,
     physics_terms,
 };
 pub use vertex_distance::{VertexDistance, vertex_distance};

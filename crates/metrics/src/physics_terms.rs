@@ -45,6 +45,17 @@ pub struct BodyContact {
     pub normal: Vec3,
 }
 
+/// Hinges whose two faces together have less area than this times the squared hinge length are
+/// treated as if they had that area (slivers from surface extraction would otherwise weigh
+/// billions of times more than a regular hinge).
+pub const HINGE_AREA_FLOOR: f64 = 0.1;
+
+/// Discrete-shells hinge stiffness k = 3 k_b |e|² / A, with A = the two faces' rest area floored
+/// at [`HINGE_AREA_FLOOR`] · |e|²: at most 30 k_b.
+pub fn hinge_stiffness(bending_stiffness_nm: f64, edge_len_sq: f64, area: f64) -> f64 {
+    3.0 * bending_stiffness_nm * edge_len_sq / area.max(HINGE_AREA_FLOOR * edge_len_sq).max(1e-18)
+}
+
 /// # Parameters
 /// - `rest`: in, the garment template (#V).
 /// - `x`: in, #V deformed positions.
@@ -102,7 +113,7 @@ pub fn physics_terms(
             let (cos0, sin0) = hinge_cos_sin(r[a], r[b], r[c], r[d]);
             let (cos1, sin1) = hinge_cos_sin(x[a], x[b], x[c], x[d]);
             let area = areas[h.faces[0] as usize] + areas[h.faces[1] as usize];
-            let k = 3.0 * fabric.bending_stiffness_nm * (r[b] - r[a]).norm_squared() / area.max(1e-18);
+            let k = hinge_stiffness(fabric.bending_stiffness_nm, (r[b] - r[a]).norm_squared(), area);
             k * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0))
         })
         .sum();
@@ -172,4 +183,18 @@ pub fn boundary_vertices(mesh: &TriMesh, topo: &Topology) -> Vec<bool> {
         }
     }
     b
+}
+
+#[cfg(test)]
+mod hinge_tests {
+    use super::*;
+
+    #[test]
+    fn sliver_hinges_are_floored() {
+        let regular = hinge_stiffness(1e-5, 1e-4, 0.87e-4);
+        assert!((regular - 3.0 * 1e-5 / 0.87).abs() < 1e-12);
+        let sliver = hinge_stiffness(1e-5, 1e-4, 1e-13);
+        assert!((sliver - 30.0 * 1e-5).abs() < 1e-12 && sliver.is_finite());
+        assert!(hinge_stiffness(1e-5, 0.0, 0.0).is_finite());
+    }
 }
