@@ -172,3 +172,55 @@ fn export_converts_the_model_and_drape_reads_both_formats() {
     assert_eq!(results[0], results[1], "both formats give the same drape");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Needs `scripts/fetch-assets.sh` (the README test command runs it first).
+#[test]
+fn anny_scene_from_a_cmu_frame_drapes() {
+    let dir = tmp("anny");
+    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/cmu-bvh/01_01.bvh");
+    assert!(clip.exists(), "{} is missing: run scripts/fetch-assets.sh", clip.display());
+    let scene = dir.join("scene");
+    let out = gensim(&[
+        "scene",
+        "--body",
+        "anny",
+        "--motion",
+        clip.to_str().expect("path"),
+        "--frame",
+        "120",
+        "--garment",
+        "skirt-long",
+        "--vertices",
+        "1500",
+        "--out",
+        scene.to_str().expect("path"),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let target = std::fs::read_to_string(scene.join("body_target.obj")).expect("target");
+    assert_eq!(target.lines().filter(|l| l.starts_with("v ")).count(), 13_380);
+    let toml = std::fs::read_to_string(scene.join("scene.toml")).expect("scene.toml");
+    assert!(toml.contains("--frame 120"), "{toml}");
+    let draped = dir.join("draped.obj");
+    let out =
+        gensim(&["drape", "--scene", scene.to_str().expect("path"), "-o", draped.to_str().expect("path"), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert!(report["metrics"]["energy_total"].as_f64().is_some_and(f64::is_finite));
+    // Out-of-range frames and clips on the mannequin are clear errors.
+    let bad = gensim(&[
+        "scene",
+        "--body",
+        "anny",
+        "--motion",
+        clip.to_str().expect("path"),
+        "--frame",
+        "99999",
+        "--out",
+        dir.join("bad").to_str().expect("path"),
+    ]);
+    fails_with(&bad, "out of range");
+    let bad =
+        gensim(&["scene", "--motion", clip.to_str().expect("path"), "--out", dir.join("bad2").to_str().expect("path")]);
+    fails_with(&bad, "--body anny");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -54,7 +54,9 @@ impl AnnyBody {
         if global.len() != self.n_bones() {
             return Err(ImportError::Invalid(format!("{} rotations for {} bones", global.len(), self.n_bones())));
         }
-        if !root_translation.iter().all(|x| x.is_finite()) || !global.iter().all(|q| q.coords.iter().all(|x| x.is_finite())) {
+        if !root_translation.iter().all(|x| x.is_finite())
+            || !global.iter().all(|q| q.coords.iter().all(|x| x.is_finite()))
+        {
             return Err(ImportError::Invalid("pose has non-finite values".into()));
         }
         let mut posed = vec![Vec3::zeros(); self.n_bones()];

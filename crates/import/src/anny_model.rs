@@ -36,7 +36,10 @@ fn parse_obj(text: &str, file: &str) -> Result<(Vec<Vec3>, Vec<Vec<u32>>), Impor
         let mut it = line.split_whitespace();
         match it.next() {
             Some("v") => {
-                let c: Vec<f64> = it.take(3).map(|s| s.parse::<f64>()).collect::<Result<_, _>>()
+                let c: Vec<f64> = it
+                    .take(3)
+                    .map(|s| s.parse::<f64>())
+                    .collect::<Result<_, _>>()
                     .map_err(|_| ImportError::parse(file, i + 1, "bad vertex"))?;
                 if c.len() != 3 || !c.iter().all(|x| x.is_finite()) {
                     return Err(ImportError::parse(file, i + 1, "bad vertex"));
@@ -83,7 +86,9 @@ fn parse_weights(json: &str, file: &str, rig: &AnnyRig, n_body: usize) -> Result
     let w = root.get("weights").and_then(Value::as_object).ok_or_else(|| ImportError::parse(file, 1, "no weights"))?;
     let mut rows = vec![vec![0.0; rig.bones.len()]; n_body];
     for (bone, list) in w {
-        let b = rig.index_of(bone).ok_or_else(|| ImportError::parse(file, 0, format!("weights for unknown bone {bone}")))?;
+        let b = rig
+            .index_of(bone)
+            .ok_or_else(|| ImportError::parse(file, 0, format!("weights for unknown bone {bone}")))?;
         for e in list.as_array().into_iter().flatten() {
             let (Some(v), Some(x)) = (e.get(0).and_then(Value::as_u64), e.get(1).and_then(Value::as_f64)) else {
                 return Err(ImportError::parse(file, 0, format!("bone {bone}: bad weight entry")));
@@ -109,7 +114,9 @@ impl AnnyModel {
         let groups = parse_groups(&z.read_text(&groups_name)?, &groups_name)?;
         let n_body = match groups.get("body").map(Vec::as_slice) {
             Some([(0, hi)]) if *hi < base.len() => hi + 1,
-            other => return Err(ImportError::Invalid(format!("base mesh body group is not one leading range: {other:?}"))),
+            other => {
+                return Err(ImportError::Invalid(format!("base mesh body group is not one leading range: {other:?}")));
+            }
         };
         let mut faces = Vec::new();
         for p in polys.iter().filter(|p| p.iter().all(|&v| (v as usize) < n_body)) {
@@ -129,13 +136,19 @@ impl AnnyModel {
     }
 
     fn target(&self, name: &str) -> Result<Arc<MakeHumanTarget>, ImportError> {
-        if let Some(t) = self.targets.lock().map_err(|_| ImportError::Invalid("target cache poisoned".into()))?.get(name) {
+        if let Some(t) =
+            self.targets.lock().map_err(|_| ImportError::Invalid("target cache poisoned".into()))?.get(name)
+        {
             return Ok(t.clone());
         }
         let entry = format!("{DATA}/targets/macrodetails/{name}");
-        let text = self.wheel.lock().map_err(|_| ImportError::Invalid("wheel lock poisoned".into()))?.read_text(&entry)?;
+        let text =
+            self.wheel.lock().map_err(|_| ImportError::Invalid("wheel lock poisoned".into()))?.read_text(&entry)?;
         let t = Arc::new(MakeHumanTarget::parse(&text, &entry, self.base.len())?);
-        self.targets.lock().map_err(|_| ImportError::Invalid("target cache poisoned".into()))?.insert(name.into(), t.clone());
+        self.targets
+            .lock()
+            .map_err(|_| ImportError::Invalid("target cache poisoned".into()))?
+            .insert(name.into(), t.clone());
         Ok(t)
     }
 

@@ -36,7 +36,8 @@ fn anchor(bone: &str, end: &str, v: &Value, file: &str) -> Result<JointAnchor, I
             v.get("cube_name").and_then(Value::as_str).ok_or_else(|| bad("CUBE without cube_name"))?.to_string(),
         )),
         Some("MEAN") => {
-            let idx = v.get("vertex_indices").and_then(Value::as_array).ok_or_else(|| bad("MEAN without vertex_indices"))?;
+            let idx =
+                v.get("vertex_indices").and_then(Value::as_array).ok_or_else(|| bad("MEAN without vertex_indices"))?;
             let idx: Option<Vec<usize>> = idx.iter().map(|x| x.as_u64().map(|i| i as usize)).collect();
             let idx = idx.ok_or_else(|| bad("bad vertex index"))?;
             if idx.is_empty() {
@@ -112,7 +113,9 @@ impl AnnyRig {
                 }
                 JointAnchor::Mean(idx) => {
                     for &v in idx {
-                        sum += *positions.get(v).ok_or_else(|| ImportError::Invalid(format!("rig vertex {v} out of range")))?;
+                        sum += *positions
+                            .get(v)
+                            .ok_or_else(|| ImportError::Invalid(format!("rig vertex {v} out of range")))?;
                         n += 1;
                     }
                 }
@@ -144,7 +147,12 @@ mod tests {
         let rig = AnnyRig::parse(RIG, "rig.json").expect("parse");
         assert_eq!(rig.bones[0].name, "Root");
         assert_eq!(rig.bones[1].parent, Some(0));
-        let pos = vec![Vec3::new(0.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 4.0, 0.0), Vec3::new(0.0, 6.0, 0.0)];
+        let pos = vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 4.0, 0.0),
+            Vec3::new(0.0, 6.0, 0.0),
+        ];
         let groups = HashMap::from([("a".to_string(), vec![(0, 1)]), ("b".to_string(), vec![(2, 2)])]);
         let (h, t) = rig.place(&pos, &groups).expect("place");
         assert_eq!(h[0], Vec3::new(1.0, 0.0, 0.0));

@@ -2,7 +2,9 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use gensim_mesh::Vec3;
-use gensim_scene::{BodySkin, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, Pose, Scene, SceneConfig, build_garment};
+use gensim_scene::{
+    BodySkin, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, Pose, Scene, SceneConfig, build_garment,
+};
 use nalgebra::UnitQuaternion;
 
 use crate::{AnnyBody, AnnyModel, Bvh, ImportError, anny_wheel_path, pose_on_anny, retarget_bvh, transfer_garment};

@@ -45,8 +45,7 @@ struct Tokens<'a> {
 
 impl<'a> Tokens<'a> {
     fn new(text: &'a str, file: &str) -> Self {
-        let items =
-            text.lines().enumerate().flat_map(|(i, l)| l.split_whitespace().map(move |t| (i + 1, t))).collect();
+        let items = text.lines().enumerate().flat_map(|(i, l)| l.split_whitespace().map(move |t| (i + 1, t))).collect();
         Self { items, at: 0, file: file.into() }
     }
     fn line(&self) -> usize {
@@ -277,7 +276,8 @@ Frame Time: 0.5
     #[test]
     fn channel_order_is_respected() {
         // Z then X: R = Rz(90)·Rx(90); applied to y: Rx(90) y = z, Rz(90) z = z.
-        let text = TOY.replace("CHANNELS 3 Zrotation Yrotation Xrotation", "CHANNELS 2 Zrotation Xrotation")
+        let text = TOY
+            .replace("CHANNELS 3 Zrotation Yrotation Xrotation", "CHANNELS 2 Zrotation Xrotation")
             .replace("1 10 2 0 0 0 90 0 0", "1 10 2 0 0 0 90 90")
             .replace("0 10 0 0 0 0 0 0 0", "0 10 0 0 0 0 0 0");
         let b = Bvh::parse(&text, "toy.bvh").expect("parse");

@@ -114,7 +114,8 @@ impl Phenotype {
         let muscles = three(self.muscle, ["minmuscle", "averagemuscle", "maxmuscle"]);
         let weights = three(self.weight, ["minweight", "averageweight", "maxweight"]);
         let esum = self.african + self.asian + self.caucasian;
-        let ethnic = [("african", self.african / esum), ("asian", self.asian / esum), ("caucasian", self.caucasian / esum)];
+        let ethnic =
+            [("african", self.african / esum), ("asian", self.asian / esum), ("caucasian", self.caucasian / esum)];
         let height: Vec<(&str, f64)> = if self.height < 0.5 {
             vec![("minheight", 1.0 - 2.0 * self.height)]
         } else {

@@ -53,7 +53,10 @@ fn rotation_between(a: &Vec3, b: &Vec3) -> UnitQuaternion<f64> {
     UnitQuaternion::rotation_between(a, b).unwrap_or_else(|| {
         // Opposite vectors: half a turn about any perpendicular axis.
         let axis = if a.x.abs() < 0.9 { a.cross(&Vec3::x()) } else { a.cross(&Vec3::y()) };
-        UnitQuaternion::from_rotation_matrix(&Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), std::f64::consts::PI))
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_axis_angle(
+            &nalgebra::Unit::new_normalize(axis),
+            std::f64::consts::PI,
+        ))
     })
 }
 

@@ -89,11 +89,19 @@ fn macro_phenotype_axes_change_the_body() {
     // Weight: the waist (vertices 0.95–1.05 m up, near the midline) gets wider.
     let waist = |p: Phenotype| {
         let b = m.body(&p).expect("body");
-        let ring: Vec<f64> = b.mesh.positions.iter().filter(|x| (0.98..1.02).contains(&x.y) && x.x.abs() < 0.25)
-            .map(|x| x.x.abs()).collect();
+        let ring: Vec<f64> = b
+            .mesh
+            .positions
+            .iter()
+            .filter(|x| (0.98..1.02).contains(&x.y) && x.x.abs() < 0.25)
+            .map(|x| x.x.abs())
+            .collect();
         ring.iter().cloned().fold(0.0, f64::max)
     };
-    let (thin, heavy) = (waist(Phenotype { weight: 0.0, ..Default::default() }), waist(Phenotype { weight: 1.0, ..Default::default() }));
+    let (thin, heavy) = (
+        waist(Phenotype { weight: 0.0, ..Default::default() }),
+        waist(Phenotype { weight: 1.0, ..Default::default() }),
+    );
     eprintln!("waist half-width: thin {thin:.3} heavy {heavy:.3}");
     assert!(heavy > thin + 0.02);
 }
@@ -133,8 +141,18 @@ fn anny_scenes_have_garments_outside_the_body_and_round_trip() {
     for kind in [GarmentType::SkirtLong, GarmentType::TShirt, GarmentType::Pants] {
         let g = anny_garment(kind, 2000, &template).expect("garment");
         let q = BodyQuery::new(&template.mesh).expect("query");
-        let worst = q.closest_many(&g.mesh.positions).expect("closest").iter().map(|c| c.signed_distance).fold(f64::INFINITY, f64::min);
-        eprintln!("{}: {} vertices, {} pins, min clearance {worst:.4} m", kind.name(), g.mesh.n_vertices(), g.pins.len());
+        let worst = q
+            .closest_many(&g.mesh.positions)
+            .expect("closest")
+            .iter()
+            .map(|c| c.signed_distance)
+            .fold(f64::INFINITY, f64::min);
+        eprintln!(
+            "{}: {} vertices, {} pins, min clearance {worst:.4} m",
+            kind.name(),
+            g.mesh.n_vertices(),
+            g.pins.len()
+        );
         assert!(worst > 0.5 * MIN_CLEARANCE_M, "{}: {worst}", kind.name());
         assert!(!g.pins.is_empty());
     }

@@ -15,7 +15,6 @@ pub use edge_metrics::{EdgeMetrics, edge_metrics};
 pub use loss_weights::LossWeights;
 pub use physics_terms::{
     BodyContact, GRAVITY, HINGE_AREA_FLOOR, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, PhysicsTerms, boundary_vertices,
-    hinge_cos_sin, hinge_stiffness,
-    physics_terms,
+    hinge_cos_sin, hinge_stiffness, physics_terms,
 };
 pub use vertex_distance::{VertexDistance, vertex_distance};

@@ -2,9 +2,9 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use gensim_arap::{bind_to_body, place_bindings, prepare_arap, run_arap};
+use gensim_import::{AnnyBody, AnnyMotion, Phenotype, anny_garment, anny_scene, pose_on_anny, shared_anny};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_pen::{PenConfig, PenSample, SampleFeatures};
-use gensim_import::{AnnyBody, AnnyMotion, Phenotype, anny_garment, anny_scene, pose_on_anny, shared_anny};
 use gensim_scene::{
     BodyShape, Fabric, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, POSE_NAMES, Pose, Scene, build_garment,
     mannequin_scene,

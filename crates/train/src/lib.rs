@@ -21,8 +21,8 @@ pub use arap_cache::{ArapCache, CacheKey};
 pub use checkpoint::{TrainState, checkpoint_dir, state_path, write_atomic};
 pub use curve_plot::plot_curves;
 pub use dataset::{
-    BodySource, GarmentStore, SampleSpec, SpecGeometry, Split, TrainSample, build_samples, draw_specs, phenotype_of, pose_of,
-    scene_of, shape_of,
+    BodySource, GarmentStore, SampleSpec, SpecGeometry, Split, TrainSample, build_samples, draw_specs, phenotype_of,
+    pose_of, scene_of, shape_of,
 };
 pub use error::TrainError;
 pub use evaluation::{EvalConfig, EvalRow, evaluate_methods, write_report};
