@@ -127,21 +127,31 @@ impl BodyQuery {
     /// Parallel grid searches with one deduplication stamp buffer per worker.
     fn search_many(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
         check_queries(points)?;
-        Ok(points
+        // Visit the points in grid-cell order (z-slabs, then rows): neighbouring queries touch the
+        // same cells and faces, so the cell lists stay in cache whatever order the caller uses.
+        let mut order: Vec<(u32, u32)> =
+            points.iter().enumerate().map(|(i, p)| (self.grid.index(self.grid.cell_of(p)) as u32, i as u32)).collect();
+        order.sort_unstable();
+        let answers: Vec<Option<ClosestPoint>> = order
             .par_iter()
             .with_min_len(256)
             .map_init(
                 || (vec![0u32; self.faces.len()], 0u32),
-                |(stamp, tick), p| {
+                |(stamp, tick), (_, i)| {
                     *tick = tick.wrapping_add(1);
                     if *tick == 0 {
                         stamp.iter_mut().for_each(|s| *s = 0);
                         *tick = 1;
                     }
-                    self.grid_search(p, stamp, *tick, max_dist)
+                    self.grid_search(&points[*i as usize], stamp, *tick, max_dist)
                 },
             )
-            .collect())
+            .collect();
+        let mut out = vec![None; points.len()];
+        for (&(_, i), a) in order.iter().zip(answers) {
+            out[i as usize] = a;
+        }
+        Ok(out)
     }
 
     /// Closest points for the points within `max_dist` of the surface (exact), `None` for the
