@@ -170,3 +170,32 @@ fn anny_scenes_have_garments_outside_the_body_and_round_trip() {
     let same = anny_scene(&g, &template, &template, &walk, "cotton", &fabrics, None).expect("scene");
     assert!(same.skin.is_some());
 }
+
+#[test]
+fn posed_anny_bodies_keep_the_mesh_properties() {
+    let m = model();
+    for (p, pose) in [(Phenotype::default(), "crouch"), (Phenotype { gender: 1.0, weight: 0.9, ..Default::default() }, "walk")] {
+        let body = m.body(&p).expect("body");
+        let (g, t) = gensim_import::pose_on_anny(&body, &Pose::library(pose).expect("pose")).expect("pose on anny");
+        let mesh = body.posed(&body.bone_transforms(&g, &t).expect("t")).expect("posed");
+        assert_eq!(mesh.faces, body.mesh.faces, "same topology");
+        let r = manifold_report(&mesh, &Topology::new(&mesh));
+        assert!(r.non_manifold_edges == 0 && r.boundary_loops == 0 && r.euler_characteristic == 2, "{pose}: {r:?}");
+        let l = gensim_mesh::cotan_laplacian(&mesh).expect("assembles");
+        let n = mesh.n_vertices();
+        let mut row_sum = vec![0.0; n];
+        let mut entries = std::collections::HashMap::new();
+        for j in 0..n {
+            for (&i, &v) in l.row_idx_of_col_raw(j).iter().zip(l.val_of_col(j)) {
+                row_sum[i] += v;
+                entries.insert((i, j), v);
+            }
+        }
+        let scale = entries.values().map(|v: &f64| v.abs()).fold(0.0, f64::max);
+        for (&(i, j), &v) in &entries {
+            let vt = entries.get(&(j, i)).copied().unwrap_or(0.0);
+            assert!((v - vt).abs() <= 1e-12 * scale, "{pose}: L[{i},{j}] = {v}, L[{j},{i}] = {vt}");
+        }
+        assert!(row_sum.iter().all(|s| s.abs() <= 1e-10 * scale), "{pose}: L·1 ≠ 0");
+    }
+}
