@@ -29,39 +29,6 @@ pub struct AnnyModel {
     targets: Mutex<HashMap<String, Arc<MakeHumanTarget>>>,
 }
 
-fn parse_obj(text: &str, file: &str) -> Result<(Vec<Vec3>, Vec<Vec<u32>>), ImportError> {
-    let mut v = Vec::new();
-    let mut f = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it
-                    .take(3)
-                    .map(|s| s.parse::<f64>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|_| ImportError::parse(file, i + 1, "bad vertex"))?;
-                if c.len() != 3 || !c.iter().all(|x| x.is_finite()) {
-                    return Err(ImportError::parse(file, i + 1, "bad vertex"));
-                }
-                v.push(Vec3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it
-                    .map(|s| s.split('/').next().unwrap_or("").parse::<u32>().ok().filter(|&k| k >= 1).map(|k| k - 1))
-                    .collect::<Option<_>>()
-                    .ok_or_else(|| ImportError::parse(file, i + 1, "bad face"))?;
-                if idx.len() < 3 {
-                    return Err(ImportError::parse(file, i + 1, "face with fewer than 3 corners"));
-                }
-                f.push(idx);
-            }
-            _ => {}
-        }
-    }
-    Ok((v, f))
-}
-
 fn parse_groups(json: &str, file: &str) -> Result<HashMap<String, Vec<(usize, usize)>>, ImportError> {
     let root: Value = serde_json::from_str(json).map_err(|e| ImportError::parse(file, e.line(), e.to_string()))?;
     let obj = root.as_object().ok_or_else(|| ImportError::parse(file, 1, "expected an object"))?;
@@ -109,7 +76,9 @@ impl AnnyModel {
     pub fn load(wheel: &Path) -> Result<Self, ImportError> {
         let mut z = WheelArchive::open(wheel)?;
         let obj_name = format!("{DATA}/3dobjs/base.obj");
-        let (base, polys) = parse_obj(&z.read_text(&obj_name)?, &obj_name)?;
+        // The mesh crate's OBJ reader (vertex order kept, polygons fanned into triangles).
+        let obj = gensim_mesh::parse_obj(&mut z.read_text(&obj_name)?.as_bytes())?;
+        let base = obj.positions;
         let groups_name = format!("{DATA}/mesh_metadata/basemesh_vertex_groups.json");
         let groups = parse_groups(&z.read_text(&groups_name)?, &groups_name)?;
         let n_body = match groups.get("body").map(Vec::as_slice) {
@@ -118,12 +87,8 @@ impl AnnyModel {
                 return Err(ImportError::Invalid(format!("base mesh body group is not one leading range: {other:?}")));
             }
         };
-        let mut faces = Vec::new();
-        for p in polys.iter().filter(|p| p.iter().all(|&v| (v as usize) < n_body)) {
-            for k in 1..p.len() - 1 {
-                faces.push([p[0], p[k], p[k + 1]]);
-            }
-        }
+        // Body faces only (the helpers: eyes, teeth, joint cubes... come after the body).
+        let faces: Vec<[u32; 3]> = obj.faces.into_iter().filter(|t| t.iter().all(|&v| (v as usize) < n_body)).collect();
         let rig_name = format!("{DATA}/rigs/standard/rig.{ANNY_RIG}.json");
         let rig = AnnyRig::parse(&z.read_text(&rig_name)?, &rig_name)?;
         let weights_name = format!("{DATA}/rigs/standard/weights.{ANNY_RIG}.json");

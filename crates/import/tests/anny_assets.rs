@@ -174,7 +174,9 @@ fn anny_scenes_have_garments_outside_the_body_and_round_trip() {
 #[test]
 fn posed_anny_bodies_keep_the_mesh_properties() {
     let m = model();
-    for (p, pose) in [(Phenotype::default(), "crouch"), (Phenotype { gender: 1.0, weight: 0.9, ..Default::default() }, "walk")] {
+    for (p, pose) in
+        [(Phenotype::default(), "crouch"), (Phenotype { gender: 1.0, weight: 0.9, ..Default::default() }, "walk")]
+    {
         let body = m.body(&p).expect("body");
         let (g, t) = gensim_import::pose_on_anny(&body, &Pose::library(pose).expect("pose")).expect("pose on anny");
         let mesh = body.posed(&body.bone_transforms(&g, &t).expect("t")).expect("posed");
