@@ -453,11 +453,15 @@ fn run(cli: Cli) -> Result<()> {
                         "random" => gensim_train::phenotype_of(&format!("random:{seed}")),
                         other => anyhow::bail!("unknown Anny shape '{other}' (known: default, random)"),
                     };
-                    let anny = gensim_import::shared_anny()?;
-                    let template = anny.body(&gensim_import::Phenotype::default())?;
-                    let target = anny.body(&target_shape)?;
-                    let g = gensim_import::anny_garment(kind, vertices, &template)?;
-                    gensim_import::anny_scene(&g, &template, &target, &motion, &fabric, &fabrics, Some(generated_by))?
+                    gensim_import::generate_anny_scene(
+                        kind,
+                        vertices,
+                        &target_shape,
+                        &motion,
+                        &fabric,
+                        &fabrics,
+                        Some(generated_by),
+                    )?
                 }
                 other => anyhow::bail!("unknown body '{other}' (known: mannequin, anny)"),
             };

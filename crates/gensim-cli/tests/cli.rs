@@ -179,22 +179,26 @@ fn anny_scene_from_a_cmu_frame_drapes() {
     let dir = tmp("anny");
     let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/cmu-bvh/01_01.bvh");
     assert!(clip.exists(), "{} is missing: run scripts/fetch-assets.sh", clip.display());
+    let clip_arg = clip.to_str().expect("path");
+    let anny_scene = |frame: &str, out: &Path| {
+        gensim(&[
+            "scene",
+            "--body",
+            "anny",
+            "--motion",
+            clip_arg,
+            "--frame",
+            frame,
+            "--garment",
+            "skirt-long",
+            "--vertices",
+            "1500",
+            "--out",
+            out.to_str().expect("path"),
+        ])
+    };
     let scene = dir.join("scene");
-    let out = gensim(&[
-        "scene",
-        "--body",
-        "anny",
-        "--motion",
-        clip.to_str().expect("path"),
-        "--frame",
-        "120",
-        "--garment",
-        "skirt-long",
-        "--vertices",
-        "1500",
-        "--out",
-        scene.to_str().expect("path"),
-    ]);
+    let out = anny_scene("120", &scene);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let target = std::fs::read_to_string(scene.join("body_target.obj")).expect("target");
     assert_eq!(target.lines().filter(|l| l.starts_with("v ")).count(), 13_380);
@@ -207,17 +211,7 @@ fn anny_scene_from_a_cmu_frame_drapes() {
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     assert!(report["metrics"]["energy_total"].as_f64().is_some_and(f64::is_finite));
     // Out-of-range frames and clips on the mannequin are clear errors.
-    let bad = gensim(&[
-        "scene",
-        "--body",
-        "anny",
-        "--motion",
-        clip.to_str().expect("path"),
-        "--frame",
-        "99999",
-        "--out",
-        dir.join("bad").to_str().expect("path"),
-    ]);
+    let bad = anny_scene("99999", &dir.join("bad"));
     fails_with(&bad, "out of range");
     let bad =
         gensim(&["scene", "--motion", clip.to_str().expect("path"), "--out", dir.join("bad2").to_str().expect("path")]);

@@ -1,13 +1,15 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use gensim_mesh::Vec3;
+use gensim_mesh::{TriMesh, Vec3};
 use gensim_scene::{
-    BodySkin, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, Pose, Scene, SceneConfig, build_garment,
+    Affine, BodySkin, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, Pose, Scene, SceneConfig, build_garment,
 };
 use nalgebra::UnitQuaternion;
 
-use crate::{AnnyBody, AnnyModel, Bvh, ImportError, anny_wheel_path, pose_on_anny, retarget_bvh, transfer_garment};
+use crate::{
+    AnnyBody, AnnyModel, Bvh, ImportError, Phenotype, anny_wheel_path, pose_on_anny, retarget_bvh, transfer_garment,
+};
 
 /// What moves the target body of an Anny scene.
 #[derive(Debug, Clone)]
@@ -40,6 +42,13 @@ impl AnnyMotion {
             Self::Bvh { clip, frame } => retarget_bvh(body, clip, *frame),
         }
     }
+
+    /// `body` moved by this motion, and the per-bone maps rest → posed that moved it.
+    pub fn apply(&self, body: &AnnyBody) -> Result<(TriMesh, Vec<Affine>), ImportError> {
+        let (global, root) = self.on(body)?;
+        let transforms = body.bone_transforms(&global, &root)?;
+        Ok((body.posed(&transforms)?, transforms))
+    }
 }
 
 static SHARED: OnceLock<Result<AnnyModel, String>> = OnceLock::new();
@@ -59,6 +68,24 @@ pub fn anny_garment(kind: GarmentType, vertices: usize, template: &AnnyBody) -> 
     transfer_garment(&build_garment(kind, vertices, &m.shape, &m.mesh)?, template)
 }
 
+/// A whole Anny scene from the shared model: a garment of `kind` fitted on the default
+/// phenotype's rest body (the template), and the `target` phenotype moved by `motion`.
+pub fn generate_anny_scene(
+    kind: GarmentType,
+    vertices: usize,
+    target: &Phenotype,
+    motion: &AnnyMotion,
+    fabric: &str,
+    fabrics: &FabricLibrary,
+    generated_by: Option<String>,
+) -> Result<Scene, ImportError> {
+    let anny = shared_anny()?;
+    let template = anny.body(&Phenotype::default())?;
+    let target = if *target == template.phenotype { template.clone() } else { anny.body(target)? };
+    let garment = anny_garment(kind, vertices, &template)?;
+    anny_scene(&garment, &template, &target, motion, fabric, fabrics, generated_by)
+}
+
 /// The scene of `garment` (fitted on `template`'s rest body) with the target body `target` (same
 /// topology, maybe another phenotype) moved by `motion`. The skinning for the LBS baseline is
 /// included when the template and target phenotypes are the same (LBS maps poses, not shapes).
@@ -71,9 +98,7 @@ pub fn anny_scene(
     fabrics: &FabricLibrary,
     generated_by: Option<String>,
 ) -> Result<Scene, ImportError> {
-    let (global, root) = motion.on(target)?;
-    let transforms = target.bone_transforms(&global, &root)?;
-    let target_mesh = target.posed(&transforms)?;
+    let (target_mesh, transforms) = motion.apply(target)?;
     let skin = (template.phenotype == target.phenotype)
         .then(|| BodySkin { weights: template.skin.clone(), template_to_target: transforms.clone() });
     let config = SceneConfig {

@@ -1,5 +1,5 @@
 use gensim_mesh::{BodyQuery, Topology, TriMesh, Vec3};
-use gensim_scene::{Affine, GarmentTemplate, Joint, MIN_CLEARANCE_M, Mannequin, find_pins, push_outside};
+use gensim_scene::{Affine, GarmentTemplate, Joint, MIN_CLEARANCE_M, Mannequin, find_pins, push_outside_of};
 use nalgebra::{Matrix3, UnitQuaternion};
 
 use crate::{AnnyBody, ImportError, anny_bone_of};
@@ -39,8 +39,7 @@ fn owners(body: &AnnyBody) -> Vec<Option<Joint>> {
 /// lack, and relaxes the pushed region (uniform Laplacian, half steps) so that vertices that met
 /// at one body point spread again; repeated a few times. Snapping straight to the closest point
 /// collapses triangles where the garment passes through concave body regions.
-fn push_out_and_relax(mesh: &mut TriMesh, body: &TriMesh) -> Result<(), ImportError> {
-    let q = BodyQuery::new(body)?;
+fn push_out_and_relax(mesh: &mut TriMesh, q: &BodyQuery) -> Result<(), ImportError> {
     let topo = Topology::new(mesh);
     let n = mesh.n_vertices();
     let mut touched = vec![false; n];
@@ -141,8 +140,9 @@ pub fn transfer_garment(garment: &GarmentTemplate, body: &AnnyBody) -> Result<Ga
         })
         .collect();
     let mut mesh: TriMesh = garment.mesh.with_positions(positions)?;
-    push_out_and_relax(&mut mesh, &body.mesh)?;
-    push_outside(&mut mesh, &body.mesh)?;
+    let body_query = BodyQuery::new(&body.mesh)?;
+    push_out_and_relax(&mut mesh, &body_query)?;
+    push_outside_of(&mut mesh, &body_query)?;
     let pins = find_pins(garment.kind, &mesh);
     Ok(GarmentTemplate { kind: garment.kind, mesh, pins })
 }

@@ -23,7 +23,7 @@ mod wheel_archive;
 pub use anny_body::AnnyBody;
 pub use anny_model::{ANNY_RIG, AnnyModel};
 pub use anny_rig::{AnnyRig, JointAnchor, RigBone};
-pub use anny_scene::{AnnyMotion, anny_garment, anny_scene, shared_anny};
+pub use anny_scene::{AnnyMotion, anny_garment, anny_scene, generate_anny_scene, shared_anny};
 pub use assets::{ANNY_WHEEL, anny_wheel_path, assets_dir, cmu_bvh_dir};
 pub use bvh::{Bvh, BvhJoint, Channel};
 pub use error::ImportError;

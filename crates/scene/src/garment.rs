@@ -256,7 +256,11 @@ pub fn build_garment(
 /// Moves garment vertices that are inside the body or closer than [`MIN_CLEARANCE_M`] out along
 /// the body normal.
 pub fn push_outside(mesh: &mut TriMesh, body: &TriMesh) -> Result<(), SceneError> {
-    let q = BodyQuery::new(body)?;
+    push_outside_of(mesh, &BodyQuery::new(body)?)
+}
+
+/// [`push_outside`] with the body's query structure already built.
+pub fn push_outside_of(mesh: &mut TriMesh, q: &BodyQuery) -> Result<(), SceneError> {
     for _ in 0..3 {
         let cps = q.closest_many(&mesh.positions)?;
         let mut moved = false;

@@ -28,7 +28,7 @@ pub use surface_relax::{clip_mesh, gradient, project, relax};
 mod garment;
 mod garment_type;
 mod pins;
-pub use garment::{GarmentTemplate, MIN_CLEARANCE_M, VERTEX_RANGE, build_garment, push_outside};
+pub use garment::{GarmentTemplate, MIN_CLEARANCE_M, VERTEX_RANGE, build_garment, push_outside, push_outside_of};
 pub use garment_type::{GarmentType, PinRegion};
 pub use pins::{PIN_BAND_M, find_pins};
 mod fabric;

@@ -2,7 +2,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use gensim_arap::{bind_to_body, place_bindings, prepare_arap, run_arap};
-use gensim_import::{AnnyBody, AnnyMotion, Phenotype, anny_garment, anny_scene, pose_on_anny, shared_anny};
+use gensim_import::{AnnyBody, AnnyMotion, Phenotype, anny_garment, generate_anny_scene, shared_anny};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_pen::{PenConfig, PenSample, SampleFeatures};
 use gensim_scene::{
@@ -116,9 +116,14 @@ pub fn pose_of(text: &str) -> Result<Pose, TrainError> {
     }
 }
 
+/// The seed of a `random:SEED` shape string.
+fn random_seed(text: &str) -> Option<u64> {
+    text.strip_prefix("random:").and_then(|s| s.parse::<u64>().ok())
+}
+
 /// The Anny phenotype of a shape string: `random:SEED` draws an adult, else the default.
 pub fn phenotype_of(text: &str) -> Phenotype {
-    match text.strip_prefix("random:").and_then(|s| s.parse::<u64>().ok()) {
+    match random_seed(text) {
         Some(seed) => Phenotype::random_adult(&mut ChaCha8Rng::seed_from_u64(seed)),
         None => Phenotype::default(),
     }
@@ -183,8 +188,7 @@ impl GarmentStore {
         let target = match (self.anny_template(), spec.body) {
             (Some(_), BodySource::Anny) => {
                 let body = shared_anny()?.body(&phenotype_of(&spec.shape))?;
-                let (g, t) = pose_on_anny(&body, &pose)?;
-                body.posed(&body.bone_transforms(&g, &t)?)?
+                AnnyMotion::Pose(pose).apply(&body)?.0
             }
             _ => Mannequin::standard()?.body(&shape_of(&spec.shape), &pose)?,
         };
@@ -193,7 +197,7 @@ impl GarmentStore {
 }
 
 pub fn shape_of(text: &str) -> BodyShape {
-    match text.strip_prefix("random:").and_then(|s| s.parse::<u64>().ok()) {
+    match random_seed(text) {
         Some(seed) => BodyShape::random(&mut ChaCha8Rng::seed_from_u64(seed)),
         None => BodyShape::default(),
     }
@@ -276,14 +280,15 @@ pub fn scene_of(spec: &SampleSpec, fabrics: &FabricLibrary) -> Result<Scene, Tra
             let garment = build_garment(spec.garment, spec.vertices, &m.shape, &m.mesh)?;
             Ok(mannequin_scene(&garment, &shape_of(&spec.shape), &pose, &spec.fabric, fabrics, Some(spec.describe()))?)
         }
-        BodySource::Anny => {
-            let anny = shared_anny()?;
-            let template = anny.body(&Phenotype::default())?;
-            let target = anny.body(&phenotype_of(&spec.shape))?;
-            let garment = anny_garment(spec.garment, spec.vertices, &template)?;
-            let motion = AnnyMotion::Pose(pose);
-            Ok(anny_scene(&garment, &template, &target, &motion, &spec.fabric, fabrics, Some(spec.describe()))?)
-        }
+        BodySource::Anny => Ok(generate_anny_scene(
+            spec.garment,
+            spec.vertices,
+            &phenotype_of(&spec.shape),
+            &AnnyMotion::Pose(pose),
+            &spec.fabric,
+            fabrics,
+            Some(spec.describe()),
+        )?),
     }
 }
 
