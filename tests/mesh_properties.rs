@@ -59,8 +59,8 @@ fn closed_meshes_have_euler_two_and_open_ones_have_boundaries() {
     }
 }
 
-/// Signs of the fast grid query agree with the winding number, and its distances with parry3d,
-/// on the sphere and on the mannequin.
+/// Signs of the fast query (grid near the surface, BVH beyond) agree with the winding number,
+/// and its distances with parry3d, on the sphere and on the mannequin; a culled query agrees.
 #[test]
 fn body_query_signs_match_winding_number() {
     for (name, body) in [("sphere", sphere(0.4, 4)), ("mannequin", mannequin().mesh.clone())] {
@@ -84,12 +84,13 @@ fn body_query_signs_match_winding_number() {
             // parry works in f32: agree to its precision.
             assert!((a.signed_distance.abs() - b.signed_distance.abs()).abs() < 1e-5, "{name}");
         }
-        // The hybrid query (grid near the body, BVH beyond) gives the same answers.
-        let hybrid = q.closest_many_hybrid(&pts, 0.03).expect("finite");
-        assert_eq!(hybrid.len(), pts.len());
-        for ((p, a), h) in pts.iter().zip(&fast).zip(&hybrid) {
-            assert!((a.signed_distance - h.signed_distance).abs() < 1e-5, "{name}: hybrid at {p:?}");
-            assert!((a.point - h.point).norm() < 1e-4, "{name}: hybrid point at {p:?}");
+        // A query culled to the body near a few of the points gives the same answers everywhere.
+        let culled = BodyQuery::near(&body, &pts[..2], 0.1).expect("body");
+        assert!(culled.n_faces() < q.n_faces(), "{name}: nothing culled");
+        let near = culled.closest_many(&pts).expect("finite");
+        for ((p, a), h) in pts.iter().zip(&fast).zip(&near) {
+            assert!((a.signed_distance - h.signed_distance).abs() < 1e-12, "{name}: culled at {p:?}");
+            assert!((a.point - h.point).norm() < 1e-9, "{name}: culled point at {p:?}");
         }
     }
 }

@@ -27,6 +27,9 @@ pub struct ArapResult {
     pub iteration_energies: Vec<Vec<f64>>,
 }
 
+/// Margin beyond the handle threshold of the culled template-body query.
+const BIND_MARGIN_M: f64 = 0.03;
+
 /// Finds the handles (vertices within `cfg.handle_threshold_m` of the template body, plus
 /// `pins`), binds them to the body and factors the ARAP system.
 pub fn prepare_arap(
@@ -37,7 +40,9 @@ pub fn prepare_arap(
 ) -> Result<PreparedArap, ArapError> {
     cfg.validate()?;
     garment.validate()?;
-    let query = BodyQuery::new(body_template)?;
+    // Only the body near the garment is searched (exact: answers beyond the box fall back to
+    // the whole body); a margin past the handle threshold keeps the pins' bindings local too.
+    let query = BodyQuery::near(body_template, &garment.positions, cfg.handle_threshold_m + BIND_MARGIN_M)?;
     // Handles: vertices within the threshold of the surface, inside or out (vertices deeper
     // inside than the threshold stay free; ARAP does not resolve collisions).
     let near = query.closest_many_within(&garment.positions, cfg.handle_threshold_m)?;

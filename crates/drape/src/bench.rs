@@ -81,7 +81,8 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
 /// mannequin of about `body_vertices` vertices, in three placements: a band 2 cm inside to 5 cm
 /// outside the surface (unbounded search, grid and parry3d), within 1 cm of it (where garment
 /// handles live), and the band again with the search bounded to 2 cm (what ARAP's handle
-/// selection runs). Also the cost of building the query structure.
+/// selection runs). Also the cost of building the query structure, and of the BVH that the
+/// first query far from the surface builds.
 pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<Vec<BenchRow>, DrapeError> {
     // Vertex count goes as 1/h² at the canonical 0.025 m spacing (about 11k vertices).
     let spacing = (0.025 * (11_146.0 / body_vertices.max(1000) as f64).sqrt()).clamp(0.005, 0.05);
@@ -103,6 +104,10 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
         let t0 = Instant::now();
         let q = BodyQuery::new(&body)?;
         t.entry("build").or_default().push(ms(t0));
+        // The first query far from the surface builds the BVH (lazily).
+        let t5 = Instant::now();
+        std::hint::black_box(q.closest_many(&[Vec3::new(0.0, 5.0, 0.0)])?);
+        t.entry("far_bvh_build").or_default().push(ms(t5));
         let t1 = Instant::now();
         std::hint::black_box(q.closest_many(&band)?);
         t.entry("band_grid").or_default().push(ms(t1));

@@ -74,8 +74,46 @@ pub fn drape(
 pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult, DrapeError> {
     let stages = opts.stages;
     let mut stage_ms = BTreeMap::new();
-    let t = Instant::now();
-    let (mut positions, n_handles, energies) = match stages.alignment {
+    // The target body's query structure does not depend on the alignment: build it alongside.
+    let needs_body = stages.pen || stages.refine;
+    let (aligned, body) = rayon::join(
+        || {
+            let t = Instant::now();
+            align(scene, opts).map(|a| (a, ms(t)))
+        },
+        || {
+            let t = Instant::now();
+            needs_body.then(|| BodyQuery::new(&scene.body_target).map(|q| (q, ms(t))))
+        },
+    );
+    let ((mut positions, n_handles, energies), align_ms) = aligned?;
+    stage_ms.insert(stages.alignment_name().to_string(), align_ms);
+    if let Some(body) = body {
+        let (body, query_ms) = body?;
+        // Built on the other core while the alignment ran, so not part of `pen` or `refine`.
+        stage_ms.insert("body_query".to_string(), query_ms);
+        if stages.pen {
+            let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
+            let t = Instant::now();
+            positions = rt.correct(scene, &positions, &body)?;
+            stage_ms.insert("pen".to_string(), ms(t));
+        }
+        if stages.refine {
+            let t = Instant::now();
+            let targets = pin_targets(scene)?;
+            let device = opts.pen.map(|p| p.device.clone()).unwrap_or_else(gensim_losses::cpu_device);
+            positions = refine(scene, &positions, &targets, &body, &opts.refine, &device)?;
+            stage_ms.insert("refine".to_string(), ms(t));
+        }
+    }
+    Ok(StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms })
+}
+
+/// The alignment stage: (positions, number of handles, ARAP step energies).
+type Aligned = (Vec<Vec3>, usize, Option<Vec<f64>>);
+
+fn align(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<Aligned, DrapeError> {
+    Ok(match opts.stages.alignment {
         Alignment::Lbs => {
             let positions = match &scene.skin {
                 Some(skin) => {
@@ -96,33 +134,14 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
             let result = run_arap(&prep, &scene.body_target, &opts.arap)?;
             (result.positions, prep.data.handles.len(), Some(result.step_energies))
         }
-    };
-    stage_ms.insert(stages.alignment_name().to_string(), ms(t));
-    if stages.pen || stages.refine {
-        let t = Instant::now();
-        let body = BodyQuery::new(&scene.body_target)?;
-        let query_ms = ms(t);
-        if stages.pen {
-            let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
-            let t = Instant::now();
-            positions = rt.correct(scene, &positions, &body)?;
-            stage_ms.insert("pen".to_string(), ms(t) + query_ms);
-        }
-        if stages.refine {
-            let t = Instant::now();
-            let targets = pin_targets(scene)?;
-            let device = opts.pen.map(|p| p.device.clone()).unwrap_or_else(gensim_losses::cpu_device);
-            positions = refine(scene, &positions, &targets, &body, &opts.refine, &device)?;
-            let extra = if stages.pen { 0.0 } else { query_ms };
-            stage_ms.insert("refine".to_string(), ms(t) + extra);
-        }
-    }
-    Ok(StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms })
+    })
 }
 
 /// The pins carried by the body: each pin's binding to the template body, placed on the target.
 pub fn pin_targets(scene: &Scene) -> Result<Vec<Vec3>, DrapeError> {
-    let template = BodyQuery::new(&scene.body_template)?;
+    let pins: Vec<Vec3> = scene.pins.iter().filter_map(|&p| scene.garment.positions.get(p as usize).copied()).collect();
+    // Only the body near the pins is searched (exact; see `BodyQuery::near`).
+    let template = BodyQuery::near(&scene.body_template, &pins, 0.05)?;
     let bindings = bind_to_body(&scene.garment, &scene.pins, &scene.body_template, &template)?;
     Ok(place_bindings(&bindings, &scene.body_target.positions, &scene.body_target.faces))
 }

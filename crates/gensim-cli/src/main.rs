@@ -7,6 +7,11 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
+/// mimalloc keeps freed pages for reuse, where the system allocator returns large blocks to the
+/// kernel and a fresh process page-faults on every tensor buffer (measured in README).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(name = "gensim", version, about = "Drape any garment on any body, fast.")]
 struct Cli {

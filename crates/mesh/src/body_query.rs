@@ -3,6 +3,7 @@ use std::sync::OnceLock;
 use rayon::prelude::*;
 
 use crate::closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
+use crate::face_bvh::FaceBvh;
 use crate::face_geometry::safe_normalize;
 use crate::tri_mesh::bounding_box;
 use crate::{MeshError, TriMesh, Vec3, face_normals};
@@ -25,9 +26,12 @@ pub struct ClosestPoint {
 /// Closest-point, signed-distance and inside queries against one body mesh.
 ///
 /// The fast path is an exact search over a uniform grid of triangle references (cell- and
-/// bounding-sphere rejection, a nearest-face hint per empty cell), with angle-weighted
-/// pseudo-normals for the sign. [`BodyQuery::closest_many_parry`] answers through parry3d's BVH
-/// (built lazily), as the reference and the benchmark baseline.
+/// bounding-sphere rejection, a nearest-face hint per empty cell) for points near the surface,
+/// and over a bounding-volume hierarchy of the faces for points farther than a few cells (where
+/// /// the grid would visit many empty cells), with angle-weighted pseudo-normals for the sign.
+/// [`BodyQuery::closest_many_parry`] answers through parry3d's BVH (built lazily), as the
+/// reference and the benchmark baseline. [`BodyQuery::near`] builds the structures over only
+/// the part of a body near some points, and stays exact (see there).
 pub struct BodyQuery {
     positions: Vec<Vec3>,
     faces: Vec<[u32; 3]>,
@@ -36,7 +40,22 @@ pub struct BodyQuery {
     edge_normal: Vec<[Vec3; 3]>,
     vertex_normal: Vec<Vec3>,
     grid: Grid,
+    /// Built on the first query far from the surface.
+    bvh: OnceLock<FaceBvh>,
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
+    /// Set when the structures hold only the faces near a box ([`BodyQuery::near`]).
+    cull: Option<Cull>,
+}
+
+/// A culled query: the faces kept, the box they were kept for, and the whole body for the
+/// answers the kept faces cannot vouch for.
+struct Cull {
+    /// Body face index of each kept face.
+    face_ids: Vec<u32>,
+    lo: Vec3,
+    hi: Vec3,
+    body: TriMesh,
+    full: OnceLock<Option<Box<BodyQuery>>>,
 }
 
 struct Grid {
@@ -46,9 +65,15 @@ struct Grid {
     /// CSR over cells (x fastest): cell c holds entries[start[c]..start[c+1]].
     start: Vec<u32>,
     entries: Vec<CellEntry>,
-    /// Per cell, a face of the nearest non-empty cell (chessboard BFS): a first upper bound.
+    /// Per cell, a face of the nearest non-empty cell (6-neighbour BFS): a first upper bound.
     hint: Vec<u32>,
+    /// Per cell, its BFS step count from the nearest non-empty cell (saturating).
+    level: Vec<u8>,
 }
+
+/// Points whose home cell is more than this many BFS steps from a non-empty cell (or outside
+/// the grid by more than this many cells) are searched through the BVH.
+const GRID_LEVELS: u8 = 1;
 
 impl BodyQuery {
     /// Precomputes normals and the grid. The body is validated; it should be closed and
@@ -99,8 +124,72 @@ impl BodyQuery {
             edge_normal,
             vertex_normal,
             grid,
+            bvh: OnceLock::new(),
             parry: OnceLock::new(),
+            cull: None,
         })
+    }
+
+    /// A query over only the faces of `body` that come within `margin` of the bounding box of
+    /// `points` (the garment, say): cheaper to build when the rest of the body is far away.
+    /// Answers are those of [`BodyQuery::new`] on the whole body, face indices included: an
+    /// answer at distance d from a query point p is exact when the ball of radius d around p
+    /// lies inside the box grown by `margin` (every face that could be closer is kept);
+    /// otherwise that query is answered again by the whole body (built on first need).
+    pub fn near(body: &TriMesh, points: &[Vec3], margin: f64) -> Result<Self, MeshError> {
+        body.validate()?;
+        check_queries(points)?;
+        if points.is_empty() || !margin.is_finite() {
+            return Self::new(body);
+        }
+        let (lo, hi) = bounding_box(points);
+        let m = Vec3::repeat(margin.max(0.0));
+        let (lo, hi) = (lo - m, hi + m);
+        let face_ids: Vec<u32> = (0..body.n_faces() as u32)
+            .filter(|&f| {
+                let (a, b) = bounding_box(&body.triangle(f as usize));
+                (0..3).all(|k| a[k] <= hi[k] && b[k] >= lo[k])
+            })
+            .collect();
+        if face_ids.is_empty() || face_ids.len() * 10 > body.n_faces() * 9 {
+            return Self::new(body);
+        }
+        let mut index = vec![u32::MAX; body.n_vertices()];
+        let mut positions = Vec::new();
+        let faces: Vec<[u32; 3]> = face_ids
+            .iter()
+            .map(|&f| {
+                body.faces[f as usize].map(|v| {
+                    if index[v as usize] == u32::MAX {
+                        index[v as usize] = positions.len() as u32;
+                        positions.push(body.positions[v as usize]);
+                    }
+                    index[v as usize]
+                })
+            })
+            .collect();
+        let mut q = Self::new(&TriMesh::new(positions, faces)?)?;
+        q.cull = Some(Cull { face_ids, lo, hi, body: body.clone(), full: OnceLock::new() });
+        Ok(q)
+    }
+
+    /// Whether an answer (`found`: distance of the best kept face, `None` if none within
+    /// `max_dist`) for `p` is the whole body's answer.
+    fn vouched(&self, p: &Vec3, found: Option<f64>, max_dist: f64) -> bool {
+        let Some(c) = &self.cull else { return true };
+        // Distance from p to the outside of the box (negative when p is outside it).
+        let inner = (0..3).map(|k| (p[k] - c.lo[k]).min(c.hi[k] - p[k])).fold(f64::INFINITY, f64::min);
+        found.unwrap_or(max_dist) <= inner
+    }
+
+    /// The query over the whole body (itself when not culled).
+    fn full(&self) -> Result<&BodyQuery, MeshError> {
+        let Some(c) = &self.cull else { return Ok(self) };
+        match c.full.get_or_init(|| Self::new(&c.body).ok().map(Box::new)) {
+            Some(q) => Ok(q),
+            // The body was validated when the culled query was built; report what failed.
+            None => Err(Self::new(&c.body).err().unwrap_or(MeshError::EmptyBody)),
+        }
     }
 
     pub fn n_faces(&self) -> usize {
@@ -110,7 +199,14 @@ impl BodyQuery {
     /// Closest point to `p` (which must be finite).
     pub fn closest(&self, p: &Vec3) -> ClosestPoint {
         let mut stamp = vec![0u32; self.faces.len()];
-        self.closest_with(p, &mut stamp, 1)
+        let c = self.closest_with(p, &mut stamp, 1);
+        if self.vouched(p, Some(c.signed_distance.abs()), f64::INFINITY) {
+            return c;
+        }
+        match self.full() {
+            Ok(full) => full.closest(p),
+            Err(_) => c,
+        }
     }
 
     /// Closest points for many points, in parallel. Errors on a non-finite point.
@@ -151,6 +247,17 @@ impl BodyQuery {
         for (&(_, i), a) in order.iter().zip(answers) {
             out[i as usize] = a;
         }
+        if self.cull.is_some() {
+            let redo: Vec<usize> = (0..points.len())
+                .filter(|&i| !self.vouched(&points[i], out[i].map(|c| c.signed_distance.abs()), max_dist))
+                .collect();
+            if !redo.is_empty() {
+                let again = self.full()?.search_many(&redo.iter().map(|&i| points[i]).collect::<Vec<_>>(), max_dist)?;
+                for (i, a) in redo.into_iter().zip(again) {
+                    out[i] = a;
+                }
+            }
+        }
         Ok(out)
     }
 
@@ -158,30 +265,6 @@ impl BodyQuery {
     /// others. Much cheaper than [`BodyQuery::closest_many`] for points far from the body.
     pub fn closest_many_within(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
         self.search_many(points, if max_dist.is_nan() { 0.0 } else { max_dist.max(0.0) })
-    }
-
-    /// Closest points of all `points`: the grid search for those within `near_m` of the
-    /// surface, parry3d's BVH for the rest (where the grid search has to visit many empty
-    /// cells: 22–25 ms against 4.8 ms for a loose skirt's 3k vertices). Both answers are
-    /// exact up to parry's f32 arithmetic. Falls back to the grid when parry cannot take the
-    /// body (not oriented).
-    pub fn closest_many_hybrid(&self, points: &[Vec3], near_m: f64) -> Result<Vec<ClosestPoint>, MeshError> {
-        let near = self.closest_many_within(points, near_m)?;
-        let far: Vec<usize> = near.iter().enumerate().filter(|(_, c)| c.is_none()).map(|(i, _)| i).collect();
-        if far.is_empty() {
-            return Ok(near.into_iter().flatten().collect());
-        }
-        let far_points: Vec<Vec3> = far.iter().map(|&i| points[i]).collect();
-        let far_answers = if self.parry_mesh().is_some() {
-            self.closest_many_parry(&far_points)?
-        } else {
-            self.closest_many(&far_points)?
-        };
-        let mut out: Vec<Option<ClosestPoint>> = near;
-        for (&i, c) in far.iter().zip(far_answers) {
-            out[i] = Some(c);
-        }
-        Ok(out.into_iter().flatten().collect())
     }
 
     /// Inside test (pseudo-normal sign of the closest feature).
@@ -193,6 +276,9 @@ impl BodyQuery {
     /// Signs come from parry's pseudo-normal inside test; parry works in f32.
     pub fn closest_many_parry(&self, points: &[Vec3]) -> Result<Vec<ClosestPoint>, MeshError> {
         check_queries(points)?;
+        if self.cull.is_some() {
+            return self.full()?.closest_many_parry(points);
+        }
         Ok(points.par_iter().with_min_len(256).map(|p| self.closest_parry(p)).collect())
     }
 
@@ -244,12 +330,22 @@ impl BodyQuery {
         let d = p - point;
         let dist = d.norm();
         let signed_distance = if d.dot(&normal) < 0.0 { -dist } else { dist };
-        ClosestPoint { point, face: f as u32, bary, normal, signed_distance }
+        let face = self.cull.as_ref().map_or(f as u32, |c| c.face_ids[f]);
+        ClosestPoint { point, face, bary, normal, signed_distance }
     }
 
     /// Exact closest point within `max_dist` (unbounded when infinite); `None` if there is none.
     fn grid_search(&self, p: &Vec3, stamp: &mut [u32], tick: u32, max_dist: f64) -> Option<ClosestPoint> {
         let g = &self.grid;
+        let home = g.cell_of(p);
+        let home_index = g.index(home);
+        // Far from every non-empty cell, rings of cells would visit many empty ones; the BVH
+        // does not.
+        let far = GRID_LEVELS as f64 * g.cell;
+        if (g.level[home_index] > GRID_LEVELS || g.outside_distance2(p) > far * far) && max_dist > far {
+            let hint = g.hint[home_index] as usize;
+            return self.bvh_search(p, max_dist, hint, self.face_distance2(p, hint));
+        }
         let mut best_d2 = max_dist * max_dist;
         let mut best_face = usize::MAX;
         let mut best_d = max_dist;
@@ -287,12 +383,11 @@ impl BodyQuery {
             }
         };
         // A first bound from the home cell (or its hint: a face of the nearest non-empty cell).
-        let home = g.cell_of(p);
         let home_entries = g.entries_in(home);
         if home_entries.is_empty() {
             if !best_d2.is_finite() {
                 let hint = [CellEntry {
-                    face: g.hint[g.index(home)],
+                    face: g.hint[home_index],
                     centre: [0.0; 3],
                     radius: f32::INFINITY,
                     normal: [0.0; 3],
@@ -323,6 +418,28 @@ impl BodyQuery {
             });
         }
         (best_face != usize::MAX).then(|| self.on_face(p, best_face))
+    }
+
+    /// Squared distance from p to face f.
+    fn face_distance2(&self, p: &Vec3, f: usize) -> f64 {
+        let [a, b, c] = self.faces[f].map(|i| self.positions[i as usize]);
+        let (w, _) = closest_point_on_triangle(p, &a, &b, &c);
+        (a * w[0] + b * w[1] + c * w[2] - p).norm_squared()
+    }
+
+    /// Exact closest point within `max_dist` through the BVH, starting from face `hint` (at
+    /// squared distance `hint_d2`) when that is within `max_dist`.
+    fn bvh_search(&self, p: &Vec3, max_dist: f64, hint: usize, hint_d2: f64) -> Option<ClosestPoint> {
+        let face_d2 = |f: usize| self.face_distance2(p, f);
+        let max_d2 = max_dist * max_dist;
+        let (d2, face) = if hint_d2 <= max_d2 { (hint_d2, hint) } else { (max_d2, usize::MAX) };
+        let bvh = self.bvh.get_or_init(|| {
+            let boxes: Vec<(Vec3, Vec3)> =
+                self.faces.iter().map(|t| bounding_box(&t.map(|i| self.positions[i as usize]))).collect();
+            FaceBvh::new(&boxes)
+        });
+        let (_, face) = bvh.nearest(p, d2, face, face_d2);
+        (face != usize::MAX).then(|| self.on_face(p, face))
     }
 }
 
@@ -364,8 +481,15 @@ impl Grid {
         let cell = (CELL_EDGES * mean_edge).max(min_cell).max(extent.max() / 512.0).max(1e-9);
         let dims = std::array::from_fn(|k| ((extent[k] / cell).floor() as usize + 1).max(1));
         let n_cells = dims[0] * dims[1] * dims[2];
-        let mut grid =
-            Self { origin: lo, cell, dims, start: vec![0; n_cells + 1], entries: Vec::new(), hint: Vec::new() };
+        let mut grid = Self {
+            origin: lo,
+            cell,
+            dims,
+            start: vec![0; n_cells + 1],
+            entries: Vec::new(),
+            hint: Vec::new(),
+            level: Vec::new(),
+        };
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(body.n_faces() * 4);
         for f in 0..body.n_faces() {
             let tri = body.triangle(f);
@@ -401,27 +525,31 @@ impl Grid {
             };
             fill[c as usize] += 1;
         }
-        grid.hint = grid.nearest_face_hints();
+        (grid.hint, grid.level) = grid.nearest_face_hints();
         grid
     }
 
     /// Multi-source breadth-first search over the 6-neighbourhood from the non-empty cells.
-    fn nearest_face_hints(&self) -> Vec<u32> {
+    fn nearest_face_hints(&self) -> (Vec<u32>, Vec<u8>) {
         let n = self.dims[0] * self.dims[1] * self.dims[2];
         let mut hint = vec![u32::MAX; n];
+        let mut level = vec![u8::MAX; n];
         let mut queue = std::collections::VecDeque::new();
         for c in 0..n {
             if self.start[c + 1] > self.start[c] {
                 hint[c] = self.entries[self.start[c] as usize].face;
+                level[c] = 0;
                 queue.push_back(c);
             }
         }
         let (dx, dy) = (self.dims[0], self.dims[1]);
         while let Some(c) = queue.pop_front() {
             let (x, y, z) = (c % dx, (c / dx) % dy, c / (dx * dy));
+            let next_level = level[c].saturating_add(1);
             let mut visit = |nc: usize| {
                 if hint[nc] == u32::MAX {
                     hint[nc] = hint[c];
+                    level[nc] = next_level;
                     queue.push_back(nc);
                 }
             };
@@ -444,7 +572,7 @@ impl Grid {
                 visit(c + dx * dy);
             }
         }
-        hint
+        (hint, level)
     }
 
     /// Calls `visit` on each in-grid cell at Chebyshev distance exactly `ring` (≥ 1) from `home`:
@@ -488,6 +616,17 @@ impl Grid {
                 }
             }
         }
+    }
+
+    /// Squared distance from p to the grid's box (0 inside).
+    fn outside_distance2(&self, p: &Vec3) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let hi = self.origin[k] + self.dims[k] as f64 * self.cell;
+            let e = (self.origin[k] - p[k]).max(p[k] - hi).max(0.0);
+            d2 += e * e;
+        }
+        d2
     }
 
     /// Squared distance from p to the box of a cell.
@@ -588,6 +727,35 @@ mod tests {
             }
         }
         assert!(near.iter().any(|b| b.is_none()) && near.iter().any(|b| b.is_some()));
+    }
+
+    #[test]
+    fn culled_query_gives_the_whole_bodys_answers() {
+        let s = sphere(0.5, 4);
+        let full = BodyQuery::new(&s).expect("body");
+        // A patch of points near the +x pole: the culled query keeps a fraction of the faces.
+        let patch: Vec<Vec3> = (0..50).map(|i| Vec3::new(0.52, 0.002 * i as f64 - 0.05, 0.03)).collect();
+        let near = BodyQuery::near(&s, &patch, 0.05).expect("body");
+        assert!(near.n_faces() * 4 < full.n_faces(), "{} of {}", near.n_faces(), full.n_faces());
+        // Queries near the patch, inside the body, and far away (answered by the whole body).
+        let mut queries = patch.clone();
+        queries.extend((0..60).map(|i| Vec3::new(0.3 + 0.01 * i as f64, 0.01, -0.02)));
+        queries.extend([Vec3::new(-0.6, 0.0, 0.0), Vec3::zeros(), Vec3::new(3.0, 2.0, 1.0)]);
+        let a = full.closest_many(&queries).expect("finite");
+        let b = near.closest_many(&queries).expect("finite");
+        for ((q, x), y) in queries.iter().zip(&a).zip(&b) {
+            assert!((x.signed_distance - y.signed_distance).abs() < 1e-12, "{q:?}: {x:?} vs {y:?}");
+            assert_eq!(x.face, y.face, "{q:?}");
+            assert_eq!(near.closest(q).face, x.face);
+        }
+        for r in [0.01, 0.2] {
+            let a = full.closest_many_within(&queries, r).expect("finite");
+            let b = near.closest_many_within(&queries, r).expect("finite");
+            assert_eq!(
+                a.iter().map(|c| c.map(|c| c.face)).collect::<Vec<_>>(),
+                b.iter().map(|c| c.map(|c| c.face)).collect::<Vec<_>>()
+            );
+        }
     }
 
     #[test]

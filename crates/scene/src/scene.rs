@@ -95,25 +95,23 @@ impl Scene {
             std::fs::read_to_string(&toml_path).map_err(|source| SceneError::Io { path: toml_path.clone(), source })?;
         let config: SceneConfig =
             toml::from_str(&text).map_err(|e| SceneError::Toml { path: toml_path, message: e.to_string() })?;
+        // The four files are independent: read and parse them in parallel.
         let skin_path = dir.join(BODY_SKIN);
-        let skin = if skin_path.exists() {
+        let read_skin = || -> Result<Option<BodySkin>, SceneError> {
+            if !skin_path.exists() {
+                return Ok(None);
+            }
             let text = std::fs::read_to_string(&skin_path)
                 .map_err(|source| SceneError::Io { path: skin_path.clone(), source })?;
-            Some(
-                serde_json::from_str(&text)
-                    .map_err(|e| SceneError::Toml { path: skin_path, message: e.to_string() })?,
-            )
-        } else {
-            None
+            serde_json::from_str(&text)
+                .map(Some)
+                .map_err(|e| SceneError::Toml { path: skin_path.clone(), message: e.to_string() })
         };
-        Self::new(
-            config,
-            read_obj(&dir.join(BODY_TEMPLATE))?,
-            read_obj(&dir.join(BODY_TARGET))?,
-            read_obj(&dir.join(GARMENT_TEMPLATE))?,
-            fabrics,
-            skin,
-        )
+        let ((template, target), (garment, skin)) = rayon::join(
+            || rayon::join(|| read_obj(&dir.join(BODY_TEMPLATE)), || read_obj(&dir.join(BODY_TARGET))),
+            || rayon::join(|| read_obj(&dir.join(GARMENT_TEMPLATE)), read_skin),
+        );
+        Self::new(config, template?, target?, garment?, fabrics, skin?)
     }
 
     /// Writes the scene folder (creating it).
