@@ -6,6 +6,10 @@ use std::time::Instant;
 use gensim_mesh::{BodyQuery, read_obj};
 use gensim_pen::{PenBatch, PenSample, SampleFeatures};
 
+/// The allocator of the `gensim` binary, so the figures match it.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::path::PathBuf::from(std::env::args().nth(1).ok_or("usage: profile_drape SCENE_DIR")?);
     let fabrics = gensim_scene::FabricLibrary::embedded();
@@ -24,12 +28,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         lap("obj-body", &mut t);
         let _ = read_obj(&dir.join("garment_template.obj"))?;
         lap("obj-garment", &mut t);
+        let _ = std::fs::read_to_string(dir.join("body_template.obj"))?;
+        lap("read-body-text", &mut t);
         let scene = gensim_scene::Scene::load(&dir, &fabrics)?;
         lap("scene-load", &mut t);
         let cfg = gensim_arap::ArapConfig::default();
         let q0 = BodyQuery::new(&scene.body_template)?;
         lap("query-template", &mut t);
         drop(q0);
+        let q1 = BodyQuery::near(&scene.body_template, &scene.garment.positions, 0.05)?;
+        lap("query-template-near", &mut t);
+        let near = q1.closest_many_within(&scene.garment.positions, 0.02)?;
+        lap("handles", &mut t);
+        let handles: Vec<u32> = (0..near.len() as u32).filter(|&v| near[v as usize].is_some()).collect();
+        let _ = gensim_arap::arap_precompute(&scene.garment, &handles)?;
+        lap("arap-precompute", &mut t);
         let prep = gensim_arap::prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg)?;
         lap("arap-prepare", &mut t);
         let arap = gensim_arap::run_arap(&prep, &scene.body_target, &cfg)?;

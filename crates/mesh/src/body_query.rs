@@ -358,9 +358,9 @@ impl BodyQuery {
             let [a, b, cc] = self.faces[f].map(|i| self.positions[i as usize]);
             let (w, _) = closest_point_on_triangle(p, &a, &b, &cc);
             let d2 = (a * w[0] + b * w[1] + cc * w[2] - p).norm_squared();
-            if d2 < *best_d2 || (*best_face == usize::MAX && !best_d2.is_finite()) {
-                *best_d2 = d2;
-                *best_d = d2.sqrt();
+            if closer(d2, f, *best_d2, *best_face) || (*best_face == usize::MAX && !best_d2.is_finite()) {
+                *best_d2 = best_d2.min(d2);
+                *best_d = best_d2.sqrt();
                 *best_face = f;
             }
         };
@@ -408,11 +408,11 @@ impl BodyQuery {
         let max_ring = ((best_d2.sqrt() / g.cell).ceil() as usize + 1).min(g.dims.iter().copied().max().unwrap_or(1));
         for ring in 1..=max_ring {
             let lb = (ring - 1) as f64 * g.cell;
-            if lb * lb >= best_d2 {
+            if lb * lb > best_d2 * (1.0 + TIE) {
                 break;
             }
             g.for_ring(home, ring, |cell| {
-                if g.box_distance2(p, cell) < best_d2 {
+                if g.box_distance2(p, cell) <= best_d2 * (1.0 + TIE) {
                     scan(g.entries_in(cell), &mut best_d2, &mut best_d, &mut best_face);
                 }
             });
@@ -441,6 +441,17 @@ impl BodyQuery {
         let (_, face) = bvh.nearest(p, d2, face, face_d2);
         (face != usize::MAX).then(|| self.on_face(p, face))
     }
+}
+
+/// Relative tolerance on squared distances under which two faces are equally close.
+pub(crate) const TIE: f64 = 1e-9;
+
+/// Whether face `f` at squared distance `d2` beats the best so far: nearer beyond the
+/// tolerance, or as near and with a lower index. The tie rule makes the answer independent of
+/// the order in which faces are visited (grid, BVH, a culled query): a point on an edge or a
+/// vertex always gets the same face, so bindings built on it are reproducible.
+pub(crate) fn closer(d2: f64, f: usize, best_d2: f64, best_face: usize) -> bool {
+    d2 < best_d2 * (1.0 - TIE) || (d2 <= best_d2 * (1.0 + TIE) && f < best_face)
 }
 
 fn check_queries(points: &[Vec3]) -> Result<(), MeshError> {
@@ -756,6 +767,27 @@ mod tests {
                 b.iter().map(|c| c.map(|c| c.face)).collect::<Vec<_>>()
             );
         }
+    }
+
+    #[test]
+    fn points_over_an_edge_get_the_lower_face_on_every_path() {
+        let s = sphere(0.5, 3);
+        let q = BodyQuery::new(&s).expect("body");
+        let mut checked = 0;
+        for f in (0..s.n_faces()).step_by(7) {
+            let [a, b, _] = s.faces[f];
+            let Some(g) = (0..s.n_faces()).find(|&g| g != f && s.faces[g].contains(&a) && s.faces[g].contains(&b)) else {
+                continue;
+            };
+            let mid = (s.positions[a as usize] + s.positions[b as usize]) * 0.5;
+            // Near the surface (grid) and far from it (BVH), straight out from the edge.
+            for scale in [1.01, 4.0] {
+                let c = q.closest(&(mid * scale));
+                assert_eq!(c.face as usize, f.min(g), "faces {f} and {g}, scale {scale}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 40);
     }
 
     #[test]

@@ -87,14 +87,14 @@ impl FaceBvh {
         while top > 0 {
             top -= 1;
             let n = &self.nodes[stack[top] as usize];
-            if f64::from(box_distance2(&q, n)) >= best_d2 {
+            if f64::from(box_distance2(&q, n)) > best_d2 * (1.0 + crate::body_query::TIE) {
                 continue;
             }
             if n.count > 0 {
                 for &f in &self.order[n.first as usize..(n.first + n.count) as usize] {
                     let d2 = test(f as usize);
-                    if d2 < best_d2 {
-                        best_d2 = d2;
+                    if crate::body_query::closer(d2, f as usize, best_d2, best_face) {
+                        best_d2 = best_d2.min(d2);
                         best_face = f as usize;
                     }
                 }
@@ -104,11 +104,12 @@ impl FaceBvh {
             let (dl, dr) = (box_distance2(&q, &self.nodes[l as usize]), box_distance2(&q, &self.nodes[r as usize]));
             // Nearer child on top of the stack; the depth is ~log2(n / LEAF_SIZE) < 64.
             let (near, far, dnear, dfar) = if dl <= dr { (l, r, dl, dr) } else { (r, l, dr, dl) };
-            if f64::from(dfar) < best_d2 && top < stack.len() {
+            let keep = best_d2 * (1.0 + crate::body_query::TIE);
+            if f64::from(dfar) <= keep && top < stack.len() {
                 stack[top] = far;
                 top += 1;
             }
-            if f64::from(dnear) < best_d2 && top < stack.len() {
+            if f64::from(dnear) <= keep && top < stack.len() {
                 stack[top] = near;
                 top += 1;
             }
