@@ -45,7 +45,7 @@ pub fn drape(
     out: Option<&Path>,
 ) -> Result<(DrapeReport, TriMesh), DrapeError> {
     let t0 = Instant::now();
-    let scene = input.load(fabrics)?;
+    let scene = input.load(fabrics, opts.stages.alignment == Alignment::Lbs)?;
     let mut stage_ms = BTreeMap::new();
     stage_ms.insert("load".to_string(), ms(t0));
     let result = run_stages(&scene, opts)?;

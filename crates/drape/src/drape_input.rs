@@ -22,9 +22,10 @@ pub enum DrapeInput {
 }
 
 impl DrapeInput {
-    pub fn load(&self, fabrics: &FabricLibrary) -> Result<Scene, DrapeError> {
+    /// Loads the scene; a scene folder's skinning weights only when `with_skin`.
+    pub fn load(&self, fabrics: &FabricLibrary, with_skin: bool) -> Result<Scene, DrapeError> {
         match self {
-            DrapeInput::SceneDir(dir) => Ok(Scene::load(dir, fabrics)?),
+            DrapeInput::SceneDir(dir) => Ok(Scene::load_with(dir, fabrics, with_skin)?),
             DrapeInput::Files { garment, body_template, body_target, fabric, garment_type, pins } => {
                 let pins = pins.as_deref().map(read_pins).transpose()?;
                 let config =

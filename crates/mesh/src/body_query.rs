@@ -776,7 +776,8 @@ mod tests {
         let mut checked = 0;
         for f in (0..s.n_faces()).step_by(7) {
             let [a, b, _] = s.faces[f];
-            let Some(g) = (0..s.n_faces()).find(|&g| g != f && s.faces[g].contains(&a) && s.faces[g].contains(&b)) else {
+            let Some(g) = (0..s.n_faces()).find(|&g| g != f && s.faces[g].contains(&a) && s.faces[g].contains(&b))
+            else {
                 continue;
             };
             let mid = (s.positions[a as usize] + s.positions[b as usize]) * 0.5;

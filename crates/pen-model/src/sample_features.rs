@@ -96,10 +96,22 @@ impl SampleFeatures {
             return Err(PenError::PinOutOfRange { index, n });
         }
         let mesh = s.rest.with_positions(s.aligned.to_vec())?;
-        let topo = Topology::new(s.rest);
         let normals = vertex_normals(&mesh);
-        let contacts = s.body_query.closest_many(s.aligned)?;
         let centroid = s.aligned.iter().sum::<Vec3>() / n.max(1) as f64;
+        // The PointNet++ inputs (the aligned garment, and the body near it) do not need the
+        // closest body points: compute them on the other core meanwhile.
+        let ((contacts, topo), (garment_points, body_near)) = rayon::join(
+            || (s.body_query.closest_many(s.aligned), Topology::new(s.rest)),
+            || {
+                let garment =
+                    PointGroups::new(s.aligned, &normals, s.aligned, &centroid, config.garment_centres, config);
+                let (pts, nrm) = culled_body(s.body, s.aligned, config.body_margin_m);
+                let body = (!pts.is_empty())
+                    .then(|| PointGroups::new(&pts, &nrm, s.aligned, &centroid, config.body_centres, config));
+                (garment, body)
+            },
+        );
+        let contacts = contacts?;
         let rest_centroid = s.rest.positions.iter().sum::<Vec3>() / n.max(1) as f64;
         let areas = vertex_areas(s.rest);
         let mean_area = (areas.iter().sum::<f64>() / n.max(1) as f64).max(1e-16);
@@ -168,14 +180,18 @@ impl SampleFeatures {
             }
         }
 
-        // PointNet++ inputs: the aligned garment, and the body near it.
-        let garment_points =
-            PointGroups::new(s.aligned, &normals, s.aligned, &centroid, config.garment_centres, config);
-        let (body_pts, body_normals) = culled_body(s.body, s.aligned, &contacts, config.body_margin_m);
-        if body_pts.is_empty() {
-            return Err(PenError::NoBody);
-        }
-        let body_points = PointGroups::new(&body_pts, &body_normals, s.aligned, &centroid, config.body_centres, config);
+        // No body vertex near the garment: its closest body points stand in.
+        let body_points = match body_near {
+            Some(b) => b,
+            None => {
+                let pts: Vec<Vec3> = contacts.iter().map(|c| c.point).collect();
+                let nrm: Vec<Vec3> = contacts.iter().map(|c| c.normal).collect();
+                if pts.is_empty() {
+                    return Err(PenError::NoBody);
+                }
+                PointGroups::new(&pts, &nrm, s.aligned, &centroid, config.body_centres, config)
+            }
+        };
         Ok(Self {
             n_vertices: n,
             node,
@@ -227,14 +243,9 @@ impl PointGroups {
     }
 }
 
-/// Body vertices (with normals) inside the garment's bounding box grown by `margin`; when none
-/// are, the garment's closest body points stand in.
-fn culled_body(
-    body: &TriMesh,
-    garment: &[Vec3],
-    contacts: &[gensim_mesh::ClosestPoint],
-    margin: f64,
-) -> (Vec<Vec3>, Vec<Vec3>) {
+/// Body vertices (with normals) inside the garment's bounding box grown by `margin` (maybe
+/// none).
+fn culled_body(body: &TriMesh, garment: &[Vec3], margin: f64) -> (Vec<Vec3>, Vec<Vec3>) {
     let (lo, hi) = gensim_mesh::bounding_box(garment);
     let m = Vec3::repeat(margin.max(0.0));
     let (lo, hi) = (lo - m, hi + m);
@@ -246,10 +257,6 @@ fn culled_body(
             pts.push(*p);
             nrm.push(*n);
         }
-    }
-    if pts.is_empty() {
-        pts = contacts.iter().map(|c| c.point).collect();
-        nrm = contacts.iter().map(|c| c.normal).collect();
     }
     (pts, nrm)
 }

@@ -90,6 +90,12 @@ impl Scene {
 
     /// Reads a scene folder.
     pub fn load(dir: &Path, fabrics: &FabricLibrary) -> Result<Self, SceneError> {
+        Self::load_with(dir, fabrics, true)
+    }
+
+    /// Reads a scene folder; `body_skin.json` only when `with_skin` (only the LBS baseline
+    /// reads it, and it is the largest file after the bodies).
+    pub fn load_with(dir: &Path, fabrics: &FabricLibrary, with_skin: bool) -> Result<Self, SceneError> {
         let toml_path = dir.join(SCENE_TOML);
         let text =
             std::fs::read_to_string(&toml_path).map_err(|source| SceneError::Io { path: toml_path.clone(), source })?;
@@ -98,7 +104,7 @@ impl Scene {
         // The four files are independent: read and parse them in parallel.
         let skin_path = dir.join(BODY_SKIN);
         let read_skin = || -> Result<Option<BodySkin>, SceneError> {
-            if !skin_path.exists() {
+            if !with_skin || !skin_path.exists() {
                 return Ok(None);
             }
             let text = std::fs::read_to_string(&skin_path)
