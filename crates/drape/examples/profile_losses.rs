@@ -40,5 +40,27 @@ fn main() {
             t.sort_by(f64::total_cmp);
             eprintln!("{name:10} {:.2} ms", t[7]);
         }
+        // One refinement gradient (forward + backward of the weighted total), with and without
+        // the collision term (what `refine` leaves out when no vertex can reach the body).
+        let dev = device.clone().autodiff();
+        let graph = GarmentGraph::new(
+            &[GarmentSpec { rest: &scene.garment, fabric: scene.fabric, pins: scene.pins.clone() }],
+            &dev,
+        )
+        .expect("graph");
+        let inputs = LossInputs::new(&graph, &targets, &pts, &nrm, &dev).expect("inputs");
+        let w = LossWeights::default();
+        for (label, active) in [("all six", ActiveTerms::ALL), ("no collision", ActiveTerms { collision: false })] {
+            let mut t = Vec::new();
+            for _ in 0..15 {
+                let t0 = Instant::now();
+                let xg = positions(&x, &dev).require_grad();
+                let grads = physics_losses_of(&graph, xg.clone(), &inputs, &w, active).total(&w).backward();
+                std::hint::black_box(to_vec(xg.grad(&grads).expect("gradient").reshape([-1])));
+                t.push(t0.elapsed().as_secs_f64() * 1e3);
+            }
+            t.sort_by(f64::total_cmp);
+            eprintln!("gradient, {label:13} {:.2} ms", t[7]);
+        }
     }
 }

@@ -1,5 +1,7 @@
 use burn::tensor::{Device, Tensor};
-use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossWeights, physics_losses, points, positions};
+use gensim_losses::{
+    ActiveTerms, GarmentGraph, GarmentSpec, LossInputs, LossWeights, physics_losses_of, points, positions,
+};
 use gensim_mesh::{BodyQuery, Vec3};
 use gensim_scene::Scene;
 
@@ -46,10 +48,18 @@ pub fn refine(
     let mut v = Tensor::<2>::zeros([n, 3], device);
     let (b1, b2, eps) = (0.9f64, 0.999f64, 1e-12f64);
     let mut inputs = None;
+    let mut active = ActiveTerms::ALL;
     let mut current: Vec<Vec3> = start.to_vec();
+    // How far a vertex can move between contact refreshes: an Adam step moves a coordinate by at
+    // most about step_m·(1 − β1)/√(1 − β2) ≈ 3.2 step_m; doubled for safety.
+    let reach = 2.0 * 3.2 * 3f64.sqrt() * cfg.step_m * cfg.contact_every.max(1) as f64;
     for it in 0..cfg.iterations {
         if it % cfg.contact_every.max(1) == 0 || inputs.is_none() {
             let contacts = body.closest_many(&current)?;
+            // No vertex can come within the collision margin before the next refresh: the term
+            // and its gradient are exactly zero until then.
+            let nearest = contacts.iter().map(|c| c.signed_distance).fold(f64::INFINITY, f64::min);
+            active.collision = nearest < cfg.weights.collision_margin_m + reach;
             let pts: Vec<Vec3> = contacts.iter().map(|c| c.point).collect();
             let nrm: Vec<Vec3> = contacts.iter().map(|c| c.normal).collect();
             inputs = Some(
@@ -59,7 +69,7 @@ pub fn refine(
         }
         let Some(inp) = inputs.as_ref() else { break };
         let xg = x.clone().autodiff().require_grad();
-        let total = physics_losses(&graph, xg.clone(), inp, &cfg.weights).total(&cfg.weights);
+        let total = physics_losses_of(&graph, xg.clone(), inp, &cfg.weights, active).total(&cfg.weights);
         let grads = total.backward();
         let Some(g) = xg.grad(&grads) else { break };
         let g = g.inner(); // [N, 3]

@@ -27,7 +27,7 @@ pub use error::LossError;
 pub use garment_graph::{GarmentGraph, GarmentSpec, LossInputs};
 pub use gensim_metrics::LossWeights;
 pub use gravity::gravity_loss;
-pub use physics_losses::{LossTerms, physics_losses};
+pub use physics_losses::{ActiveTerms, LossTerms, physics_losses, physics_losses_of};
 pub use pin::pin_loss;
 pub use restrain::restrain_loss;
 pub use smoothing::smoothing_loss;

@@ -270,3 +270,21 @@ fn a_batch_is_the_mean_of_its_garments() {
         assert!((vab[k] - mean).abs() <= 1e-3 * mean.abs().max(1e-6), "term {k}: batch {} vs mean {mean}", vab[k]);
     }
 }
+
+/// Leaving the collision term out changes nothing when no vertex is within the margin, and is
+/// visible when one is (so the switch does what it says).
+#[test]
+fn skipping_the_collision_term_is_exact_only_where_it_has_nothing_to_act_on() {
+    let device = cpu_device();
+    let c = sheet_case("cotton");
+    let w = LossWeights::default();
+    let skip = gensim_losses::ActiveTerms { collision: false };
+    // 2 mm above the body plane is inside the 3 mm margin; 5 cm above is not.
+    for (lift, expect_equal) in [(0.05, true), (0.0, false)] {
+        let x: Vec<Vec3> = c.rest.positions.iter().map(|p| p + Vec3::new(0.0, lift, 0.0)).collect();
+        let (graph, inputs, xt) = tensors(&c, &x, &device);
+        let all = to_vec(physics_losses(&graph, xt.clone(), &inputs, &w).total(&w))[0];
+        let some = to_vec(gensim_losses::physics_losses_of(&graph, xt, &inputs, &w, skip).total(&w))[0];
+        assert_eq!(all == some, expect_equal, "lift {lift}: {all} vs {some}");
+    }
+}
