@@ -28,7 +28,7 @@ pub struct ArapResult {
 }
 
 /// Margin beyond the handle threshold of the culled template-body query.
-const BIND_MARGIN_M: f64 = 0.03;
+pub const BIND_MARGIN_M: f64 = 0.03;
 
 /// Finds the handles (vertices within `cfg.handle_threshold_m` of the template body, plus
 /// `pins`), binds them to the body and factors the ARAP system.

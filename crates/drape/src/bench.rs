@@ -42,15 +42,25 @@ pub fn median(mut v: Vec<f64>) -> f64 {
     if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
 }
 
-/// `gensim bench arap`: long skirts of each size on the mannequin in the walk pose.
+/// `gensim bench arap`: long skirts of each size on the mannequin in the walk pose. Also times
+/// the template body's query structure built over the whole body and over only the body near
+/// the garment (what `prepare_arap` builds, [`BodyQuery::near`]).
 pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<BenchRow>, DrapeError> {
     let fabrics = FabricLibrary::embedded();
     let mut rows = Vec::new();
     for &n in sizes {
         let scene = walk_skirt_scene(n, &fabrics)?;
         let (mut pre, mut solve, mut total) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut whole, mut near, mut near_faces) = (Vec::new(), Vec::new(), 0);
         let mut handles = 0;
         for _ in 0..runs.max(1) {
+            let t = Instant::now();
+            std::hint::black_box(BodyQuery::new(&scene.body_template)?);
+            whole.push(ms(t));
+            let t = Instant::now();
+            let q = BodyQuery::near(&scene.body_template, &scene.garment.positions, cfg.handle_threshold_m + gensim_arap::BIND_MARGIN_M)?;
+            near.push(ms(t));
+            near_faces = q.n_faces();
             let t0 = Instant::now();
             let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, cfg)?;
             let t1 = Instant::now();
@@ -65,9 +75,13 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
             ("precompute".to_string(), median(pre)),
             ("solve".to_string(), median(solve)),
             ("total".to_string(), median(total)),
+            ("template_query_whole_body".to_string(), median(whole)),
+            ("template_query_near_garment".to_string(), median(near)),
         ]);
         let info = BTreeMap::from([
             ("actual_vertices".to_string(), scene.garment.n_vertices() as f64),
+            ("near_garment_faces".to_string(), near_faces as f64),
+            ("body_faces".to_string(), scene.body_template.n_faces() as f64),
             ("handles".to_string(), handles as f64),
             ("n_steps".to_string(), cfg.n_steps as f64),
             ("body_vertices".to_string(), scene.body_target.n_vertices() as f64),
