@@ -83,7 +83,14 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
         },
         || {
             let t = Instant::now();
-            needs_body.then(|| BodyQuery::new(&scene.body_target).map(|q| (q, ms(t))))
+            needs_body.then(|| {
+                BodyQuery::new(&scene.body_target).map(|q| {
+                    // Loose garments have vertices far from the body: the network's features
+                    // and the refinement query them.
+                    q.prepare_far_queries();
+                    (q, ms(t))
+                })
+            })
         },
     );
     let ((mut positions, n_handles, energies), align_ms) = aligned?;

@@ -420,6 +420,24 @@ impl BodyQuery {
         (best_face != usize::MAX).then(|| self.on_face(p, best_face))
     }
 
+    /// The BVH of far queries, built on first need (about 5 ms for 30k faces).
+    fn far_index(&self) -> &FaceBvh {
+        self.bvh.get_or_init(|| {
+            let boxes: Vec<(Vec3, Vec3)> = self
+                .faces
+                .iter()
+                .map(|t| bounding_box(&t.map(|i| self.positions[i as usize])))
+                .collect();
+            FaceBvh::new(&boxes)
+        })
+    }
+
+    /// Builds now what the first query far from the surface would build (the BVH), so a caller
+    /// with a spare core can take that cost off a later critical path.
+    pub fn prepare_far_queries(&self) {
+        self.far_index();
+    }
+
     /// Squared distance from p to face f.
     fn face_distance2(&self, p: &Vec3, f: usize) -> f64 {
         let [a, b, c] = self.faces[f].map(|i| self.positions[i as usize]);
