@@ -58,7 +58,11 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
             std::hint::black_box(BodyQuery::new(&scene.body_template)?);
             whole.push(ms(t));
             let t = Instant::now();
-            let q = BodyQuery::near(&scene.body_template, &scene.garment.positions, cfg.handle_threshold_m + gensim_arap::BIND_MARGIN_M)?;
+            let q = BodyQuery::near(
+                &scene.body_template,
+                &scene.garment.positions,
+                cfg.handle_threshold_m + gensim_arap::BIND_MARGIN_M,
+            )?;
             near.push(ms(t));
             near_faces = q.n_faces();
             let t0 = Instant::now();

@@ -30,14 +30,12 @@ impl DrapeInput {
                 let pins = pins.as_deref().map(read_pins).transpose()?;
                 let config =
                     SceneConfig { garment_type: *garment_type, fabric: fabric.clone(), pins, generated_by: None };
-                Ok(Scene::new(
-                    config,
-                    read_obj(body_template)?,
-                    read_obj(body_target)?,
-                    read_obj(garment)?,
-                    fabrics,
-                    None,
-                )?)
+                // The three files are independent: parse them in parallel.
+                let ((template, target), garment) = rayon::join(
+                    || rayon::join(|| read_obj(body_template), || read_obj(body_target)),
+                    || read_obj(garment),
+                );
+                Ok(Scene::new(config, template?, target?, garment?, fabrics, None)?)
             }
         }
     }

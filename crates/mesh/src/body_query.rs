@@ -423,11 +423,8 @@ impl BodyQuery {
     /// The BVH of far queries, built on first need (about 5 ms for 30k faces).
     fn far_index(&self) -> &FaceBvh {
         self.bvh.get_or_init(|| {
-            let boxes: Vec<(Vec3, Vec3)> = self
-                .faces
-                .iter()
-                .map(|t| bounding_box(&t.map(|i| self.positions[i as usize])))
-                .collect();
+            let boxes: Vec<(Vec3, Vec3)> =
+                self.faces.iter().map(|t| bounding_box(&t.map(|i| self.positions[i as usize]))).collect();
             FaceBvh::new(&boxes)
         })
     }
