@@ -146,6 +146,9 @@ fn align(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<Aligned, DrapeError> 
 
 /// The pins carried by the body: each pin's binding to the template body, placed on the target.
 pub fn pin_targets(scene: &Scene) -> Result<Vec<Vec3>, DrapeError> {
+    if scene.pins.is_empty() {
+        return Ok(Vec::new());
+    }
     let pins: Vec<Vec3> = scene.pins.iter().filter_map(|&p| scene.garment.positions.get(p as usize).copied()).collect();
     // Only the body near the pins is searched (exact; see `BodyQuery::near`).
     let template = BodyQuery::near(&scene.body_template, &pins, 0.05)?;

@@ -28,7 +28,7 @@ pub struct ClosestPoint {
 /// The fast path is an exact search over a uniform grid of triangle references (cell- and
 /// bounding-sphere rejection, a nearest-face hint per empty cell) for points near the surface,
 /// and over a bounding-volume hierarchy of the faces for points farther than a few cells (where
-/// /// the grid would visit many empty cells), with angle-weighted pseudo-normals for the sign.
+/// the grid would visit many empty cells), with angle-weighted pseudo-normals for the sign.
 /// [`BodyQuery::closest_many_parry`] answers through parry3d's BVH (built lazily), as the
 /// reference and the benchmark baseline. [`BodyQuery::near`] builds the structures over only
 /// the part of a body near some points, and stays exact (see there).
