@@ -1,9 +1,10 @@
 //! Properties of motion-aware ARAP and the LBS baseline over several garments and bodies.
 
 use gensim_arap::{
-    ArapConfig, ArapError, ArapState, EnergyReport, arap_precompute, arap_solve, lbs_frames, prepare_arap, run_arap,
+    ArapConfig, ArapError, ArapState, EnergyReport, arap_precompute, arap_precompute_with, arap_solve, lbs_frames,
+    prepare_arap, run_arap,
 };
-use gensim_mesh::{Topology, TriMesh, Vec3};
+use gensim_mesh::{BodyQuery, Topology, TriMesh, Vec3};
 use gensim_metrics::edge_metrics;
 use gensim_property_tests::{garment, mannequin, tube};
 use gensim_scene::{BodyShape, FabricLibrary, GarmentType, Pose, SceneSpec, find_pins, generate_scene};
@@ -81,6 +82,59 @@ fn a_garment_pinned_only_at_its_top_ring_converges_to_the_rigid_answer() {
     let expected: Vec<Vec3> = g.positions.iter().map(|p| rot * p + t).collect();
     assert!(max_error(&x, &expected) < 1e-6, "{} m off", max_error(&x, &expected));
     assert!(e.last().copied().unwrap_or(1.0) < 1e-12);
+}
+
+#[test]
+fn a_followed_vertex_is_pulled_toward_its_target_by_its_weight() {
+    let g = tube(0.2, 0.5, 14, 28);
+    let ring: Vec<u32> = (0..g.n_vertices() as u32).filter(|&v| g.positions[v as usize].y > 0.49).collect();
+    let bottom: Vec<u32> = (0..g.n_vertices() as u32).filter(|&v| g.positions[v as usize].y < 0.01).collect();
+    let shift = Vec3::new(0.05, 0.0, 0.0);
+    let gap = |w: f64| {
+        let follow: Vec<(u32, f64)> = bottom.iter().map(|&v| (v, w)).collect();
+        let data = arap_precompute_with(&g, &ring, &follow).expect("precomputes");
+        let pinned: Vec<Vec3> = data.handles.iter().map(|&h| g.positions[h as usize]).collect();
+        let mut state = ArapState::new(&data);
+        state.follow_targets =
+            data.follow.iter().map(|&(i, _)| g.positions[data.free[i as usize] as usize] + shift).collect();
+        let mut x = g.positions.clone();
+        arap_solve(&data, &pinned, &mut x, &mut state, 100, EnergyReport::None).expect("solves");
+        bottom.iter().map(|&v| (x[v as usize] - (g.positions[v as usize] + shift)).norm()).fold(0.0, f64::max)
+    };
+    let (none, soft, hard) = (gap(0.0), gap(0.3), gap(1e6));
+    assert!((none - 0.05).abs() < 1e-9, "no pull: the tube stays, {none}");
+    assert!(soft < none && hard < soft, "{none} > {soft} > {hard}");
+    assert!(hard < 1e-3, "a stiff pull reaches the target: {hard}");
+    assert!(matches!(arap_precompute_with(&g, &ring, &[(bottom[0], f64::NAN)]), Err(ArapError::Config(_))));
+}
+
+#[test]
+fn body_follow_leaves_fewer_skirt_vertices_inside_a_walking_body() {
+    let fabrics = FabricLibrary::embedded();
+    let (mut plain_total, mut follow_total) = (0, 0);
+    for seed in 0..3 {
+        let spec = SceneSpec {
+            garment: GarmentType::SkirtLong,
+            vertices: 2000,
+            pose: "walk".into(),
+            shape: "default".into(),
+            fabric: "cotton".into(),
+            seed,
+        };
+        let scene = generate_scene(&spec, &fabrics).expect("scene");
+        let body = BodyQuery::new(&scene.body_target).expect("body");
+        let inside = |cfg: &ArapConfig| {
+            let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, cfg).expect("prepares");
+            let x = run_arap(&prep, &scene.body_target, cfg).expect("runs").positions;
+            body.closest_many(&x).expect("finite").iter().filter(|c| c.signed_distance < 0.0).count()
+        };
+        let plain = inside(&ArapConfig::default());
+        let follow = inside(&ArapConfig { follow_weight: 0.05, follow_band_m: 0.1, ..ArapConfig::default() });
+        assert!(follow <= plain, "seed {seed}: {follow} inside with body follow, {plain} without");
+        plain_total += plain;
+        follow_total += follow;
+    }
+    assert!(follow_total < plain_total, "{follow_total} vs {plain_total}");
 }
 
 #[test]

@@ -18,6 +18,12 @@ pub struct ArapConfig {
     /// Record the energy after every iteration (costs about one local step each), not only at
     /// the end of each step.
     pub energy_every_iteration: bool,
+    /// Body follow: free vertices up to `follow_band_m` beyond the handle threshold are pulled
+    /// toward where the body carries them with this weight (in cotangent-weight units; fading
+    /// to 0 across the band). 0: off, GenSim's plain motion-aware ARAP.
+    pub follow_weight: f64,
+    /// Width of the body-follow band beyond the handle threshold, metres.
+    pub follow_band_m: f64,
 }
 
 impl Default for ArapConfig {
@@ -28,6 +34,8 @@ impl Default for ArapConfig {
             iterations_per_step: 2,
             final_iterations: 2,
             energy_every_iteration: false,
+            follow_weight: 0.0,
+            follow_band_m: 0.05,
         }
     }
 }
@@ -37,7 +45,20 @@ impl ArapConfig {
         if self.energy_every_iteration { crate::EnergyReport::EveryIteration } else { crate::EnergyReport::Last }
     }
 
+    /// The body-follow band, 0 when the term is off.
+    pub fn active_follow_band(&self) -> f64 {
+        if self.follow_weight > 0.0 { self.follow_band_m } else { 0.0 }
+    }
+
     pub fn validate(&self) -> Result<(), ArapError> {
+        if !(self.follow_weight.is_finite() && (0.0..=1e6).contains(&self.follow_weight))
+            || !(self.follow_band_m.is_finite() && (0.0..=1.0).contains(&self.follow_band_m))
+        {
+            return Err(ArapError::Config(format!(
+                "follow_weight = {} must be in 0..=1e6 and follow_band_m = {} in 0..=1",
+                self.follow_weight, self.follow_band_m
+            )));
+        }
         if !(self.handle_threshold_m.is_finite() && self.handle_threshold_m >= 0.0) {
             return Err(ArapError::Config(format!("handle_threshold_m = {} must be ≥ 0", self.handle_threshold_m)));
         }

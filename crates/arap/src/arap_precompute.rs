@@ -48,7 +48,10 @@ pub struct ArapData {
     pub free_handle_offsets: Vec<u32>,
     pub free_handle: Vec<(u32, f64)>,
     pub rigid_groups: Vec<RigidGroup>,
-    /// Cholesky factor of L_FF (absent when nothing is free).
+    /// Free vertices softly pulled toward a target (the body-follow term): (free index,
+    /// weight), in the order of [`crate::ArapState::follow_targets`].
+    pub follow: Vec<(u32, f64)>,
+    /// Cholesky factor of L_FF + diag(follow weights) (absent when nothing is free).
     pub llt: Option<Llt<usize, f64>>,
 }
 
@@ -60,6 +63,14 @@ pub struct ArapData {
 /// - `rest`: in, the garment template (#V positions, #F faces).
 /// - `handles`: in, garment vertices whose positions will be prescribed (deduplicated here).
 pub fn arap_precompute(rest: &TriMesh, handles: &[u32]) -> Result<ArapData, ArapError> {
+    arap_precompute_with(rest, handles, &[])
+}
+
+/// [`arap_precompute`] with a soft pull of some vertices toward targets given at solve time:
+/// `follow` holds (vertex, weight ≥ 0) and adds Σ weight·|x_v − target_v|² to the energy
+/// (weights in the units of the cotangent weights; handles and rigidly carried vertices are
+/// skipped).
+pub fn arap_precompute_with(rest: &TriMesh, handles: &[u32], follow: &[(u32, f64)]) -> Result<ArapData, ArapError> {
     rest.validate()?;
     let n = rest.n_vertices();
     let mut handle_list: Vec<u32> = handles.to_vec();
@@ -137,6 +148,18 @@ pub fn arap_precompute(rest: &TriMesh, handles: &[u32]) -> Result<ArapData, Arap
             }
         }
     }
+    let mut follow_list = Vec::new();
+    for &(v, w) in follow {
+        if v as usize >= n || !(w.is_finite() && w >= 0.0) {
+            return Err(ArapError::Config(format!("follow weight {w} of vertex {v} is not usable")));
+        }
+        if let Role::Free(i) = roles[v as usize]
+            && w > 0.0
+        {
+            triplets.push(Triplet::new(i as usize, i as usize, w));
+            follow_list.push((i, w));
+        }
+    }
     let mut free_handle_offsets = vec![0u32];
     let mut free_handle = Vec::new();
     for mut c in couplings {
@@ -178,6 +201,7 @@ pub fn arap_precompute(rest: &TriMesh, handles: &[u32]) -> Result<ArapData, Arap
         free_handle_offsets,
         free_handle,
         rigid_groups,
+        follow: follow_list,
         llt,
     })
 }

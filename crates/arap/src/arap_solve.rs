@@ -11,11 +11,17 @@ use crate::{ArapError, closest_rotation};
 #[derive(Debug, Clone)]
 pub struct ArapState {
     pub rotations: Vec<UnitQuaternion<f64>>,
+    /// Targets of the body-follow term, one per `data.follow` entry (set by the caller before
+    /// a solve; they start at the rest positions).
+    pub follow_targets: Vec<Vec3>,
 }
 
 impl ArapState {
     pub fn new(data: &ArapData) -> Self {
-        Self { rotations: vec![UnitQuaternion::identity(); data.n_vertices] }
+        Self {
+            rotations: vec![UnitQuaternion::identity(); data.n_vertices],
+            follow_targets: data.follow.iter().map(|&(i, _)| data.rest[data.free[i as usize] as usize]).collect(),
+        }
     }
 }
 
@@ -134,6 +140,11 @@ fn global_step(data: &ArapData, x: &mut [Vec3], state: &ArapState) -> Result<(),
     for (i, b) in rows.iter().enumerate() {
         for k in 0..3 {
             rhs[(i, k)] = b[k];
+        }
+    }
+    for (&(i, w), t) in data.follow.iter().zip(&state.follow_targets) {
+        for k in 0..3 {
+            rhs[(i as usize, k)] += w * t[k];
         }
     }
     llt.solve_in_place(rhs.as_mut());

@@ -16,7 +16,7 @@ mod lbs_baseline;
 mod motion_aware_arap;
 
 pub use arap_config::ArapConfig;
-pub use arap_precompute::{ARAP_MIN_COT, ArapData, RigidGroup, Role, arap_precompute};
+pub use arap_precompute::{ARAP_MIN_COT, ArapData, RigidGroup, Role, arap_precompute, arap_precompute_with};
 pub use arap_solve::{ArapState, EnergyReport, arap_energy, arap_solve, kabsch};
 pub use error::ArapError;
 pub use fast_rotation::{closest_rotation, closest_rotation_svd};

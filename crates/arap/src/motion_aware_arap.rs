@@ -2,7 +2,7 @@ use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use nalgebra::UnitQuaternion;
 
 use crate::{
-    ArapConfig, ArapData, ArapError, ArapState, HandleBinding, arap_precompute, arap_solve, bind_to_body, kabsch,
+    ArapConfig, ArapData, ArapError, ArapState, HandleBinding, arap_precompute_with, arap_solve, bind_to_body, kabsch,
     place_bindings,
 };
 
@@ -11,6 +11,8 @@ use crate::{
 pub struct PreparedArap {
     pub data: ArapData,
     pub bindings: Vec<HandleBinding>,
+    /// Bindings of the body-follow vertices, in the order of `data.follow`.
+    pub follow_bindings: Vec<HandleBinding>,
     pub template_positions: Vec<Vec3>,
     pub body_faces: Vec<[u32; 3]>,
     pub garment_rest: Vec<Vec3>,
@@ -42,12 +44,17 @@ pub fn prepare_arap(
     garment.validate()?;
     // Only the body near the garment is searched (exact: answers beyond the box fall back to
     // the whole body); a margin past the handle threshold keeps the pins' bindings local too.
-    let query = BodyQuery::near(body_template, &garment.positions, cfg.handle_threshold_m + BIND_MARGIN_M)?;
+    let reach = cfg.handle_threshold_m + cfg.active_follow_band();
+    let query = BodyQuery::near(body_template, &garment.positions, reach.max(cfg.handle_threshold_m + BIND_MARGIN_M))?;
     // Handles: vertices within the threshold of the surface, inside or out (vertices deeper
     // inside than the threshold stay free; ARAP does not resolve collisions).
-    let near = query.closest_many_within(&garment.positions, cfg.handle_threshold_m)?;
+    let near = query.closest_many_within(&garment.positions, reach)?;
     let mut handles: Vec<u32> = (0..garment.n_vertices() as u32)
-        .filter(|&v| near[v as usize].is_some_and(|c| c.signed_distance < cfg.handle_threshold_m))
+        .filter(|&v| {
+            near[v as usize].is_some_and(|c| {
+                c.signed_distance.abs() <= cfg.handle_threshold_m && c.signed_distance < cfg.handle_threshold_m
+            })
+        })
         .collect();
     for &p in pins {
         if p as usize >= garment.n_vertices() {
@@ -60,11 +67,27 @@ pub fn prepare_arap(
     if handles.is_empty() {
         return Err(ArapError::NoHandles { threshold_m: cfg.handle_threshold_m });
     }
-    let data = arap_precompute(garment, &handles)?;
+    // Body follow: free vertices in a band beyond the threshold are pulled softly toward where
+    // the body carries them, the pull fading linearly across the band.
+    let follow: Vec<(u32, f64)> = if cfg.active_follow_band() > 0.0 {
+        (0..garment.n_vertices() as u32)
+            .filter_map(|v| {
+                let d = near[v as usize]?.signed_distance;
+                let s = 1.0 - (d - cfg.handle_threshold_m) / cfg.active_follow_band();
+                (d >= cfg.handle_threshold_m && s > 0.0).then_some((v, cfg.follow_weight * s.min(1.0)))
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let data = arap_precompute_with(garment, &handles, &follow)?;
     let bindings = bind_to_body(garment, &data.handles, body_template, &query)?;
+    let follow_vertices: Vec<u32> = data.follow.iter().map(|&(i, _)| data.free[i as usize]).collect();
+    let follow_bindings = bind_to_body(garment, &follow_vertices, body_template, &query)?;
     Ok(PreparedArap {
         data,
         bindings,
+        follow_bindings,
         template_positions: body_template.positions.clone(),
         body_faces: body_template.faces.clone(),
         garment_rest: garment.positions.clone(),
@@ -111,6 +134,7 @@ pub fn run_arap(prep: &PreparedArap, body_target: &TriMesh, cfg: &ArapConfig) ->
             *b = a + (z - a) * t;
         }
         let handles = place_bindings(&prep.bindings, &body_t, &prep.body_faces);
+        state.follow_targets = place_bindings(&prep.follow_bindings, &body_t, &prep.body_faces);
         let iterations = cfg.iterations_per_step + if s == cfg.n_steps { cfg.final_iterations } else { 0 };
         let e =
             arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, cfg.energy_report()).map_err(
