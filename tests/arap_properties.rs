@@ -14,6 +14,19 @@ fn rigidly(body: &TriMesh, rot: &Rotation3<f64>, t: Vec3) -> TriMesh {
     body.with_positions(body.positions.iter().map(|p| rot * p + t).collect()).expect("finite")
 }
 
+/// A 2,000-vertex long cotton skirt on the mannequin in the walk pose.
+fn walking_skirt(seed: u64, fabrics: &FabricLibrary) -> gensim_scene::Scene {
+    let spec = SceneSpec {
+        garment: GarmentType::SkirtLong,
+        vertices: 2000,
+        pose: "walk".into(),
+        shape: "default".into(),
+        fabric: "cotton".into(),
+        seed,
+    };
+    generate_scene(&spec, fabrics).expect("scene")
+}
+
 fn max_error(a: &[Vec3], b: &[Vec3]) -> f64 {
     a.iter().zip(b).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max)
 }
@@ -113,15 +126,7 @@ fn body_follow_leaves_fewer_skirt_vertices_inside_a_walking_body() {
     let fabrics = FabricLibrary::embedded();
     let (mut plain_total, mut follow_total) = (0, 0);
     for seed in 0..3 {
-        let spec = SceneSpec {
-            garment: GarmentType::SkirtLong,
-            vertices: 2000,
-            pose: "walk".into(),
-            shape: "default".into(),
-            fabric: "cotton".into(),
-            seed,
-        };
-        let scene = generate_scene(&spec, &fabrics).expect("scene");
+        let scene = walking_skirt(seed, &fabrics);
         let body = BodyQuery::new(&scene.body_target).expect("body");
         let inside = |cfg: &ArapConfig| {
             let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, cfg).expect("prepares");
@@ -141,15 +146,7 @@ fn body_follow_leaves_fewer_skirt_vertices_inside_a_walking_body() {
 fn arap_distorts_a_loose_long_skirt_less_than_lbs() {
     let fabrics = FabricLibrary::embedded();
     for seed in 0..3 {
-        let spec = SceneSpec {
-            garment: GarmentType::SkirtLong,
-            vertices: 2000,
-            pose: "walk".into(),
-            shape: "default".into(),
-            fabric: "cotton".into(),
-            seed,
-        };
-        let scene = generate_scene(&spec, &fabrics).expect("scene");
+        let scene = walking_skirt(seed, &fabrics);
         let topo = Topology::new(&scene.garment);
         let cfg = ArapConfig::default();
         let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg).expect("prepares");
