@@ -30,7 +30,14 @@ pub struct ArapResult {
 }
 
 /// Margin beyond the handle threshold of the culled template-body query.
-pub const BIND_MARGIN_M: f64 = 0.03;
+const BIND_MARGIN_M: f64 = 0.03;
+
+/// How far beyond the garment's bounding box [`prepare_arap`]'s template-body query keeps the
+/// body: past the handle threshold and the body-follow band, so handle, follow and pin bindings
+/// stay local (answers are exact either way; see `BodyQuery::near`).
+pub fn template_query_margin(cfg: &ArapConfig) -> f64 {
+    (cfg.handle_threshold_m + cfg.active_follow_band()).max(cfg.handle_threshold_m + BIND_MARGIN_M)
+}
 
 /// Finds the handles (vertices within `cfg.handle_threshold_m` of the template body, plus
 /// `pins`), binds them to the body and factors the ARAP system.
@@ -45,7 +52,7 @@ pub fn prepare_arap(
     // Only the body near the garment is searched (exact: answers beyond the box fall back to
     // the whole body); a margin past the handle threshold keeps the pins' bindings local too.
     let reach = cfg.handle_threshold_m + cfg.active_follow_band();
-    let query = BodyQuery::near(body_template, &garment.positions, reach.max(cfg.handle_threshold_m + BIND_MARGIN_M))?;
+    let query = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
     // Handles: vertices within the threshold of the surface, inside or out (vertices deeper
     // inside than the threshold stay free; ARAP does not resolve collisions).
     let near = query.closest_many_within(&garment.positions, reach)?;

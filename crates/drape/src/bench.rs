@@ -61,7 +61,7 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
             let q = BodyQuery::near(
                 &scene.body_template,
                 &scene.garment.positions,
-                cfg.handle_threshold_m + gensim_arap::BIND_MARGIN_M,
+                gensim_arap::template_query_margin(cfg),
             )?;
             near.push(ms(t));
             near_faces = q.n_faces();

@@ -355,9 +355,7 @@ impl BodyQuery {
                 return;
             }
             stamp[f] = tick;
-            let [a, b, cc] = self.faces[f].map(|i| self.positions[i as usize]);
-            let (w, _) = closest_point_on_triangle(p, &a, &b, &cc);
-            let d2 = (a * w[0] + b * w[1] + cc * w[2] - p).norm_squared();
+            let d2 = self.face_distance2(p, f);
             if closer(d2, f, *best_d2, *best_face) || (*best_face == usize::MAX && !best_d2.is_finite()) {
                 *best_d2 = best_d2.min(d2);
                 *best_d = best_d2.sqrt();
