@@ -25,10 +25,11 @@ pub struct ClosestPoint {
 
 /// Closest-point, signed-distance and inside queries against one body mesh.
 ///
-/// The fast path is an exact search over a uniform grid of triangle references (cell- and
-/// bounding-sphere rejection, a nearest-face hint per empty cell) for points near the surface,
-/// and over a bounding-volume hierarchy of the faces for points farther than a few cells (where
-/// the grid would visit many empty cells), with angle-weighted pseudo-normals for the sign.
+/// The fast path is an exact search over a uniform grid of triangle references for points whose
+/// grid cell holds faces, and over a bounding-volume hierarchy of the faces for the others
+/// (where rings of grid cells would visit many empty ones); both reject faces by an f32 lower
+/// bound (bounding sphere, then plane and disc) before the exact test, and take the sign from
+/// angle-weighted pseudo-normals.
 /// [`BodyQuery::closest_many_parry`] answers through parry3d's BVH (built lazily), as the
 /// reference and the benchmark baseline. [`BodyQuery::near`] builds the structures over only
 /// the part of a body near some points, and stays exact (see there).
@@ -40,8 +41,11 @@ pub struct BodyQuery {
     edge_normal: Vec<[Vec3; 3]>,
     vertex_normal: Vec<Vec3>,
     grid: Grid,
-    /// Built on the first query far from the surface.
-    bvh: OnceLock<FaceBvh>,
+    /// Per face, its rejection data (as in the grid cells).
+    face_entry: Vec<CellEntry>,
+    /// Built on the first query far from the surface: the tree, and per leaf slot the face's
+    /// rejection data and corners (so a leaf reads contiguous memory).
+    bvh: OnceLock<(FaceBvh, Vec<CellEntry>, Vec<[Vec3; 3]>)>,
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
     /// Set when the structures hold only the faces near a box ([`BodyQuery::near`]).
     cull: Option<Cull>,
@@ -72,8 +76,10 @@ struct Grid {
 }
 
 /// Points whose home cell is more than this many BFS steps from a non-empty cell (or outside
-/// the grid by more than this many cells) are searched through the BVH.
-const GRID_LEVELS: u8 = 1;
+/// the grid by more than this many cells) are searched through the BVH. 0 (every point whose
+/// cell is empty) measured faster than 1 for points up to 5 cm off a body (`gensim bench
+/// query`: band 10.0–12.0 ms against 13.0–13.4 ms, interleaved runs, 2026-12-15).
+const GRID_LEVELS: u8 = 0;
 
 impl BodyQuery {
     /// Precomputes normals and the grid. The body is validated; it should be closed and
@@ -109,14 +115,9 @@ impl BodyQuery {
                 })
             })
             .collect();
-        let face_sphere: Vec<(Vec3, f64)> = (0..body.n_faces())
-            .map(|f| {
-                let p = body.triangle(f);
-                let c = (p[0] + p[1] + p[2]) / 3.0;
-                (c, p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max))
-            })
-            .collect();
-        let grid = Grid::new(body, &face_sphere, &face_normal);
+        let face_entry: Vec<CellEntry> =
+            (0..body.n_faces()).map(|f| CellEntry::new(f, body.triangle(f), &face_normal[f])).collect();
+        let grid = Grid::new(body, &face_entry);
         Ok(Self {
             positions: body.positions.clone(),
             faces: body.faces.clone(),
@@ -124,6 +125,7 @@ impl BodyQuery {
             edge_normal,
             vertex_normal,
             grid,
+            face_entry,
             bvh: OnceLock::new(),
             parry: OnceLock::new(),
             cull: None,
@@ -234,12 +236,13 @@ impl BodyQuery {
             .map_init(
                 || (vec![0u32; self.faces.len()], 0u32),
                 |(stamp, tick), (_, i)| {
+                    let p = &points[*i as usize];
                     *tick = tick.wrapping_add(1);
                     if *tick == 0 {
                         stamp.iter_mut().for_each(|s| *s = 0);
                         *tick = 1;
                     }
-                    self.grid_search(&points[*i as usize], stamp, *tick, max_dist)
+                    self.grid_search(p, stamp, *tick, max_dist)
                 },
             )
             .collect();
@@ -339,8 +342,7 @@ impl BodyQuery {
         let g = &self.grid;
         let home = g.cell_of(p);
         let home_index = g.index(home);
-        // Far from every non-empty cell, rings of cells would visit many empty ones; the BVH
-        // does not.
+        // Off the surface, rings of cells would visit many empty ones; the BVH does not.
         let far = GRID_LEVELS as f64 * g.cell;
         if (g.level[home_index] > GRID_LEVELS || g.outside_distance2(p) > far * far) && max_dist > far {
             let hint = g.hint[home_index] as usize;
@@ -363,7 +365,8 @@ impl BodyQuery {
             }
         };
         let (px, py, pz) = (p.x as f32, p.y as f32, p.z as f32);
-        // Bounding-sphere rejection on the cell's inline copy: |p − c| ≥ r + best ⇒ not closer.
+        // Rejection on the cell's inline copy: the bounding sphere (|p − c| ≥ r + best ⇒ not
+        // closer), then the plane-and-disc bound.
         let mut scan = |entries: &[CellEntry], best_d2: &mut f64, best_d: &mut f64, best_face: &mut usize| {
             for e in entries {
                 if best_d2.is_finite() {
@@ -372,8 +375,7 @@ impl BodyQuery {
                     if dx * dx + dy * dy + dz * dz >= lim * lim {
                         continue;
                     }
-                    let plane = px * e.normal[0] + py * e.normal[1] + pz * e.normal[2] - e.offset;
-                    if plane.abs() >= *best_d as f32 + 1e-5 {
+                    if e.lower_bound2(px, py, pz) > *best_d2 as f32 * (1.0 + 1e-5) {
                         continue;
                     }
                 }
@@ -384,13 +386,8 @@ impl BodyQuery {
         let home_entries = g.entries_in(home);
         if home_entries.is_empty() {
             if !best_d2.is_finite() {
-                let hint = [CellEntry {
-                    face: g.hint[home_index],
-                    centre: [0.0; 3],
-                    radius: f32::INFINITY,
-                    normal: [0.0; 3],
-                    offset: 0.0,
-                }];
+                let hint =
+                    [CellEntry { face: g.hint[home_index], centre: [0.0; 3], radius: f32::INFINITY, normal: [0.0; 3] }];
                 scan(&hint, &mut best_d2, &mut best_d, &mut best_face);
             }
         } else {
@@ -418,12 +415,17 @@ impl BodyQuery {
         (best_face != usize::MAX).then(|| self.on_face(p, best_face))
     }
 
-    /// The BVH of far queries, built on first need (about 5 ms for 30k faces).
-    fn far_index(&self) -> &FaceBvh {
+    /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with each leaf
+    /// slot's rejection data and corners in leaf order.
+    fn far_index(&self) -> &(FaceBvh, Vec<CellEntry>, Vec<[Vec3; 3]>) {
         self.bvh.get_or_init(|| {
             let boxes: Vec<(Vec3, Vec3)> =
                 self.faces.iter().map(|t| bounding_box(&t.map(|i| self.positions[i as usize]))).collect();
-            FaceBvh::new(&boxes)
+            let bvh = FaceBvh::new(&boxes);
+            let entries = bvh.order().iter().map(|&f| self.face_entry[f as usize]).collect();
+            let tris =
+                bvh.order().iter().map(|&f| self.faces[f as usize].map(|i| self.positions[i as usize])).collect();
+            (bvh, entries, tris)
         })
     }
 
@@ -443,15 +445,19 @@ impl BodyQuery {
     /// Exact closest point within `max_dist` through the BVH, starting from face `hint` (at
     /// squared distance `hint_d2`) when that is within `max_dist`.
     fn bvh_search(&self, p: &Vec3, max_dist: f64, hint: usize, hint_d2: f64) -> Option<ClosestPoint> {
-        let face_d2 = |f: usize| self.face_distance2(p, f);
         let max_d2 = max_dist * max_dist;
         let (d2, face) = if hint_d2 <= max_d2 { (hint_d2, hint) } else { (max_d2, usize::MAX) };
-        let bvh = self.bvh.get_or_init(|| {
-            let boxes: Vec<(Vec3, Vec3)> =
-                self.faces.iter().map(|t| bounding_box(&t.map(|i| self.positions[i as usize]))).collect();
-            FaceBvh::new(&boxes)
-        });
-        let (_, face) = bvh.nearest(p, d2, face, face_d2);
+        let (bvh, entries, tris) = self.far_index();
+        let (px, py, pz) = (p.x as f32, p.y as f32, p.z as f32);
+        let test = |slot: usize, _face: usize, best_d2: f64| {
+            if best_d2.is_finite() && entries[slot].lower_bound2(px, py, pz) > best_d2 as f32 * (1.0 + 1e-5) {
+                return f64::INFINITY;
+            }
+            let [a, b, c] = &tris[slot];
+            let (w, _) = closest_point_on_triangle(p, a, b, c);
+            (a * w[0] + b * w[1] + c * w[2] - p).norm_squared()
+        };
+        let (_, face) = bvh.nearest(p, d2, face, test);
         (face != usize::MAX).then(|| self.on_face(p, face))
     }
 }
@@ -481,17 +487,44 @@ struct CellEntry {
     face: u32,
     centre: [f32; 3],
     radius: f32,
-    /// Unit face normal and n·a: |n·p − offset| is a lower bound of the distance to the face
-    /// (zero normal for a degenerate face, so it never rejects one).
+    /// Unit face normal (zero for a degenerate face).
     normal: [f32; 3],
-    offset: f32,
+}
+
+impl CellEntry {
+    /// Face f with corners `p` and unit normal `n`.
+    fn new(f: usize, p: [Vec3; 3], n: &Vec3) -> Self {
+        let c = (p[0] + p[1] + p[2]) / 3.0;
+        let r = p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max);
+        Self {
+            face: f as u32,
+            centre: [c.x as f32, c.y as f32, c.z as f32],
+            radius: r as f32 + 1e-5,
+            normal: [n.x as f32, n.y as f32, n.z as f32],
+        }
+    }
+
+    /// A lower bound of the squared distance from (px, py, pz) to the face: the face lies in
+    /// its plane within the disc of radius r around its centroid, so the distance is at least
+    /// √(h² + (ℓ − r)₊²) with h the distance to the plane and ℓ the in-plane distance to the
+    /// centroid. The plane distance is shrunk by 10 µm (and r is padded) against f32 rounding;
+    /// a degenerate face (zero normal) gets the bounding-sphere bound.
+    #[inline]
+    fn lower_bound2(&self, px: f32, py: f32, pz: f32) -> f32 {
+        let (dx, dy, dz) = (px - self.centre[0], py - self.centre[1], pz - self.centre[2]);
+        let plane = (dx * self.normal[0] + dy * self.normal[1] + dz * self.normal[2]).abs();
+        let lateral = (dx * dx + dy * dy + dz * dz - plane * plane).max(0.0).sqrt();
+        let h = (plane - 1e-5).max(0.0);
+        let l = (lateral - self.radius).max(0.0);
+        h * h + l * l
+    }
 }
 
 /// Grid cell size in mean body edge lengths.
 const CELL_EDGES: f64 = 2.0;
 
 impl Grid {
-    fn new(body: &TriMesh, spheres: &[(Vec3, f64)], normals: &[Vec3]) -> Self {
+    fn new(body: &TriMesh, face_entry: &[CellEntry]) -> Self {
         let (lo, hi) = bounding_box(&body.positions);
         let mut edge_sum = 0.0;
         for f in 0..body.n_faces() {
@@ -534,19 +567,10 @@ impl Grid {
             grid.start[c + 1] += grid.start[c];
         }
         let mut fill = grid.start.clone();
-        let blank = CellEntry { face: 0, centre: [0.0; 3], radius: 0.0, normal: [0.0; 3], offset: 0.0 };
+        let blank = CellEntry { face: 0, centre: [0.0; 3], radius: 0.0, normal: [0.0; 3] };
         grid.entries = vec![blank; pairs.len()];
         for (c, f) in pairs {
-            let (centre, r) = spheres[f as usize];
-            let n = normals[f as usize];
-            let a = body.positions[body.faces[f as usize][0] as usize];
-            grid.entries[fill[c as usize] as usize] = CellEntry {
-                face: f,
-                centre: [centre.x as f32, centre.y as f32, centre.z as f32],
-                radius: r as f32 + 1e-5,
-                normal: [n.x as f32, n.y as f32, n.z as f32],
-                offset: n.dot(&a) as f32,
-            };
+            grid.entries[fill[c as usize] as usize] = face_entry[f as usize];
             fill[c as usize] += 1;
         }
         (grid.hint, grid.level) = grid.nearest_face_hints();
@@ -706,6 +730,38 @@ mod tests {
             faces = next;
         }
         TriMesh::new(pos.into_iter().map(|p| p * r).collect(), faces).expect("valid sphere")
+    }
+
+    #[test]
+    fn face_lower_bound_never_exceeds_the_distance() {
+        // Ordinary, sliver and degenerate (zero-area) triangles, points all around them.
+        let tris = [
+            [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.02, 0.0, 0.0), Vec3::new(0.0, 0.02, 0.0)],
+            [Vec3::new(0.3, 1.2, -0.1), Vec3::new(0.31, 1.2, -0.1), Vec3::new(0.6, 1.2001, -0.1)],
+            [Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.12, 0.1, 0.1)],
+        ];
+        for (f, t) in tris.iter().enumerate() {
+            let n = crate::face_geometry::safe_normalize((t[1] - t[0]).cross(&(t[2] - t[0])));
+            let e = CellEntry::new(f, *t, &n);
+            let mut strict = 0;
+            for i in 0..2000 {
+                let u = i as f64;
+                let p = t[0]
+                    + Vec3::new((u * 0.37).sin(), (u * 0.71).cos(), (u * 1.13).sin())
+                        * (0.001 + 0.1 * (u * 0.05).sin().abs());
+                let (w, _) = closest_point_on_triangle(&p, &t[0], &t[1], &t[2]);
+                let d2 = (t[0] * w[0] + t[1] * w[1] + t[2] * w[2] - p).norm_squared();
+                let lb2 = e.lower_bound2(p.x as f32, p.y as f32, p.z as f32);
+                // The search rejects a face when lb2 > best_d2·(1 + 1e-5): never the closest.
+                assert!(f64::from(lb2) <= d2 * (1.0 + 1e-5) + 1e-12, "face {f} point {i}: {lb2} > {d2}");
+                strict += usize::from(f64::from(lb2) > 0.5 * d2);
+            }
+            // And on the ordinary triangle it is a useful bound, not zero: most points get at
+            // least half the squared distance (a sliver's disc is loose by construction).
+            if f == 0 {
+                assert!(strict > 1500, "only {strict} of 2000 points bounded usefully");
+            }
+        }
     }
 
     #[test]

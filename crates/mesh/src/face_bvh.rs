@@ -1,26 +1,39 @@
-//! A bounding-volume hierarchy over the faces of a mesh, for exact closest-face searches from
-//! points far from the surface (where a uniform grid has to visit many empty cells).
+//! A bounding-volume hierarchy over the faces of a mesh, for exact closest-face searches.
 
 use crate::Vec3;
 
-/// Faces per leaf at most.
-const LEAF_SIZE: usize = 4;
+/// Faces per leaf at most: 8 and 16 measured faster than 2 and 4 (fewer nodes; the per-face
+/// lower bound is cheap), 2026-12-15.
+const LEAF_SIZE: usize = 8;
 
-/// Axis-aligned boxes in f32 (padded outward so f32 rounding never makes a lower bound too
-/// large), in a flat array: node 0 is the root, an internal node's children are adjacent.
+/// A binary tree of axis-aligned f32 boxes (padded outward so f32 rounding never makes a lower
+/// bound too large). Each internal node holds the boxes of both its children, so a step of the
+/// search reads one 64-byte node and tests both children without touching them.
 pub(crate) struct FaceBvh {
+    /// Internal nodes; node 0 holds the root (as child 0; child 1 is empty).
     nodes: Vec<Node>,
-    /// Face indices; a leaf holds `order[first..first + count]`.
+    /// Face indices; a leaf holds `order[first..first + count]` (its slots).
     order: Vec<u32>,
 }
 
+/// A child reference: an internal node index, or a leaf (`LEAF | first slot`, with its count).
+const LEAF: u32 = 1 << 31;
+
 #[derive(Clone, Copy)]
+#[repr(C, align(64))]
 struct Node {
+    lo: [[f32; 3]; 2],
+    hi: [[f32; 3]; 2],
+    child: [u32; 2],
+    /// Faces of each child when it is a leaf (0 for an internal node or an empty child).
+    count: [u32; 2],
+}
+
+/// One child while building: its box and reference.
+struct Built {
     lo: [f32; 3],
     hi: [f32; 3],
-    /// Leaf: first index into `order`; internal: index of the left child (right = left + 1).
-    first: u32,
-    /// Faces in a leaf; 0 for an internal node.
+    child: u32,
     count: u32,
 }
 
@@ -29,92 +42,113 @@ impl FaceBvh {
     /// axis of the box centres. O(n log n).
     pub(crate) fn new(boxes: &[(Vec3, Vec3)]) -> Self {
         let centre: Vec<[f64; 3]> = boxes.iter().map(|(a, b)| std::array::from_fn(|k| 0.5 * (a[k] + b[k]))).collect();
-        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-        let blank = Node { lo: [0.0; 3], hi: [0.0; 3], first: 0, count: 0 };
-        let mut nodes = Vec::with_capacity(2 * boxes.len() / LEAF_SIZE + 2);
-        nodes.push(blank);
-        // (node, start, end) still to split.
-        let mut work = vec![(0usize, 0usize, boxes.len())];
-        while let Some((node, start, end)) = work.pop() {
-            // Box of the faces and box of their centres, in one pass.
-            let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
-            for &f in &order[start..end] {
-                let (lo, hi) = &boxes[f as usize];
-                let c = &centre[f as usize];
-                for k in 0..3 {
-                    b[0][k] = b[0][k].min(lo[k]);
-                    b[1][k] = b[1][k].max(hi[k]);
-                    b[2][k] = b[2][k].min(c[k]);
-                    b[3][k] = b[3][k].max(c[k]);
-                }
-            }
-            let (lo, hi) = (Vec3::from(b[0]), Vec3::from(b[1]));
-            nodes[node].lo = pad(lo, hi, -1.0);
-            nodes[node].hi = pad(lo, hi, 1.0);
-            if end - start <= LEAF_SIZE {
-                nodes[node].first = start as u32;
-                nodes[node].count = (end - start) as u32;
-                continue;
-            }
-            let axis = (0..3).max_by(|&i, &j| (b[3][i] - b[2][i]).total_cmp(&(b[3][j] - b[2][j]))).unwrap_or(0);
-            let mid = (end - start) / 2;
-            order[start..end]
-                .select_nth_unstable_by(mid, |&x, &y| centre[x as usize][axis].total_cmp(&centre[y as usize][axis]));
-            let left = nodes.len();
-            nodes.push(blank);
-            nodes.push(blank);
-            nodes[node].first = left as u32;
-            work.push((left, start, start + mid));
-            work.push((left + 1, start + mid, end));
+        let mut tree =
+            Self { nodes: Vec::with_capacity(boxes.len() / LEAF_SIZE + 2), order: (0..boxes.len() as u32).collect() };
+        let empty = Node { lo: [[f32::INFINITY; 3]; 2], hi: [[f32::NEG_INFINITY; 3]; 2], child: [0; 2], count: [0; 2] };
+        tree.nodes.push(empty);
+        if !boxes.is_empty() {
+            let root = tree.build(boxes, &centre, 0, boxes.len());
+            tree.nodes[0].lo[0] = root.lo;
+            tree.nodes[0].hi[0] = root.hi;
+            tree.nodes[0].child[0] = root.child;
+            tree.nodes[0].count[0] = root.count;
         }
-        Self { nodes, order }
+        tree
     }
 
-    /// Exact nearest face to `p` among those `test` can beat `best_d2` with: visits the nodes
-    /// nearest first and prunes any whose box is no nearer than the best so far. `test(face)`
-    /// returns the face's squared distance to `p`; `best` starts at (`best_d2`, `best_face`)
-    /// and is returned updated.
+    /// The subtree over `order[start..end]` (non-empty).
+    fn build(&mut self, boxes: &[(Vec3, Vec3)], centre: &[[f64; 3]], start: usize, end: usize) -> Built {
+        // Box of the faces and box of their centres, in one pass.
+        let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+        for &f in &self.order[start..end] {
+            let (lo, hi) = &boxes[f as usize];
+            let c = &centre[f as usize];
+            for k in 0..3 {
+                b[0][k] = b[0][k].min(lo[k]);
+                b[1][k] = b[1][k].max(hi[k]);
+                b[2][k] = b[2][k].min(c[k]);
+                b[3][k] = b[3][k].max(c[k]);
+            }
+        }
+        let (lo, hi) = (Vec3::from(b[0]), Vec3::from(b[1]));
+        let (lo, hi) = (pad(lo, hi, -1.0), pad(lo, hi, 1.0));
+        if end - start <= LEAF_SIZE {
+            return Built { lo, hi, child: LEAF | start as u32, count: (end - start) as u32 };
+        }
+        let axis = (0..3).max_by(|&i, &j| (b[3][i] - b[2][i]).total_cmp(&(b[3][j] - b[2][j]))).unwrap_or(0);
+        let mid = start + (end - start) / 2;
+        self.order[start..end].select_nth_unstable_by(mid - start, |&x, &y| {
+            centre[x as usize][axis].total_cmp(&centre[y as usize][axis])
+        });
+        let node = self.nodes.len();
+        self.nodes.push(Node { lo: [[0.0; 3]; 2], hi: [[0.0; 3]; 2], child: [0; 2], count: [0; 2] });
+        let halves = [self.build(boxes, centre, start, mid), self.build(boxes, centre, mid, end)];
+        for (k, h) in halves.into_iter().enumerate() {
+            let n = &mut self.nodes[node];
+            n.lo[k] = h.lo;
+            n.hi[k] = h.hi;
+            n.child[k] = h.child;
+            n.count[k] = h.count;
+        }
+        Built { lo, hi, child: node as u32, count: 0 }
+    }
+
+    /// Exact nearest face to `p` among those `test` can beat `best_d2` with: visits the
+    /// children nearest first and prunes any whose box is no nearer than the best so far.
+    /// `test(slot, face, best_d2)` returns the face's squared distance to `p` (or anything not
+    /// below `best_d2` when a cheaper bound already rules it out); `slot` is the face's place in
+    /// [`FaceBvh::order`]. `best` starts at (`best_d2`, `best_face`) and is returned updated.
     pub(crate) fn nearest(
         &self,
         p: &Vec3,
         mut best_d2: f64,
         mut best_face: usize,
-        mut test: impl FnMut(usize) -> f64,
+        mut test: impl FnMut(usize, usize, f64) -> f64,
     ) -> (f64, usize) {
         let q = [p.x as f32, p.y as f32, p.z as f32];
-        let mut stack: [u32; 64] = [0; 64];
+        // (child reference, count, squared box distance); the depth is ~log2(n / LEAF_SIZE).
+        let mut stack: [(u32, u32, f32); 64] = [(0, 0, 0.0); 64];
+        stack[0] = (self.nodes[0].child[0], self.nodes[0].count[0], box_distance2(&q, &self.nodes[0], 0));
         let mut top = 1usize;
+        let keep = |best_d2: f64| (best_d2 * (1.0 + crate::body_query::TIE)) as f32 * (1.0 + 1e-6);
         while top > 0 {
             top -= 1;
-            let n = &self.nodes[stack[top] as usize];
-            if f64::from(box_distance2(&q, n)) > best_d2 * (1.0 + crate::body_query::TIE) {
+            let (child, count, d2) = stack[top];
+            if d2 > keep(best_d2) {
                 continue;
             }
-            if n.count > 0 {
-                for &f in &self.order[n.first as usize..(n.first + n.count) as usize] {
-                    let d2 = test(f as usize);
-                    if crate::body_query::closer(d2, f as usize, best_d2, best_face) {
+            if child & LEAF != 0 {
+                let first = (child & !LEAF) as usize;
+                for slot in first..first + count as usize {
+                    let f = self.order[slot] as usize;
+                    let d2 = test(slot, f, best_d2);
+                    if crate::body_query::closer(d2, f, best_d2, best_face) {
                         best_d2 = best_d2.min(d2);
-                        best_face = f as usize;
+                        best_face = f;
                     }
                 }
                 continue;
             }
-            let (l, r) = (n.first, n.first + 1);
-            let (dl, dr) = (box_distance2(&q, &self.nodes[l as usize]), box_distance2(&q, &self.nodes[r as usize]));
-            // Nearer child on top of the stack; the depth is ~log2(n / LEAF_SIZE) < 64.
-            let (near, far, dnear, dfar) = if dl <= dr { (l, r, dl, dr) } else { (r, l, dr, dl) };
-            let keep = best_d2 * (1.0 + crate::body_query::TIE);
-            if f64::from(dfar) <= keep && top < stack.len() {
-                stack[top] = far;
+            let n = &self.nodes[child as usize];
+            let (dl, dr) = (box_distance2(&q, n, 0), box_distance2(&q, n, 1));
+            let (near, far, dnear, dfar) = if dl <= dr { (0, 1, dl, dr) } else { (1, 0, dr, dl) };
+            let keep = keep(best_d2);
+            // Nearer child on top of the stack.
+            if dfar <= keep && top < stack.len() {
+                stack[top] = (n.child[far], n.count[far], dfar);
                 top += 1;
             }
-            if f64::from(dnear) <= keep && top < stack.len() {
-                stack[top] = near;
+            if dnear <= keep && top < stack.len() {
+                stack[top] = (n.child[near], n.count[near], dnear);
                 top += 1;
             }
         }
         (best_d2, best_face)
+    }
+
+    /// Face index of each leaf slot (leaves hold consecutive slots).
+    pub(crate) fn order(&self) -> &[u32] {
+        &self.order
     }
 }
 
@@ -124,11 +158,12 @@ fn pad(lo: Vec3, hi: Vec3, side: f64) -> [f32; 3] {
     std::array::from_fn(|k| (c[k] + side * (1e-5 + 1e-6 * (hi[k] - lo[k]).abs() + 1e-7 * c[k].abs())) as f32)
 }
 
-/// Squared distance from q to a node's box (0 inside).
-fn box_distance2(q: &[f32; 3], n: &Node) -> f32 {
+/// Squared distance from q to child k's box of node n (0 inside, infinite for an empty child).
+#[inline]
+fn box_distance2(q: &[f32; 3], n: &Node, k: usize) -> f32 {
     let mut d2 = 0.0;
-    for k in 0..3 {
-        let e = (n.lo[k] - q[k]).max(q[k] - n.hi[k]).max(0.0);
+    for ((lo, hi), x) in n.lo[k].iter().zip(&n.hi[k]).zip(q) {
+        let e = (lo - x).max(x - hi).max(0.0);
         d2 += e * e;
     }
     d2
@@ -156,13 +191,13 @@ mod tests {
         for i in 0..300 {
             let t = i as f64;
             let p = Vec3::new((t * 0.11).sin() * 3.0 + 1.5, (t * 0.07).cos() * 3.0, (t * 0.05).sin() * 2.0 + 0.6);
-            let (d2, f) = bvh.nearest(&p, f64::INFINITY, usize::MAX, |f| dist2(&p, f));
+            let (d2, f) = bvh.nearest(&p, f64::INFINITY, usize::MAX, |_, f, _| dist2(&p, f));
             let brute = (0..boxes.len()).map(|f| dist2(&p, f)).fold(f64::INFINITY, f64::min);
             assert!((d2 - brute).abs() < 1e-12, "{d2} vs {brute}");
             assert!((dist2(&p, f) - brute).abs() < 1e-12);
         }
         // An upper bound that nothing beats leaves the answer as it was.
-        let (d2, f) = bvh.nearest(&Vec3::zeros(), 0.0, 7, |f| dist2(&Vec3::zeros(), f));
+        let (d2, f) = bvh.nearest(&Vec3::zeros(), 0.0, 7, |_, f, _| dist2(&Vec3::zeros(), f));
         assert_eq!((d2, f), (0.0, 7));
     }
 }
