@@ -100,6 +100,20 @@ pub struct EvalRow {
     /// Mean vertex distance to the converged reference, mm.
     pub distance_mm: f64,
     pub scenes: usize,
+    /// The same metrics scene by scene (in `eval.json` only), so a mean can be traced to the
+    /// scenes that make it.
+    pub per_scene: Vec<SceneScore>,
+}
+
+/// One pipeline's metrics on one held-out scene.
+#[derive(Debug, Clone, Serialize)]
+pub struct SceneScore {
+    /// The scene as drawn (garment, resolution, fabric, body, pose).
+    pub scene: String,
+    pub median_ms: f64,
+    pub edge_error_mm: f64,
+    pub collision_pct: f64,
+    pub energy_total: f64,
 }
 
 /// Runs the report: every pipeline on every held-out scene.
@@ -133,8 +147,9 @@ pub fn evaluate_methods(
         methods.push((format!("arap+pen+refine K={k}"), Stages::parse("arap+pen+refine")?, k));
     }
     let mut per: BTreeMap<String, Vec<[f64; 6]>> = BTreeMap::new();
+    let names: Vec<String> = specs.iter().map(|s| s.describe()).collect();
     for (i, spec) in specs.iter().enumerate() {
-        progress(&format!("scene {}/{}: {}", i + 1, specs.len(), spec.describe()));
+        progress(&format!("scene {}/{}: {}", i + 1, specs.len(), names[i]));
         let scene = scene_of(spec, &fabrics)?;
         let opts = |stages: Stages, k: usize| {
             let mut o = DrapeOptions::new(stages, Some(pen));
@@ -177,6 +192,17 @@ pub fn evaluate_methods(
             energy_total: mean(4),
             distance_mm: mean(5),
             scenes: v.len(),
+            per_scene: v
+                .iter()
+                .zip(&names)
+                .map(|(r, scene)| SceneScore {
+                    scene: scene.clone(),
+                    median_ms: r[0],
+                    edge_error_mm: r[1],
+                    collision_pct: r[3],
+                    energy_total: r[4],
+                })
+                .collect(),
         });
     }
     Ok(rows)
