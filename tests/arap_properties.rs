@@ -238,9 +238,15 @@ fn disconnected_pieces_without_handles_are_carried_rigidly() {
 fn unusable_inputs_are_clear_errors() {
     let m = mannequin();
     let g = garment(GarmentType::SkirtShort, 800);
-    // Garment far from the body and no pins: no handles.
+    // Garment 5 m from the body: not on it, with or without pins (which alone would carry it
+    // through the air), and the error says how far it is.
     let far = g.with_positions(g.positions.iter().map(|p| p + Vec3::new(5.0, 0.0, 0.0)).collect()).expect("finite");
-    assert!(matches!(prepare_arap(&far, &m.mesh, &[], &ArapConfig::default()), Err(ArapError::NoHandles { .. })));
+    for pins in [vec![], vec![0, 1, 2]] {
+        match prepare_arap(&far, &m.mesh, &pins, &ArapConfig::default()) {
+            Err(ArapError::NotOnBody { nearest_m, .. }) => assert!(nearest_m > 4.0 && nearest_m < 6.0, "{nearest_m}"),
+            other => panic!("expected NotOnBody, got {:?}", other.map(|_| ())),
+        }
+    }
     assert!(matches!(
         prepare_arap(&g, &m.mesh, &[1_000_000], &ArapConfig::default()),
         Err(ArapError::BadHandle { .. })

@@ -68,12 +68,19 @@ pub fn prepare_arap(
             return Err(ArapError::BadHandle { index: p, n_vertices: garment.n_vertices() });
         }
     }
+    // A garment that touches the template body nowhere was not fitted on it (wrong units, axes,
+    // offset or body); pins alone would carry it through the air.
+    if handles.is_empty() {
+        let nearest_m = query
+            .closest_many(&garment.positions)?
+            .iter()
+            .map(|c| c.signed_distance.abs())
+            .fold(f64::INFINITY, f64::min);
+        return Err(ArapError::NotOnBody { threshold_m: cfg.handle_threshold_m, nearest_m });
+    }
     handles.extend_from_slice(pins);
     handles.sort_unstable();
     handles.dedup();
-    if handles.is_empty() {
-        return Err(ArapError::NoHandles { threshold_m: cfg.handle_threshold_m });
-    }
     // Body follow: free vertices in a band beyond the threshold are pulled softly toward where
     // the body carries them, the pull fading linearly across the band.
     let follow: Vec<(u32, f64)> = if cfg.active_follow_band() > 0.0 {

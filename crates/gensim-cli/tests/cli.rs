@@ -129,6 +129,16 @@ fn bad_input_gives_a_message_and_a_non_zero_exit() {
     };
     fails_with(&drape("bad.obj", "ok.obj", "ok.obj"), "out of range");
     fails_with(&drape("nan.obj", "ok.obj", "ok.obj"), "non-finite");
+    fails_with(&drape("nan.obj", "ok.obj", "ok.obj"), "nan.obj");
+    // A body in millimetres, and a garment nowhere near the body.
+    std::fs::write(
+        dir.join("mm.obj"),
+        "v 0 0 0\nv 1000 0 0\nv 0 1000 0\nv 0 0 1000\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+    )
+    .expect("write");
+    fails_with(&drape("ok.obj", "mm.obj", "mm.obj"), "metres");
+    std::fs::write(dir.join("away.obj"), "v 9 0 0\nv 10 0 0\nv 9 1 0\nf 1 2 3\n").expect("write");
+    fails_with(&drape("away.obj", "ok.obj", "ok.obj"), "does not rest on the template body");
     fails_with(&drape("other.obj", "ok.obj", "other.obj"), "do not correspond");
     fails_with(&gensim(&["drape", "--scene", &d("x"), "--stages", "magic"]), "unknown stages");
     std::fs::write(dir.join("arap.toml"), "n_stepz = 3\n").expect("write");

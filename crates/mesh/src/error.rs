@@ -7,6 +7,9 @@ pub enum MeshError {
     Io { path: PathBuf, source: std::io::Error },
     #[error("malformed OBJ{}: {reason}", path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
     MalformedObj { path: Option<PathBuf>, reason: String },
+    /// A mesh read from a file failed validation: which file, and what is wrong.
+    #[error("{}: {error}", path.display())]
+    InFile { path: PathBuf, error: Box<MeshError> },
     #[error("mesh has no vertices")]
     NoVertices,
     #[error("mesh has no faces")]

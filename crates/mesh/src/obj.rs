@@ -9,7 +9,8 @@ pub fn read_obj(path: &Path) -> Result<TriMesh, MeshError> {
     let file = std::fs::File::open(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
     parse_obj(&mut BufReader::new(file)).map_err(|e| match e {
         MeshError::MalformedObj { reason, .. } => MeshError::MalformedObj { path: Some(path.to_path_buf()), reason },
-        other => other,
+        // Validation errors (NaN, bad or repeated indices, empty) name the file too.
+        other => MeshError::InFile { path: path.to_path_buf(), error: Box::new(other) },
     })
 }
 
@@ -210,5 +211,15 @@ mod tests {
     #[test]
     fn missing_file_is_io_error() {
         assert!(matches!(read_obj(Path::new("/nonexistent/x.obj")), Err(MeshError::Io { .. })));
+        // A file that parses but fails validation: the message names the file and the fault.
+        let path = std::env::temp_dir().join(format!("gensim-nan-{}.obj", std::process::id()));
+        std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n").expect("temp file");
+        let e = read_obj(&path).expect_err("NaN vertex");
+        let _ = std::fs::remove_file(&path);
+        assert!(
+            matches!(&e, MeshError::InFile { error, .. } if matches!(**error, MeshError::NonFinite { vertex: 2, .. }))
+        );
+        let text = e.to_string();
+        assert!(text.contains("gensim-nan-") && text.contains("non-finite"), "{text}");
     }
 }

@@ -66,6 +66,7 @@ impl Scene {
                 target_faces: body_target.n_faces(),
             });
         }
+        check_upright_metres(&body_template)?;
         let fabric = fabrics.get(&config.fabric)?;
         let pins = match &config.pins {
             Some(p) => {
@@ -136,5 +137,52 @@ impl Scene {
             std::fs::write(dir.join(BODY_SKIN), text).map_err(io(dir.join(BODY_SKIN)))?;
         }
         Ok(())
+    }
+}
+
+/// The template body must be a person in metres with Y up (the garment was fitted on it at
+/// rest, and gravity is −Y): its largest extent within 0.2–4 m, and its height (Y extent) at
+/// least half its width and depth. Catches millimetre or centimetre files and Z-up exports,
+/// which would otherwise drape silently wrong.
+fn check_upright_metres(body: &TriMesh) -> Result<(), SceneError> {
+    let (lo, hi) = body.bounding_box();
+    let e = hi - lo;
+    let size = e.max();
+    if !(0.2..=4.0).contains(&size) {
+        return Err(SceneError::Invalid(format!(
+            "the template body is {size:.3} units across; gensim works in metres (a body in \
+             millimetres or centimetres needs scaling by 0.001 or 0.01, garment too)"
+        )));
+    }
+    if e.y < 0.5 * e.x.max(e.z) {
+        return Err(SceneError::Invalid(format!(
+            "the template body is {:.2} × {:.2} × {:.2} m (x × y × z) and lies along {}; gensim \
+             expects Y up (rotate a Z-up export by −90° about X, garment too)",
+            e.x,
+            e.y,
+            e.z,
+            if e.z >= e.x { "z" } else { "x" }
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod upright_tests {
+    use super::*;
+    use crate::Mannequin;
+
+    #[test]
+    fn millimetres_and_z_up_bodies_are_refused() {
+        let body = Mannequin::build(0.05).expect("mannequin").mesh;
+        assert!(check_upright_metres(&body).is_ok());
+        let scaled = |k: f64| body.with_positions(body.positions.iter().map(|p| p * k).collect()).expect("finite");
+        for k in [1000.0, 100.0, 0.05] {
+            let e = check_upright_metres(&scaled(k)).expect_err("wrong units");
+            assert!(e.to_string().contains("metres"), "{e}");
+        }
+        let z_up = body.with_positions(body.positions.iter().map(|p| gensim_mesh::Vec3::new(p.x, -p.z, p.y)).collect());
+        let e = check_upright_metres(&z_up.expect("finite")).expect_err("Z up");
+        assert!(e.to_string().contains("Y up"), "{e}");
     }
 }
