@@ -9,7 +9,7 @@ use gensim_render::{LinePlot, Series, write_png};
 use gensim_scene::FabricLibrary;
 use serde::{Deserialize, Serialize};
 
-use crate::{DataConfig, Split, TrainConfig, TrainError, draw_specs, scene_of};
+use crate::{DataConfig, SampleSpec, Split, TrainConfig, TrainError, draw_specs, scene_of};
 
 /// `gensim eval --config configs/eval.toml`: the error-against-run-time report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -116,13 +116,9 @@ pub struct SceneScore {
     pub energy_total: f64,
 }
 
-/// Runs the report: every pipeline on every held-out scene.
-pub fn evaluate_methods(
-    config: &EvalConfig,
-    pen: &PenRuntime,
-    progress: &dyn Fn(&str),
-) -> Result<Vec<EvalRow>, TrainError> {
-    let fabrics = FabricLibrary::embedded();
+/// The held-out scenes an evaluation drapes: its seed, count and pose/shape mix, drawn as the
+/// training data's validation split is.
+pub fn held_out_specs(config: &EvalConfig) -> Result<Vec<SampleSpec>, TrainError> {
     let draw = TrainConfig {
         seed: config.seed,
         data: DataConfig {
@@ -138,7 +134,17 @@ pub fn evaluate_methods(
         },
         ..TrainConfig::default()
     };
-    let specs = draw_specs(&draw, Split::Validation)?;
+    draw_specs(&draw, Split::Validation)
+}
+
+/// Runs the report: every pipeline on every held-out scene.
+pub fn evaluate_methods(
+    config: &EvalConfig,
+    pen: &PenRuntime,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<EvalRow>, TrainError> {
+    let fabrics = FabricLibrary::embedded();
+    let specs = held_out_specs(config)?;
     let mut methods: Vec<(String, Stages, usize)> = Vec::new();
     for m in &config.methods {
         methods.push((m.clone(), Stages::parse(m)?, 0));

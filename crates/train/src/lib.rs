@@ -25,7 +25,7 @@ pub use dataset::{
     pose_of, scene_of, shape_of,
 };
 pub use error::TrainError;
-pub use evaluation::{EvalConfig, EvalRow, SceneScore, evaluate_methods, write_report};
+pub use evaluation::{EvalConfig, EvalRow, SceneScore, evaluate_methods, held_out_specs, write_report};
 pub use loss_batch::{LossBatch, RunningMeans, TermValues, evaluate, term_values};
 pub use train_config::{DataConfig, OptimConfig, TrainConfig};
 pub use trainer::{TrainOptions, TrainSummary, train};
