@@ -437,9 +437,7 @@ impl BodyQuery {
 
     /// Squared distance from p to face f.
     fn face_distance2(&self, p: &Vec3, f: usize) -> f64 {
-        let [a, b, c] = self.faces[f].map(|i| self.positions[i as usize]);
-        let (w, _) = closest_point_on_triangle(p, &a, &b, &c);
-        (a * w[0] + b * w[1] + c * w[2] - p).norm_squared()
+        triangle_distance2(p, &self.faces[f].map(|i| self.positions[i as usize]))
     }
 
     /// Exact closest point within `max_dist` through the BVH, starting from face `hint` (at
@@ -453,13 +451,17 @@ impl BodyQuery {
             if best_d2.is_finite() && entries[slot].lower_bound2(px, py, pz) > best_d2 as f32 * (1.0 + 1e-5) {
                 return f64::INFINITY;
             }
-            let [a, b, c] = &tris[slot];
-            let (w, _) = closest_point_on_triangle(p, a, b, c);
-            (a * w[0] + b * w[1] + c * w[2] - p).norm_squared()
+            triangle_distance2(p, &tris[slot])
         };
         let (_, face) = bvh.nearest(p, d2, face, test);
         (face != usize::MAX).then(|| self.on_face(p, face))
     }
+}
+
+/// Squared distance from p to the triangle with corners `t`.
+fn triangle_distance2(p: &Vec3, t: &[Vec3; 3]) -> f64 {
+    let (w, _) = closest_point_on_triangle(p, &t[0], &t[1], &t[2]);
+    (t[0] * w[0] + t[1] * w[1] + t[2] * w[2] - p).norm_squared()
 }
 
 /// Relative tolerance on squared distances under which two faces are equally close.
@@ -749,8 +751,7 @@ mod tests {
                 let p = t[0]
                     + Vec3::new((u * 0.37).sin(), (u * 0.71).cos(), (u * 1.13).sin())
                         * (0.001 + 0.1 * (u * 0.05).sin().abs());
-                let (w, _) = closest_point_on_triangle(&p, &t[0], &t[1], &t[2]);
-                let d2 = (t[0] * w[0] + t[1] * w[1] + t[2] * w[2] - p).norm_squared();
+                let d2 = triangle_distance2(&p, t);
                 let lb2 = e.lower_bound2(p.x as f32, p.y as f32, p.z as f32);
                 // The search rejects a face when lb2 > best_d2·(1 + 1e-5): never the closest.
                 assert!(f64::from(lb2) <= d2 * (1.0 + 1e-5) + 1e-12, "face {f} point {i}: {lb2} > {d2}");
