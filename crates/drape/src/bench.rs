@@ -210,7 +210,8 @@ pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, Drape
 /// `features` (closest body points, node/edge features, sampling and grouping, in Rust),
 /// `batch` (upload to the device), `encode` (the network's geometry, node and edge encoders),
 /// `forward` (the whole network, encoders included), `total` (features + batch + forward + read
-/// back), `query_build` (the target body's closest-point structure, built once per body), and
+/// back), `query_build` (the target body's closest-point structure with its far-point BVH, built once
+/// per body), and
 /// `features_whole_body` (features without culling the body to the garment's neighbourhood).
 pub fn bench_pen(
     sizes: &[usize],
@@ -233,6 +234,9 @@ pub fn bench_pen(
         for _ in 0..runs.max(1) {
             let t0 = Instant::now();
             let body = BodyQuery::new(&target)?;
+            // As the drape pipeline does (alongside ARAP): otherwise the first far query of
+            // the features would build the BVH inside their timing.
+            body.prepare_far_queries();
             t.entry("query_build").or_default().push(ms(t0));
             let t1 = Instant::now();
             let sample = PenSample {
