@@ -210,9 +210,9 @@ pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, Drape
 /// `features` (closest body points, node/edge features, sampling and grouping, in Rust),
 /// `batch` (upload to the device), `encode` (the network's geometry, node and edge encoders),
 /// `forward` (the whole network, encoders included), `total` (features + batch + forward + read
-/// back), `query_build` (the target body's closest-point structure with its far-point BVH, built once
-/// per body), and
-/// `features_whole_body` (features without culling the body to the garment's neighbourhood).
+/// back), `query_build` (the target body's closest-point structure with its far-point BVH,
+/// built once per body), and `features_whole_body` (features without culling the body to the
+/// garment's neighbourhood).
 pub fn bench_pen(
     sizes: &[usize],
     body_vertices: usize,
