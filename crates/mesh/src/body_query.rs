@@ -45,7 +45,7 @@ pub struct BodyQuery {
     face_entry: Vec<CellEntry>,
     /// Built on the first query far from the surface: the tree, and per leaf slot the face's
     /// rejection data and corners (so a leaf reads contiguous memory).
-    bvh: OnceLock<(FaceBvh, Vec<CellEntry>, Vec<[Vec3; 3]>)>,
+    bvh: OnceLock<FarIndex>,
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
     /// Set when the structures hold only the faces near a box ([`BodyQuery::near`]).
     cull: Option<Cull>,
@@ -90,34 +90,16 @@ impl BodyQuery {
         }
         body.validate()?;
         let face_normal = face_normals(body);
-        let mut vertex_normal = vec![Vec3::zeros(); body.n_vertices()];
-        let mut edge_acc: rustc_hash::FxHashMap<(u32, u32), Vec3> = rustc_hash::FxHashMap::default();
-        edge_acc.reserve(body.n_faces() * 3 / 2 + 8);
-        for (f, t) in body.faces.iter().enumerate() {
-            let p = body.triangle(f);
-            for k in 0..3 {
-                let u = safe_normalize(p[(k + 1) % 3] - p[k]);
-                let v = safe_normalize(p[(k + 2) % 3] - p[k]);
-                let angle = u.dot(&v).clamp(-1.0, 1.0).acos();
-                vertex_normal[t[k] as usize] += face_normal[f] * angle;
-                let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-                *edge_acc.entry((a.min(b), a.max(b))).or_insert_with(Vec3::zeros) += face_normal[f];
-            }
-        }
-        let vertex_normal: Vec<Vec3> = vertex_normal.into_iter().map(safe_normalize).collect();
-        let edge_normal = body
-            .faces
-            .iter()
-            .map(|t| {
-                std::array::from_fn(|k| {
-                    let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-                    safe_normalize(edge_acc.get(&(a.min(b), a.max(b))).copied().unwrap_or_default())
-                })
-            })
-            .collect();
-        let face_entry: Vec<CellEntry> =
-            (0..body.n_faces()).map(|f| CellEntry::new(f, body.triangle(f), &face_normal[f])).collect();
-        let grid = Grid::new(body, &face_entry);
+        // The pseudo-normals on one core, the face data and the grid on the other.
+        let ((vertex_normal, edge_normal), (face_entry, grid)) = rayon::join(
+            || pseudo_normals(body, &face_normal),
+            || {
+                let face_entry: Vec<CellEntry> =
+                    (0..body.n_faces()).map(|f| CellEntry::new(f, body.triangle(f), &face_normal[f])).collect();
+                let grid = Grid::new(body, &face_entry);
+                (face_entry, grid)
+            },
+        );
         Ok(Self {
             positions: body.positions.clone(),
             faces: body.faces.clone(),
@@ -417,16 +399,8 @@ impl BodyQuery {
 
     /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with each leaf
     /// slot's rejection data and corners in leaf order.
-    fn far_index(&self) -> &(FaceBvh, Vec<CellEntry>, Vec<[Vec3; 3]>) {
-        self.bvh.get_or_init(|| {
-            let boxes: Vec<(Vec3, Vec3)> =
-                self.faces.iter().map(|t| bounding_box(&t.map(|i| self.positions[i as usize]))).collect();
-            let bvh = FaceBvh::new(&boxes);
-            let entries = bvh.order().iter().map(|&f| self.face_entry[f as usize]).collect();
-            let tris =
-                bvh.order().iter().map(|&f| self.faces[f as usize].map(|i| self.positions[i as usize])).collect();
-            (bvh, entries, tris)
-        })
+    fn far_index(&self) -> &FarIndex {
+        self.bvh.get_or_init(|| build_far(&self.positions, &self.faces, &self.face_entry))
     }
 
     /// Builds now what the first query far from the surface would build (the BVH), so a caller
@@ -457,6 +431,49 @@ impl BodyQuery {
         (face != usize::MAX).then(|| self.on_face(p, face))
     }
 }
+
+/// Angle-weighted vertex pseudo-normals and, per face and edge, the normalised sum of the
+/// normals of the edge's faces.
+fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3; 3]>) {
+    let mut vertex_normal = vec![Vec3::zeros(); body.n_vertices()];
+    let mut edge_acc: rustc_hash::FxHashMap<(u32, u32), Vec3> = rustc_hash::FxHashMap::default();
+    edge_acc.reserve(body.n_faces() * 3 / 2 + 8);
+    for (f, t) in body.faces.iter().enumerate() {
+        let p = body.triangle(f);
+        for k in 0..3 {
+            let u = safe_normalize(p[(k + 1) % 3] - p[k]);
+            let v = safe_normalize(p[(k + 2) % 3] - p[k]);
+            let angle = u.dot(&v).clamp(-1.0, 1.0).acos();
+            vertex_normal[t[k] as usize] += face_normal[f] * angle;
+            let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+            *edge_acc.entry((a.min(b), a.max(b))).or_insert_with(Vec3::zeros) += face_normal[f];
+        }
+    }
+    let vertex_normal: Vec<Vec3> = vertex_normal.into_iter().map(safe_normalize).collect();
+    let edge_normal = body
+        .faces
+        .iter()
+        .map(|t| {
+            std::array::from_fn(|k| {
+                let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                safe_normalize(edge_acc.get(&(a.min(b), a.max(b))).copied().unwrap_or_default())
+            })
+        })
+        .collect();
+    (vertex_normal, edge_normal)
+}
+
+/// The far-query BVH over `faces`, with each leaf slot's rejection data and corners in leaf order.
+fn build_far(positions: &[Vec3], faces: &[[u32; 3]], face_entry: &[CellEntry]) -> FarIndex {
+    let boxes: Vec<(Vec3, Vec3)> = faces.iter().map(|t| bounding_box(&t.map(|i| positions[i as usize]))).collect();
+    let bvh = FaceBvh::new(&boxes);
+    let entries = bvh.order().iter().map(|&f| face_entry[f as usize]).collect();
+    let tris = bvh.order().iter().map(|&f| faces[f as usize].map(|i| positions[i as usize])).collect();
+    (bvh, entries, tris)
+}
+
+/// The far-query BVH and, per leaf slot, the face's rejection data and corners.
+type FarIndex = (FaceBvh, Vec<CellEntry>, Vec<[Vec3; 3]>);
 
 /// Squared distance from p to the triangle with corners `t`.
 fn triangle_distance2(p: &Vec3, t: &[Vec3; 3]) -> f64 {
