@@ -238,8 +238,8 @@ fn disconnected_pieces_without_handles_are_carried_rigidly() {
 fn unusable_inputs_are_clear_errors() {
     let m = mannequin();
     let g = garment(GarmentType::SkirtShort, 800);
-    // Garment 5 m from the body: not on it, with or without pins (which alone would carry it
-    // through the air), and the error says how far it is.
+    // Garment 5 m from the body (more than NOT_ON_BODY_M): not on it, with or without pins
+    // (which alone would carry it through the air), and the error says how far it is.
     let far = g.with_positions(g.positions.iter().map(|p| p + Vec3::new(5.0, 0.0, 0.0)).collect()).expect("finite");
     for pins in [vec![], vec![0, 1, 2]] {
         match prepare_arap(&far, &m.mesh, &pins, &ArapConfig::default()) {
@@ -247,6 +247,24 @@ fn unusable_inputs_are_clear_errors() {
             other => panic!("expected NotOnBody, got {:?}", other.map(|_| ())),
         }
     }
+    // A patch 5 cm in front of the chest: beyond the handle threshold but not off the body, so
+    // pins alone may hold it; without pins there are no handles.
+    let front = m
+        .mesh
+        .positions
+        .iter()
+        .filter(|p| (1.2..1.4).contains(&p.y))
+        .copied()
+        .max_by(|a, b| a.z.total_cmp(&b.z))
+        .expect("chest vertices");
+    let c = front + Vec3::new(0.0, 0.0, 0.05);
+    let patch = gensim_mesh::TriMesh::new(
+        vec![c, c + Vec3::new(0.01, 0.0, 0.0), c + Vec3::new(0.0, 0.01, 0.0)],
+        vec![[0, 1, 2]],
+    )
+    .expect("patch");
+    assert!(prepare_arap(&patch, &m.mesh, &[0], &ArapConfig::default()).is_ok());
+    assert!(matches!(prepare_arap(&patch, &m.mesh, &[], &ArapConfig::default()), Err(ArapError::NoHandles { .. })));
     assert!(matches!(
         prepare_arap(&g, &m.mesh, &[1_000_000], &ArapConfig::default()),
         Err(ArapError::BadHandle { .. })

@@ -6,10 +6,10 @@ pub enum ArapError {
     #[error("no handles: no garment vertex is within {threshold_m} m of the template body and no pins were given")]
     NoHandles { threshold_m: f64 },
     #[error(
-        "the garment does not rest on the template body: no vertex is within {threshold_m} m of it (nearest {nearest_m:.3} m); \
-         check that both are in metres with Y up and that the garment was fitted on this template body"
+        "the garment does not rest on the template body: its nearest vertex is {nearest_m:.3} m from it (more than \
+         {limit_m} m); check that both are in metres with Y up and that the garment was fitted on this template body"
     )]
-    NotOnBody { threshold_m: f64, nearest_m: f64 },
+    NotOnBody { limit_m: f64, nearest_m: f64 },
     #[error("handle index {index} is not a garment vertex (garment has {n_vertices})")]
     BadHandle { index: u32, n_vertices: usize },
     #[error("body meshes do not correspond: template has {template} vertices, target has {target}")]

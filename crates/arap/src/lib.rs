@@ -22,4 +22,4 @@ pub use error::ArapError;
 pub use fast_rotation::{closest_rotation, closest_rotation_svd};
 pub use handle_binding::{HandleBinding, bind_to_body, face_frame, place_bindings};
 pub use lbs_baseline::{lbs_frames, lbs_skinned};
-pub use motion_aware_arap::{ArapResult, PreparedArap, prepare_arap, run_arap, template_query_margin};
+pub use motion_aware_arap::{ArapResult, NOT_ON_BODY_M, PreparedArap, prepare_arap, run_arap, template_query_margin};

@@ -39,6 +39,10 @@ pub fn template_query_margin(cfg: &ArapConfig) -> f64 {
     (cfg.handle_threshold_m + cfg.active_follow_band()).max(cfg.handle_threshold_m + BIND_MARGIN_M)
 }
 
+/// A garment whose nearest vertex is farther than this from the template body is refused as
+/// not dressed on it, metres.
+pub const NOT_ON_BODY_M: f64 = 0.1;
+
 /// Finds the handles (vertices within `cfg.handle_threshold_m` of the template body, plus
 /// `pins`), binds them to the body and factors the ARAP system.
 pub fn prepare_arap(
@@ -68,15 +72,21 @@ pub fn prepare_arap(
             return Err(ArapError::BadHandle { index: p, n_vertices: garment.n_vertices() });
         }
     }
-    // A garment that touches the template body nowhere was not fitted on it (wrong units, axes,
-    // offset or body); pins alone would carry it through the air.
+    // A garment farther than NOT_ON_BODY_M from the template body everywhere was not fitted on
+    // it (wrong units, axes, offset or body): pins alone would carry it through the air. Nearer
+    // than that (a thick or loose garment), pins alone may hold it.
     if handles.is_empty() {
         let nearest_m = query
             .closest_many(&garment.positions)?
             .iter()
             .map(|c| c.signed_distance.abs())
             .fold(f64::INFINITY, f64::min);
-        return Err(ArapError::NotOnBody { threshold_m: cfg.handle_threshold_m, nearest_m });
+        if nearest_m > NOT_ON_BODY_M {
+            return Err(ArapError::NotOnBody { limit_m: NOT_ON_BODY_M, nearest_m });
+        }
+        if pins.is_empty() {
+            return Err(ArapError::NoHandles { threshold_m: cfg.handle_threshold_m });
+        }
     }
     handles.extend_from_slice(pins);
     handles.sort_unstable();
