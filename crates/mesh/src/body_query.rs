@@ -41,8 +41,6 @@ pub struct BodyQuery {
     edge_normal: Vec<[Vec3; 3]>,
     vertex_normal: Vec<Vec3>,
     grid: Grid,
-    /// Per face, its rejection data (as in the grid cells).
-    face_entry: Vec<CellEntry>,
     /// Built on the first query far from the surface: the tree, and per leaf slot the face's
     /// rejection data and corners (so a leaf reads contiguous memory).
     bvh: OnceLock<FarIndex>,
@@ -91,14 +89,9 @@ impl BodyQuery {
         body.validate()?;
         let face_normal = face_normals(body);
         // The pseudo-normals on one core, the face data and the grid on the other.
-        let ((vertex_normal, edge_normal), (face_entry, grid)) = rayon::join(
+        let ((vertex_normal, edge_normal), grid) = rayon::join(
             || pseudo_normals(body, &face_normal),
-            || {
-                let face_entry: Vec<CellEntry> =
-                    (0..body.n_faces()).map(|f| CellEntry::new(f, body.triangle(f), &face_normal[f])).collect();
-                let grid = Grid::new(body, &face_entry);
-                (face_entry, grid)
-            },
+            || Grid::new(body, &face_entries(&body.positions, &body.faces, &face_normal)),
         );
         Ok(Self {
             positions: body.positions.clone(),
@@ -107,7 +100,6 @@ impl BodyQuery {
             edge_normal,
             vertex_normal,
             grid,
-            face_entry,
             bvh: OnceLock::new(),
             parry: OnceLock::new(),
             cull: None,
@@ -400,7 +392,7 @@ impl BodyQuery {
     /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with each leaf
     /// slot's rejection data and corners in leaf order.
     fn far_index(&self) -> &FarIndex {
-        self.bvh.get_or_init(|| build_far(&self.positions, &self.faces, &self.face_entry))
+        self.bvh.get_or_init(|| build_far(&self.positions, &self.faces, &self.face_normal))
     }
 
     /// Builds now what the first query far from the surface would build (the BVH), so a caller
@@ -463,10 +455,20 @@ fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3
     (vertex_normal, edge_normal)
 }
 
+/// Each face's rejection data (what the grid cells and the BVH leaves hold).
+fn face_entries(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3]) -> Vec<CellEntry> {
+    faces
+        .iter()
+        .enumerate()
+        .map(|(f, t)| CellEntry::new(f, t.map(|i| positions[i as usize]), &face_normal[f]))
+        .collect()
+}
+
 /// The far-query BVH over `faces`, with each leaf slot's rejection data and corners in leaf order.
-fn build_far(positions: &[Vec3], faces: &[[u32; 3]], face_entry: &[CellEntry]) -> FarIndex {
+fn build_far(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3]) -> FarIndex {
     let boxes: Vec<(Vec3, Vec3)> = faces.iter().map(|t| bounding_box(&t.map(|i| positions[i as usize]))).collect();
     let bvh = FaceBvh::new(&boxes);
+    let face_entry = face_entries(positions, faces, face_normal);
     let entries = bvh.order().iter().map(|&f| face_entry[f as usize]).collect();
     let tris = bvh.order().iter().map(|&f| faces[f as usize].map(|i| positions[i as usize])).collect();
     (bvh, entries, tris)
