@@ -51,7 +51,14 @@ fn rigid_body_motion_moves_the_garment_rigidly() {
 #[test]
 fn energy_never_increases_across_iterations() {
     let fabrics = FabricLibrary::embedded();
-    let cfg = ArapConfig { energy_every_iteration: true, iterations_per_step: 4, ..ArapConfig::default() };
+    // Plain ARAP: with body contact on, the solver minimises the ARAP energy plus the contact
+    // pulls, so the ARAP energy alone may rise where a pull holds a vertex off the body.
+    let cfg = ArapConfig {
+        energy_every_iteration: true,
+        iterations_per_step: 4,
+        contact_weight: 0.0,
+        ..ArapConfig::default()
+    };
     for (kind, pose) in
         [(GarmentType::SkirtLong, "walk"), (GarmentType::TShirt, "arms-raised"), (GarmentType::Shorts, "sit")]
     {
@@ -133,13 +140,51 @@ fn body_follow_leaves_fewer_skirt_vertices_inside_a_walking_body() {
             let x = run_arap(&prep, &scene.body_target, cfg).expect("runs").positions;
             body.closest_many(&x).expect("finite").iter().filter(|c| c.signed_distance < 0.0).count()
         };
-        let plain = inside(&ArapConfig::default());
-        let follow = inside(&ArapConfig { follow_weight: 0.05, follow_band_m: 0.1, ..ArapConfig::default() });
+        let off = ArapConfig { contact_weight: 0.0, ..ArapConfig::default() };
+        let plain = inside(&off);
+        let follow = inside(&ArapConfig { follow_weight: 0.05, follow_band_m: 0.1, ..off });
         assert!(follow <= plain, "seed {seed}: {follow} inside with body follow, {plain} without");
         plain_total += plain;
         follow_total += follow;
     }
     assert!(follow_total < plain_total, "{follow_total} vs {plain_total}");
+}
+
+#[test]
+fn body_contact_leaves_fewer_vertices_inside_moving_bodies() {
+    let fabrics = FabricLibrary::embedded();
+    let scenes = [
+        (GarmentType::SkirtLong, "walk", "default"),
+        (GarmentType::SkirtFlared, "walk", "random"),
+        (GarmentType::Pants, "crouch", "random"),
+        (GarmentType::Shorts, "leg-raised", "default"),
+        (GarmentType::TShirt, "arms-raised", "random"),
+    ];
+    let (mut off_total, mut on_total) = (0, 0);
+    for (seed, (garment, pose, shape)) in scenes.into_iter().enumerate() {
+        let spec = SceneSpec {
+            garment,
+            vertices: 1500,
+            pose: pose.into(),
+            shape: shape.into(),
+            fabric: "cotton".into(),
+            seed: seed as u64,
+        };
+        let scene = generate_scene(&spec, &fabrics).expect("scene");
+        let body = BodyQuery::new(&scene.body_target).expect("body");
+        let inside = |cfg: &ArapConfig| {
+            let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, cfg).expect("prepares");
+            let x = run_arap(&prep, &scene.body_target, cfg).expect("runs").positions;
+            assert!(x.iter().all(|p| p.iter().all(|c| c.is_finite())));
+            body.closest_many(&x).expect("finite").iter().filter(|c| c.signed_distance < 0.0).count()
+        };
+        let on = inside(&ArapConfig::default());
+        let off = inside(&ArapConfig { contact_weight: 0.0, ..ArapConfig::default() });
+        assert!(on <= off, "{garment:?} {pose}: {on} inside with body contact, {off} without");
+        off_total += off;
+        on_total += on;
+    }
+    assert!(on_total * 2 < off_total, "{on_total} inside with body contact vs {off_total} without");
 }
 
 #[test]

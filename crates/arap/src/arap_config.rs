@@ -24,6 +24,17 @@ pub struct ArapConfig {
     pub follow_weight: f64,
     /// Width of the body-follow band beyond the handle threshold, metres.
     pub follow_band_m: f64,
+    /// Body contact: every `contact_every_steps` steps (and at the last), handles that the body
+    /// carried into another of its parts are pushed out of it, and after the solve free
+    /// vertices inside the body or nearer than `contact_margin_m` to it are pulled, from the
+    /// next solve on, toward the point `contact_margin_m` in front of their closest body face
+    /// (bound to it, so the target moves with the body), with this weight (cotangent-weight
+    /// units). 0: off (GenSim's plain motion-aware ARAP; faster).
+    pub contact_weight: f64,
+    /// Distance in front of the body surface that body contact keeps vertices at, metres.
+    pub contact_margin_m: f64,
+    /// Body contact queries the body every this many steps (and at the last step).
+    pub contact_every_steps: usize,
 }
 
 impl Default for ArapConfig {
@@ -36,6 +47,9 @@ impl Default for ArapConfig {
             energy_every_iteration: false,
             follow_weight: 0.0,
             follow_band_m: 0.05,
+            contact_weight: 1.0,
+            contact_margin_m: 0.003,
+            contact_every_steps: 2,
         }
     }
 }
@@ -58,6 +72,17 @@ impl ArapConfig {
                 "follow_weight = {} must be in 0..=1e6 and follow_band_m = {} in 0..=1",
                 self.follow_weight, self.follow_band_m
             )));
+        }
+        if !(self.contact_weight.is_finite() && (0.0..=1e6).contains(&self.contact_weight))
+            || !(self.contact_margin_m.is_finite() && (0.0..=0.05).contains(&self.contact_margin_m))
+        {
+            return Err(ArapError::Config(format!(
+                "contact_weight = {} must be in 0..=1e6 and contact_margin_m = {} in 0..=0.05",
+                self.contact_weight, self.contact_margin_m
+            )));
+        }
+        if self.contact_every_steps == 0 {
+            return Err(ArapError::Config("contact_every_steps must be at least 1".into()));
         }
         if !(self.handle_threshold_m.is_finite() && self.handle_threshold_m >= 0.0) {
             return Err(ArapError::Config(format!("handle_threshold_m = {} must be ≥ 0", self.handle_threshold_m)));

@@ -53,7 +53,13 @@ pub struct ArapData {
     pub follow: Vec<(u32, f64)>,
     /// Cholesky factor of L_FF + diag(follow weights) (absent when nothing is free).
     pub llt: Option<Llt<usize, f64>>,
+    /// L_FF + diag(follow weights), its symbolic factorisation and the position of each
+    /// diagonal entry in its values: what [`ArapData::factor_with_diagonal`] refactors.
+    system: Option<System>,
 }
+
+/// The assembled system, its symbolic factorisation and the value slot of each diagonal entry.
+type System = (SparseColMat<usize, f64>, SymbolicLlt<usize>, Vec<usize>);
 
 /// Precomputes ARAP for a garment at rest with the given handle vertices (spokes-and-rims
 /// energy, cotangent weights). Components of the garment that contain no handle are carried
@@ -174,18 +180,18 @@ pub fn arap_precompute_with(rest: &TriMesh, handles: &[u32], follow: &[(u32, f64
         free_handle.extend(merged);
         free_handle_offsets.push(free_handle.len() as u32);
     }
-    let llt = if free.is_empty() {
-        None
+    let (llt, system) = if free.is_empty() {
+        (None, None)
     } else {
         let nf = free.len();
         let a = SparseColMat::<usize, f64>::try_new_from_triplets(nf, nf, &triplets)
             .map_err(|e| ArapError::Factorisation(format!("{e:?}")))?;
         let sym =
             SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(|e| ArapError::Factorisation(format!("{e:?}")))?;
-        Some(
-            Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Lower)
-                .map_err(|e| ArapError::Factorisation(format!("{e:?}")))?,
-        )
+        let llt = Llt::try_new_with_symbolic(sym.clone(), a.as_ref(), Side::Lower)
+            .map_err(|e| ArapError::Factorisation(format!("{e:?}")))?;
+        let diagonal = diagonal_slots(&a);
+        (Some(llt), Some((a, sym, diagonal)))
     };
     Ok(ArapData {
         n_vertices: n,
@@ -203,11 +209,88 @@ pub fn arap_precompute_with(rest: &TriMesh, handles: &[u32], follow: &[(u32, f64
         rigid_groups,
         follow: follow_list,
         llt,
+        system,
     })
 }
 
+/// Index in `a`'s values of each diagonal entry (every free vertex has one: its edge weights
+/// are positive).
+fn diagonal_slots(a: &SparseColMat<usize, f64>) -> Vec<usize> {
+    let (col_ptr, rows) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+    (0..a.ncols()).map(|j| (col_ptr[j]..col_ptr[j + 1]).find(|&k| rows[k] == j).unwrap_or(col_ptr[j])).collect()
+}
+
 impl ArapData {
+    /// Factors the system with `extra` added to its diagonal: (free index, weight ≥ 0) pairs,
+    /// the soft contact pulls of one step. Reuses the symbolic factorisation (the pattern does
+    /// not change). `None` when nothing is free.
+    pub fn factor_with_diagonal(&self, extra: &[(u32, f64)]) -> Result<Option<Llt<usize, f64>>, ArapError> {
+        let Some((a, sym, diagonal)) = &self.system else { return Ok(None) };
+        let mut a = a.clone();
+        let values = a.val_mut();
+        for &(i, w) in extra {
+            let slot = diagonal.get(i as usize).ok_or_else(|| {
+                ArapError::Config(format!("free index {i} out of range ({} free vertices)", self.free.len()))
+            })?;
+            values[*slot] += w;
+        }
+        Llt::try_new_with_symbolic(sym.clone(), a.as_ref(), Side::Lower)
+            .map(Some)
+            .map_err(|e| ArapError::Factorisation(format!("{e:?}")))
+    }
+
     pub fn faces_of(&self, v: usize) -> &[u32] {
         &self.vertex_faces[self.vertex_face_offsets[v] as usize..self.vertex_face_offsets[v + 1] as usize]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::Mat;
+    use faer::linalg::solvers::Solve;
+
+    /// A 4 × 4 grid of vertices in the XZ plane, two triangles per square.
+    fn patch() -> TriMesh {
+        let positions = (0..16).map(|i| Vec3::new((i % 4) as f64 * 0.1, 0.0, (i / 4) as f64 * 0.1)).collect();
+        let mut faces = Vec::new();
+        for r in 0..3u32 {
+            for c in 0..3u32 {
+                let v = r * 4 + c;
+                faces.push([v, v + 4, v + 1]);
+                faces.push([v + 1, v + 4, v + 5]);
+            }
+        }
+        TriMesh::new(positions, faces).expect("valid")
+    }
+
+    #[test]
+    fn refactoring_with_a_diagonal_matches_a_system_built_with_it() {
+        let g = patch();
+        let handles = [0, 1, 2, 3];
+        let extra = [(9u32, 0.7), (14, 2.5)];
+        let built = arap_precompute_with(&g, &handles, &extra).expect("precomputes");
+        let plain = arap_precompute(&g, &handles).expect("precomputes");
+        let to_free = |v: u32| match plain.roles[v as usize] {
+            Role::Free(i) => (i, 0.0),
+            _ => unreachable!("vertex {v} is free"),
+        };
+        let diag: Vec<(u32, f64)> = extra.iter().map(|&(v, w)| (to_free(v).0, w)).collect();
+        let refactored = plain.factor_with_diagonal(&diag).expect("factors").expect("free vertices");
+        let nf = plain.free.len();
+        let rhs = Mat::<f64>::from_fn(nf, 3, |i, k| (i as f64 * 0.37 + k as f64).sin());
+        let (mut a, mut b) = (rhs.clone(), rhs.clone());
+        built.llt.as_ref().expect("factored").solve_in_place(a.as_mut());
+        refactored.solve_in_place(b.as_mut());
+        let unchanged = {
+            let mut c = rhs.clone();
+            plain.llt.as_ref().expect("factored").solve_in_place(c.as_mut());
+            c
+        };
+        let diff = (0..nf).flat_map(|i| (0..3).map(move |k| (i, k))).map(|(i, k)| (a[(i, k)] - b[(i, k)]).abs());
+        assert!(diff.fold(0.0, f64::max) < 1e-12);
+        // The extra weights did change the system.
+        assert!((0..nf).any(|i| (unchanged[(i, 0)] - b[(i, 0)]).abs() > 1e-6));
+        assert!(matches!(plain.factor_with_diagonal(&[(nf as u32, 1.0)]), Err(ArapError::Config(_))));
     }
 }

@@ -1,5 +1,6 @@
 use faer::Mat;
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::Llt;
 use gensim_mesh::Vec3;
 use nalgebra::{Matrix3, UnitQuaternion};
 use rayon::prelude::*;
@@ -14,6 +15,10 @@ pub struct ArapState {
     /// Targets of the body-follow term, one per `data.follow` entry (set by the caller before
     /// a solve; they start at the rest positions).
     pub follow_targets: Vec<Vec3>,
+    /// Soft contact pulls of the current step: (free index, weight, target), and the factor of
+    /// the system with their weights on its diagonal (`None`: no contacts, `data.llt` is used).
+    pub contacts: Vec<(u32, f64, Vec3)>,
+    pub contact_llt: Option<Llt<usize, f64>>,
 }
 
 impl ArapState {
@@ -21,7 +26,18 @@ impl ArapState {
         Self {
             rotations: vec![UnitQuaternion::identity(); data.n_vertices],
             follow_targets: data.follow.iter().map(|&(i, _)| data.rest[data.free[i as usize] as usize]).collect(),
+            contacts: Vec::new(),
+            contact_llt: None,
         }
+    }
+
+    /// Sets the contact pulls and factors the system for them (an empty list goes back to
+    /// `data.llt`).
+    pub fn set_contacts(&mut self, data: &ArapData, contacts: Vec<(u32, f64, Vec3)>) -> Result<(), ArapError> {
+        let weights: Vec<(u32, f64)> = contacts.iter().map(|&(i, w, _)| (i, w)).collect();
+        self.contact_llt = if contacts.is_empty() { None } else { data.factor_with_diagonal(&weights)? };
+        self.contacts = contacts;
+        Ok(())
     }
 }
 
@@ -109,7 +125,7 @@ fn local_step(data: &ArapData, x: &[Vec3], state: &mut ArapState) {
 }
 
 fn global_step(data: &ArapData, x: &mut [Vec3], state: &ArapState) -> Result<(), ArapError> {
-    let Some(llt) = &data.llt else { return Ok(()) };
+    let Some(llt) = state.contact_llt.as_ref().or(data.llt.as_ref()) else { return Ok(()) };
     let rot: Vec<Matrix3<f64>> = state.rotations.par_iter().map(|q| q.to_rotation_matrix().into_inner()).collect();
     // Face-averaged rotations: each face edge is fitted by the rotations of its three corners.
     let face_rot: Vec<Matrix3<f64>> =
@@ -145,6 +161,13 @@ fn global_step(data: &ArapData, x: &mut [Vec3], state: &ArapState) -> Result<(),
     for (&(i, w), t) in data.follow.iter().zip(&state.follow_targets) {
         for k in 0..3 {
             rhs[(i as usize, k)] += w * t[k];
+        }
+    }
+    if state.contact_llt.is_some() {
+        for &(i, w, t) in &state.contacts {
+            for k in 0..3 {
+                rhs[(i as usize, k)] += w * t[k];
+            }
         }
     }
     llt.solve_in_place(rhs.as_mut());

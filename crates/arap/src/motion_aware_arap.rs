@@ -1,9 +1,12 @@
+use std::sync::OnceLock;
+
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use nalgebra::UnitQuaternion;
 
 use crate::{
-    ArapConfig, ArapData, ArapError, ArapState, HandleBinding, arap_precompute_with, arap_solve, bind_to_body, kabsch,
-    place_bindings,
+    ArapConfig, ArapData, ArapError, ArapState, CONTACT_REACH_M, CONTACT_STEP_REACH_M, HandleBinding, STEP_MOTION_M,
+    arap_precompute_with, arap_solve, bind_to_body, detect_contacts, kabsch, place_bindings, push_out_of_body,
+    step_query,
 };
 
 /// A garment prepared for motion-aware ARAP against one template body: handle bindings and the
@@ -27,6 +30,32 @@ pub struct ArapResult {
     pub step_energies: Vec<f64>,
     /// Energy after every iteration of every step.
     pub iteration_energies: Vec<Vec<f64>>,
+}
+
+/// Extra contact solves at the last step (each one detects the contacts again).
+const FINAL_CONTACT_ROUNDS: usize = 2;
+
+/// Places the contact bindings on the body of this step and hands them to the solver (which
+/// refactors only when the set of contact vertices changed).
+fn set_contacts(
+    data: &ArapData,
+    state: &mut ArapState,
+    contacts: &[(u32, HandleBinding)],
+    body_t: &[Vec3],
+    body_faces: &[[u32; 3]],
+    cfg: &ArapConfig,
+) -> Result<(), ArapError> {
+    let bindings: Vec<HandleBinding> = contacts.iter().map(|c| c.1).collect();
+    let targets = place_bindings(&bindings, body_t, body_faces);
+    let same = state.contacts.len() == contacts.len() && state.contacts.iter().zip(contacts).all(|(a, b)| a.0 == b.0);
+    if same {
+        for (c, t) in state.contacts.iter_mut().zip(targets) {
+            c.2 = t;
+        }
+        return Ok(());
+    }
+    let list = contacts.iter().zip(targets).map(|(c, t)| (c.0, cfg.contact_weight, t)).collect();
+    state.set_contacts(data, list)
 }
 
 /// Margin beyond the handle threshold of the culled template-body query.
@@ -126,6 +155,19 @@ pub fn prepare_arap(
 /// the handles are placed on it, and ARAP carries the rest of the garment, warm-started from
 /// step s−1. A rigidly moved body therefore moves the garment exactly rigidly.
 pub fn run_arap(prep: &PreparedArap, body_target: &TriMesh, cfg: &ArapConfig) -> Result<ArapResult, ArapError> {
+    run_arap_with(prep, body_target, cfg, None)
+}
+
+/// [`run_arap`] that, with body contact on, takes its last step's body query from
+/// `target_query`: a query of `body_target` being built elsewhere (on another thread, for the
+/// stages after ARAP); the last step waits until the cell is set, and builds its own query when
+/// it holds `None`. Answers are exact either way, so the result is the same.
+pub fn run_arap_with(
+    prep: &PreparedArap,
+    body_target: &TriMesh,
+    cfg: &ArapConfig,
+    target_query: Option<&OnceLock<Option<BodyQuery>>>,
+) -> Result<ArapResult, ArapError> {
     cfg.validate()?;
     if body_target.n_vertices() != prep.template_positions.len() || body_target.faces != prep.body_faces {
         return Err(ArapError::BodyMismatch {
@@ -152,21 +194,88 @@ pub fn run_arap(prep: &PreparedArap, body_target: &TriMesh, cfg: &ArapConfig) ->
     let mut step_energies = Vec::with_capacity(cfg.n_steps);
     let mut iteration_energies = Vec::with_capacity(cfg.n_steps);
     let mut body_t = start.clone();
+    // Body contact: vertices found at or inside the body after a step's solve are held in
+    // front of it from the next step on; at the last step the handles are pushed out of the
+    // body first, and extra solves resolve what the last one left in contact.
+    let mut contacts: Vec<(u32, HandleBinding)> = Vec::new();
+    let contact_on = cfg.contact_weight > 0.0;
+    let fail_at = |s: usize| {
+        move |e| match e {
+            ArapError::NonFinite { .. } => ArapError::NonFinite { step: s },
+            other => other,
+        }
+    };
     for s in 1..=cfg.n_steps {
         let t = s as f64 / cfg.n_steps as f64;
-        for ((b, a), z) in body_t.iter_mut().zip(&start).zip(&body_target.positions) {
-            *b = a + (z - a) * t;
+        if s == cfg.n_steps {
+            // Exactly the target body (its query may come from elsewhere).
+            body_t.copy_from_slice(&body_target.positions);
+        } else {
+            for ((b, a), z) in body_t.iter_mut().zip(&start).zip(&body_target.positions) {
+                *b = a + (z - a) * t;
+            }
         }
-        let handles = place_bindings(&prep.bindings, &body_t, &prep.body_faces);
+        let mut handles = place_bindings(&prep.bindings, &body_t, &prep.body_faces);
         state.follow_targets = place_bindings(&prep.follow_bindings, &body_t, &prep.body_faces);
-        let iterations = cfg.iterations_per_step + if s == cfg.n_steps { cfg.final_iterations } else { 0 };
-        let e =
-            arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, cfg.energy_report()).map_err(
-                |e| match e {
-                    ArapError::NonFinite { .. } => ArapError::NonFinite { step: s },
-                    other => other,
-                },
-            )?;
+        let last = s == cfg.n_steps;
+        let own_query;
+        let final_query: Option<&BodyQuery> = if contact_on && last {
+            let query = match target_query.and_then(|c| c.wait().as_ref()) {
+                Some(q) => q,
+                None => {
+                    let around: Vec<Vec3> = x.iter().chain(&handles).copied().collect();
+                    own_query = step_query(&body_t, &prep.body_faces, &around, CONTACT_REACH_M + STEP_MOTION_M)?;
+                    &own_query
+                }
+            };
+            push_out_of_body(query, &mut handles, cfg.contact_margin_m)?;
+            Some(query)
+        } else {
+            None
+        };
+        if contact_on {
+            set_contacts(&prep.data, &mut state, &contacts, &body_t, &prep.body_faces, cfg)?;
+        }
+        let iterations = cfg.iterations_per_step + if last { cfg.final_iterations } else { 0 };
+        // Between the steps, every `contact_every_steps` steps, this step's body is queried for
+        // the free vertices after the solve (shallow penetrations only); the query is built
+        // while the solve runs, around the free vertices before it (a margin for their motion).
+        let detect_here = contact_on && !last && s % cfg.contact_every_steps == 0;
+        let before: Vec<Vec3> =
+            if detect_here { prep.data.free.iter().map(|&v| x[v as usize]).collect() } else { Vec::new() };
+        let (solved, step_query_built) = rayon::join(
+            || arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, cfg.energy_report()),
+            || {
+                detect_here
+                    .then(|| step_query(&body_t, &prep.body_faces, &before, CONTACT_STEP_REACH_M + STEP_MOTION_M))
+            },
+        );
+        let mut e = solved.map_err(fail_at(s))?;
+        if let Some(query) = final_query {
+            contacts = detect_contacts(&prep.data, &x, query, CONTACT_REACH_M, cfg)?;
+            for _ in 0..FINAL_CONTACT_ROUNDS {
+                if contacts.is_empty() {
+                    break;
+                }
+                set_contacts(&prep.data, &mut state, &contacts, &body_t, &prep.body_faces, cfg)?;
+                e.extend(
+                    arap_solve(&prep.data, &handles, &mut x, &mut state, cfg.iterations_per_step, cfg.energy_report())
+                        .map_err(fail_at(s))?,
+                );
+                let known: std::collections::HashSet<u32> = contacts.iter().map(|c| c.0).collect();
+                let fresh: Vec<(u32, HandleBinding)> = detect_contacts(&prep.data, &x, query, CONTACT_REACH_M, cfg)?
+                    .into_iter()
+                    .filter(|c| !known.contains(&c.0))
+                    .collect();
+                if fresh.is_empty() {
+                    break;
+                }
+                contacts.extend(fresh);
+                contacts.sort_by_key(|c| c.0);
+            }
+        } else if let Some(query) = step_query_built {
+            contacts = detect_contacts(&prep.data, &x, &query?, CONTACT_STEP_REACH_M, cfg)?;
+        }
         step_energies.push(e.last().copied().unwrap_or(0.0));
         iteration_energies.push(e);
     }

@@ -1,8 +1,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::OnceLock;
 use std::time::Instant;
 
-use gensim_arap::{ArapConfig, bind_to_body, lbs_frames, lbs_skinned, place_bindings, prepare_arap, run_arap};
+use gensim_arap::{ArapConfig, bind_to_body, lbs_frames, lbs_skinned, place_bindings, prepare_arap, run_arap_with};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
@@ -74,29 +75,41 @@ pub fn drape(
 pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult, DrapeError> {
     let stages = opts.stages;
     let mut stage_ms = BTreeMap::new();
-    // The target body's query structure does not depend on the alignment: build it alongside.
+    // The target body's query structure does not depend on the alignment: build it alongside,
+    // on a thread of its own (ARAP's last step may wait for it: it queries the target body).
     let needs_body = stages.pen || stages.refine;
-    let (aligned, body) = rayon::join(
-        || {
-            let t = Instant::now();
-            align(scene, opts).map(|a| (a, ms(t)))
-        },
-        || {
-            let t = Instant::now();
-            needs_body.then(|| {
-                BodyQuery::new(&scene.body_target).map(|q| {
-                    // Loose garments have vertices far from the body: the network's features
-                    // and the refinement query them.
-                    q.prepare_far_queries();
-                    (q, ms(t))
-                })
+    let cell: OnceLock<Option<BodyQuery>> = OnceLock::new();
+    let (aligned, body) = std::thread::scope(|s| {
+        let builder = needs_body.then(|| {
+            s.spawn(|| {
+                // Whatever happens, the cell gets set, so a waiting ARAP step never hangs.
+                let guard = SetOnDrop(&cell);
+                let t = Instant::now();
+                // Loose garments have vertices far from the body: the network's features and
+                // the refinement query them.
+                let built = BodyQuery::new(&scene.body_target).inspect(|q| q.prepare_far_queries());
+                let took = ms(t);
+                match built {
+                    Ok(q) => {
+                        let _ = guard.0.set(Some(q));
+                        Ok(took)
+                    }
+                    Err(e) => Err(e),
+                }
             })
-        },
-    );
+        });
+        let t = Instant::now();
+        let aligned = align(scene, opts, needs_body.then_some(&cell)).map(|a| (a, ms(t)));
+        let body = builder.map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)));
+        (aligned, body)
+    });
+    // The builder returned Ok only after setting the cell.
+    let body = body.map(|r| r.map(|took| (cell.into_inner().flatten(), took)));
     let ((mut positions, n_handles, energies), align_ms) = aligned?;
     stage_ms.insert(stages.alignment_name().to_string(), align_ms);
     if let Some(body) = body {
         let (body, query_ms) = body?;
+        let body = body.ok_or_else(|| DrapeError::Invalid("the target body's query was not built".into()))?;
         // Built on the other core while the alignment ran, so not part of `pen` or `refine`.
         stage_ms.insert("body_query".to_string(), query_ms);
         if stages.pen {
@@ -119,7 +132,22 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
 /// The alignment stage: (positions, number of handles, ARAP step energies).
 type Aligned = (Vec<Vec3>, usize, Option<Vec<f64>>);
 
-fn align(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<Aligned, DrapeError> {
+/// Sets a query cell to `None` when dropped unless it was set (the builder thread's guard).
+struct SetOnDrop<'a>(&'a OnceLock<Option<BodyQuery>>);
+
+impl Drop for SetOnDrop<'_> {
+    fn drop(&mut self) {
+        let _ = self.0.set(None);
+    }
+}
+
+/// `target_query`: the target body's query when another thread is building it (ARAP's last
+/// step uses it).
+fn align(
+    scene: &Scene,
+    opts: &DrapeOptions<'_>,
+    target_query: Option<&OnceLock<Option<BodyQuery>>>,
+) -> Result<Aligned, DrapeError> {
     Ok(match opts.stages.alignment {
         Alignment::Lbs => {
             let positions = match &scene.skin {
@@ -138,7 +166,7 @@ fn align(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<Aligned, DrapeError> 
         }
         Alignment::Arap => {
             let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &opts.arap)?;
-            let result = run_arap(&prep, &scene.body_target, &opts.arap)?;
+            let result = run_arap_with(&prep, &scene.body_target, &opts.arap, target_query)?;
             (result.positions, prep.data.handles.len(), Some(result.step_energies))
         }
     })

@@ -79,6 +79,9 @@ struct Grid {
 /// query`: band 10.0–12.0 ms against 13.0–13.4 ms, interleaved runs, 2026-12-15).
 const GRID_LEVELS: u8 = 0;
 
+/// A search bounded to this many grid cells runs on the grid even from an empty cell.
+const BOUNDED_GRID_CELLS: f64 = 2.0;
+
 impl BodyQuery {
     /// Precomputes normals and the grid. The body is validated; it should be closed and
     /// consistently oriented for signs to be meaningful (see [`crate::manifold_report`]).
@@ -316,9 +319,12 @@ impl BodyQuery {
         let g = &self.grid;
         let home = g.cell_of(p);
         let home_index = g.index(home);
-        // Off the surface, rings of cells would visit many empty ones; the BVH does not.
+        // Off the surface, rings of cells would visit many empty ones; the BVH does not. A search
+        // bounded to a couple of cells stays on the grid (and leaves the BVH unbuilt).
         let far = GRID_LEVELS as f64 * g.cell;
-        if (g.level[home_index] > GRID_LEVELS || g.outside_distance2(p) > far * far) && max_dist > far {
+        if (g.level[home_index] > GRID_LEVELS || g.outside_distance2(p) > far * far)
+            && max_dist > far.max(BOUNDED_GRID_CELLS * g.cell)
+        {
             let hint = g.hint[home_index] as usize;
             return self.bvh_search(p, max_dist, hint, self.face_distance2(p, hint));
         }
@@ -427,18 +433,32 @@ impl BodyQuery {
 /// Angle-weighted vertex pseudo-normals and, per face and edge, the normalised sum of the
 /// normals of the edge's faces.
 fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3; 3]>) {
-    let mut vertex_normal = vec![Vec3::zeros(); body.n_vertices()];
-    let mut edge_acc: rustc_hash::FxHashMap<(u32, u32), Vec3> = rustc_hash::FxHashMap::default();
-    edge_acc.reserve(body.n_faces() * 3 / 2 + 8);
+    let n = body.n_vertices();
+    let mut vertex_normal = vec![Vec3::zeros(); n];
+    // Faces around each vertex, in face order (CSR by counting): an edge's faces are the faces
+    // around one of its ends that also hold the other (cheaper than hashing every edge).
+    let mut start = vec![0u32; n + 1];
+    for t in &body.faces {
+        for &v in t {
+            start[v as usize + 1] += 1;
+        }
+    }
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut around = vec![0u32; body.n_faces() * 3];
     for (f, t) in body.faces.iter().enumerate() {
+        for &v in t {
+            around[fill[v as usize] as usize] = f as u32;
+            fill[v as usize] += 1;
+        }
         let p = body.triangle(f);
         for k in 0..3 {
             let u = safe_normalize(p[(k + 1) % 3] - p[k]);
             let v = safe_normalize(p[(k + 2) % 3] - p[k]);
             let angle = u.dot(&v).clamp(-1.0, 1.0).acos();
             vertex_normal[t[k] as usize] += face_normal[f] * angle;
-            let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-            *edge_acc.entry((a.min(b), a.max(b))).or_insert_with(Vec3::zeros) += face_normal[f];
         }
     }
     let vertex_normal: Vec<Vec3> = vertex_normal.into_iter().map(safe_normalize).collect();
@@ -448,7 +468,19 @@ fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3
         .map(|t| {
             std::array::from_fn(|k| {
                 let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-                safe_normalize(edge_acc.get(&(a.min(b), a.max(b))).copied().unwrap_or_default())
+                let (a, b) = (a.min(b), a.max(b));
+                let mut sum = Vec3::zeros();
+                for &g in &around[start[a as usize] as usize..start[a as usize + 1] as usize] {
+                    // Once per occurrence of the edge in g (as the former hash map summed).
+                    let h = body.faces[g as usize];
+                    for j in 0..3 {
+                        let (c, d) = (h[(j + 1) % 3], h[(j + 2) % 3]);
+                        if c.min(d) == a && c.max(d) == b {
+                            sum += face_normal[g as usize];
+                        }
+                    }
+                }
+                safe_normalize(sum)
             })
         })
         .collect();
