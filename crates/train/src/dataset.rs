@@ -15,6 +15,11 @@ use rayon::prelude::*;
 
 use crate::{ArapCache, CacheKey, TrainConfig, TrainError};
 
+/// Part of every ARAP cache key: bump it when the alignment's code changes its results for the
+/// same inputs and config (the key hashes only those), so stale entries are not reused.
+/// "contact-1": body contact in motion-aware ARAP (2026-12-15).
+const ARAP_CACHE_VERSION: &str = "contact-1";
+
 /// Which part of the data.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Split {
@@ -233,6 +238,7 @@ pub fn build_samples(
                 .points(&template.positions)
                 .points(&body.positions)
                 .text(&arap_text)
+                .text(ARAP_CACHE_VERSION)
                 .finish();
             let aligned = match cache.get(&key, g.mesh.n_vertices()) {
                 Some(a) => a,

@@ -15,6 +15,9 @@ pub struct TrainConfig {
     pub seed: u64,
     /// Where checkpoints, the log and the plot go (relative to the working directory).
     pub out_dir: PathBuf,
+    /// Start from the weights of this model file (fine-tuning) instead of a fresh
+    /// initialisation; its network config must equal `[model]`. Absent: fresh weights.
+    pub init_model: Option<PathBuf>,
     pub data: DataConfig,
     pub optim: OptimConfig,
     /// Network sizes (see `gensim_pen::PenConfig`).
@@ -76,6 +79,7 @@ impl Default for TrainConfig {
         Self {
             seed: 7,
             out_dir: PathBuf::from("runs/default"),
+            init_model: None,
             data: DataConfig::default(),
             optim: OptimConfig::default(),
             model: PenConfig::default(),

@@ -111,7 +111,19 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
             optim = optim.load(&path).map_err(|e| TrainError::Checkpoint { path, message: e.to_string() })?;
             m
         }
-        None => config.model.init(&device),
+        None => match &config.init_model {
+            Some(path) => {
+                let (m, init_config) = load_model(path, &device)?;
+                if init_config != config.model {
+                    return Err(TrainError::Config {
+                        path: path.clone(),
+                        message: "init_model has another network config than [model]".into(),
+                    });
+                }
+                m
+            }
+            None => config.model.init(&device),
+        },
     };
     let val_arap = evaluate(None, &val_set, o.batch_size, weights, &plain)?;
     let mut val_pen = TermValues::new();
