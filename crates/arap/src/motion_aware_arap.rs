@@ -207,8 +207,9 @@ pub fn run_arap_with(
     };
     for s in 1..=cfg.n_steps {
         let t = s as f64 / cfg.n_steps as f64;
-        if s == cfg.n_steps {
-            // Exactly the target body (its query may come from elsewhere).
+        let last = s == cfg.n_steps;
+        if last && contact_on {
+            // Exactly the target body: its query may come from elsewhere.
             body_t.copy_from_slice(&body_target.positions);
         } else {
             for ((b, a), z) in body_t.iter_mut().zip(&start).zip(&body_target.positions) {
@@ -217,7 +218,6 @@ pub fn run_arap_with(
         }
         let mut handles = place_bindings(&prep.bindings, &body_t, &prep.body_faces);
         state.follow_targets = place_bindings(&prep.follow_bindings, &body_t, &prep.body_faces);
-        let last = s == cfg.n_steps;
         let own_query;
         let final_query: Option<&BodyQuery> = if contact_on && last {
             let query = match target_query.and_then(|c| c.wait().as_ref()) {
