@@ -32,10 +32,15 @@ impl ArapState {
     }
 
     /// Sets the contact pulls and factors the system for them (an empty list goes back to
-    /// `data.llt`).
+    /// `data.llt`). When the pulled vertices and weights are those already set, only the
+    /// targets change and nothing is refactored.
     pub fn set_contacts(&mut self, data: &ArapData, contacts: Vec<(u32, f64, Vec3)>) -> Result<(), ArapError> {
-        let weights: Vec<(u32, f64)> = contacts.iter().map(|&(i, w, _)| (i, w)).collect();
-        self.contact_llt = if contacts.is_empty() { None } else { data.factor_with_diagonal(&weights)? };
+        let same = self.contacts.len() == contacts.len()
+            && self.contacts.iter().zip(&contacts).all(|(a, b)| a.0 == b.0 && a.1 == b.1);
+        if !same {
+            let weights: Vec<(u32, f64)> = contacts.iter().map(|&(i, w, _)| (i, w)).collect();
+            self.contact_llt = if contacts.is_empty() { None } else { data.factor_with_diagonal(&weights)? };
+        }
         self.contacts = contacts;
         Ok(())
     }

@@ -1,6 +1,6 @@
-use gensim_mesh::{BodyQuery, TriMesh, Vec3};
+use gensim_mesh::{BodyQuery, Vec3};
 
-use crate::{ArapConfig, ArapData, ArapError, HandleBinding, Role};
+use crate::{ArapConfig, ArapData, ArapError, HandleBinding};
 
 /// How deep inside the target body a handle or a free vertex may be and still be taken for a
 /// contact at the last step, metres; a vertex deeper than this is left to the network.
@@ -12,28 +12,10 @@ pub const CONTACT_REACH_M: f64 = 0.05;
 /// per run and left its result within 0.05 % (energy 69.99 against 69.95, the same collisions).
 pub const CONTACT_STEP_REACH_M: f64 = 0.02;
 
-/// The body query of one step: the body at `body_positions` (the template's faces), over the
-/// part of it within `margin` of the box of `points` (exact anywhere, see `BodyQuery::near`;
-/// a query whose answer the kept part cannot vouch for asks the whole body, which costs a
-/// whole-body build, so `margin` should cover the reach of the queries plus any motion of the
-/// points since).
-pub fn step_query(
-    body_positions: &[Vec3],
-    body_faces: &[[u32; 3]],
-    points: &[Vec3],
-    margin: f64,
-) -> Result<BodyQuery, ArapError> {
-    let body = TriMesh {
-        positions: body_positions.to_vec(),
-        faces: body_faces.to_vec(),
-        uvs: Vec::new(),
-        uv_faces: Vec::new(),
-    };
-    Ok(BodyQuery::near(&body, points, margin)?)
-}
-
-/// How far a garment vertex is expected to move in the last step's solve, metres (a margin of
-/// the last step's query, built before that solve; a farther move only costs time).
+/// How far a garment vertex is expected to move in one solve, metres: the step queries
+/// (`BodyQuery::near` over the step's body) are built around the vertices before the solve,
+/// with this margin beyond the search reach. The answers are exact either way; a query the
+/// kept part cannot vouch for asks the whole body, which costs a whole-body build.
 pub const STEP_MOTION_M: f64 = 0.05;
 
 /// Moves the points of `positions` (the placed handles of one step) that are inside the body,
@@ -79,7 +61,7 @@ pub fn detect_contacts(
         .filter_map(|(i, c)| {
             let c = c.as_ref()?;
             let v = data.free[i];
-            (c.signed_distance < cfg.contact_margin_m && matches!(data.roles[v as usize], Role::Free(_))).then(|| {
+            (c.signed_distance < cfg.contact_margin_m).then(|| {
                 (
                     i as u32,
                     HandleBinding {
@@ -98,6 +80,7 @@ pub fn detect_contacts(
 mod tests {
     use super::*;
     use crate::arap_precompute;
+    use gensim_mesh::TriMesh;
 
     /// A closed octahedron of radius 1 around the origin, faces outward.
     fn octahedron() -> TriMesh {
@@ -109,7 +92,7 @@ mod tests {
     #[test]
     fn points_inside_are_pushed_to_the_margin_and_outside_ones_stay() {
         let body = octahedron();
-        let q = step_query(&body.positions, &body.faces, &[Vec3::zeros()], 1.0).expect("query");
+        let q = BodyQuery::near(&body, &[Vec3::zeros()], 1.0).expect("query");
         let d = 1.0 / 3f64.sqrt(); // distance of the face centres from the origin
         let c = Vec3::repeat(1.0 / 3.0); // centre of face [0, 2, 4]
         let mut points = vec![c * 0.97, c * 1.1, -c * 0.99];
@@ -135,7 +118,7 @@ mod tests {
         )
         .expect("valid");
         let data = arap_precompute(&garment, &[0]).expect("precomputes");
-        let q = step_query(&body.positions, &body.faces, &garment.positions, 1.0).expect("query");
+        let q = BodyQuery::near(&body, &garment.positions, 1.0).expect("query");
         let cfg = ArapConfig::default();
         let found = detect_contacts(&data, &garment.positions, &q, CONTACT_STEP_REACH_M, &cfg).expect("detects");
         let vertices: Vec<u32> = found.iter().map(|c| c.1.vertex).collect();

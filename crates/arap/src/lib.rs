@@ -19,9 +19,7 @@ mod motion_aware_arap;
 pub use arap_config::ArapConfig;
 pub use arap_precompute::{ARAP_MIN_COT, ArapData, RigidGroup, Role, arap_precompute, arap_precompute_with};
 pub use arap_solve::{ArapState, EnergyReport, arap_energy, arap_solve, kabsch};
-pub use body_contact::{
-    CONTACT_REACH_M, CONTACT_STEP_REACH_M, STEP_MOTION_M, detect_contacts, push_out_of_body, step_query,
-};
+pub use body_contact::{CONTACT_REACH_M, CONTACT_STEP_REACH_M, STEP_MOTION_M, detect_contacts, push_out_of_body};
 pub use error::ArapError;
 pub use fast_rotation::{closest_rotation, closest_rotation_svd};
 pub use handle_binding::{HandleBinding, bind_to_body, face_frame, place_bindings};

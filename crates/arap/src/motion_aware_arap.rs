@@ -6,7 +6,6 @@ use nalgebra::UnitQuaternion;
 use crate::{
     ArapConfig, ArapData, ArapError, ArapState, CONTACT_REACH_M, CONTACT_STEP_REACH_M, HandleBinding, STEP_MOTION_M,
     arap_precompute_with, arap_solve, bind_to_body, detect_contacts, kabsch, place_bindings, push_out_of_body,
-    step_query,
 };
 
 /// A garment prepared for motion-aware ARAP against one template body: handle bindings and the
@@ -35,25 +34,16 @@ pub struct ArapResult {
 /// Extra contact solves at the last step (each one detects the contacts again).
 const FINAL_CONTACT_ROUNDS: usize = 2;
 
-/// Places the contact bindings on the body of this step and hands them to the solver (which
-/// refactors only when the set of contact vertices changed).
+/// Places the contact bindings on the body of this step and hands them to the solver.
 fn set_contacts(
     data: &ArapData,
     state: &mut ArapState,
     contacts: &[(u32, HandleBinding)],
-    body_t: &[Vec3],
-    body_faces: &[[u32; 3]],
+    body_t: &TriMesh,
     cfg: &ArapConfig,
 ) -> Result<(), ArapError> {
     let bindings: Vec<HandleBinding> = contacts.iter().map(|c| c.1).collect();
-    let targets = place_bindings(&bindings, body_t, body_faces);
-    let same = state.contacts.len() == contacts.len() && state.contacts.iter().zip(contacts).all(|(a, b)| a.0 == b.0);
-    if same {
-        for (c, t) in state.contacts.iter_mut().zip(targets) {
-            c.2 = t;
-        }
-        return Ok(());
-    }
+    let targets = place_bindings(&bindings, &body_t.positions, &body_t.faces);
     let list = contacts.iter().zip(targets).map(|(c, t)| (c.0, cfg.contact_weight, t)).collect();
     state.set_contacts(data, list)
 }
@@ -193,7 +183,9 @@ pub fn run_arap_with(
     state.rotations.iter_mut().for_each(|r| *r = q);
     let mut step_energies = Vec::with_capacity(cfg.n_steps);
     let mut iteration_energies = Vec::with_capacity(cfg.n_steps);
-    let mut body_t = start.clone();
+    // The body of each step (the template's faces, cloned once).
+    let mut body_t =
+        TriMesh { positions: start.clone(), faces: prep.body_faces.clone(), uvs: Vec::new(), uv_faces: Vec::new() };
     // Body contact: vertices found at or inside the body after a step's solve are held in
     // front of it from the next step on; at the last step the handles are pushed out of the
     // body first, and extra solves resolve what the last one left in contact.
@@ -210,21 +202,21 @@ pub fn run_arap_with(
         let last = s == cfg.n_steps;
         if last && contact_on {
             // Exactly the target body: its query may come from elsewhere.
-            body_t.copy_from_slice(&body_target.positions);
+            body_t.positions.copy_from_slice(&body_target.positions);
         } else {
-            for ((b, a), z) in body_t.iter_mut().zip(&start).zip(&body_target.positions) {
+            for ((b, a), z) in body_t.positions.iter_mut().zip(&start).zip(&body_target.positions) {
                 *b = a + (z - a) * t;
             }
         }
-        let mut handles = place_bindings(&prep.bindings, &body_t, &prep.body_faces);
-        state.follow_targets = place_bindings(&prep.follow_bindings, &body_t, &prep.body_faces);
+        let mut handles = place_bindings(&prep.bindings, &body_t.positions, &prep.body_faces);
+        state.follow_targets = place_bindings(&prep.follow_bindings, &body_t.positions, &prep.body_faces);
         let own_query;
         let final_query: Option<&BodyQuery> = if contact_on && last {
             let query = match target_query.and_then(|c| c.wait().as_ref()) {
                 Some(q) => q,
                 None => {
                     let around: Vec<Vec3> = x.iter().chain(&handles).copied().collect();
-                    own_query = step_query(&body_t, &prep.body_faces, &around, CONTACT_REACH_M + STEP_MOTION_M)?;
+                    own_query = BodyQuery::near(&body_t, &around, CONTACT_REACH_M + STEP_MOTION_M)?;
                     &own_query
                 }
             };
@@ -234,7 +226,7 @@ pub fn run_arap_with(
             None
         };
         if contact_on {
-            set_contacts(&prep.data, &mut state, &contacts, &body_t, &prep.body_faces, cfg)?;
+            set_contacts(&prep.data, &mut state, &contacts, &body_t, cfg)?;
         }
         let iterations = cfg.iterations_per_step + if last { cfg.final_iterations } else { 0 };
         // Between the steps, every `contact_every_steps` steps, this step's body is queried for
@@ -245,10 +237,7 @@ pub fn run_arap_with(
             if detect_here { prep.data.free.iter().map(|&v| x[v as usize]).collect() } else { Vec::new() };
         let (solved, step_query_built) = rayon::join(
             || arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, cfg.energy_report()),
-            || {
-                detect_here
-                    .then(|| step_query(&body_t, &prep.body_faces, &before, CONTACT_STEP_REACH_M + STEP_MOTION_M))
-            },
+            || detect_here.then(|| BodyQuery::near(&body_t, &before, CONTACT_STEP_REACH_M + STEP_MOTION_M)),
         );
         let mut e = solved.map_err(fail_at(s))?;
         if let Some(query) = final_query {
@@ -257,7 +246,7 @@ pub fn run_arap_with(
                 if contacts.is_empty() {
                     break;
                 }
-                set_contacts(&prep.data, &mut state, &contacts, &body_t, &prep.body_faces, cfg)?;
+                set_contacts(&prep.data, &mut state, &contacts, &body_t, cfg)?;
                 e.extend(
                     arap_solve(&prep.data, &handles, &mut x, &mut state, cfg.iterations_per_step, cfg.energy_report())
                         .map_err(fail_at(s))?,
