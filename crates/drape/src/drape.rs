@@ -8,7 +8,10 @@ use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
 
-use crate::{Alignment, DrapeError, DrapeInput, DrapeReport, PenRuntime, RefineConfig, Stages, refine};
+use crate::{
+    Alignment, DrapeError, DrapeInput, DrapeReport, PenGuardReport, PenRuntime, RefineConfig, Stages, guard_correction,
+    refine,
+};
 
 /// Everything a drape needs besides its input.
 #[derive(Debug, Clone)]
@@ -17,12 +20,14 @@ pub struct DrapeOptions<'a> {
     pub arap: ArapConfig,
     /// The network, required when `stages.pen`.
     pub pen: Option<&'a PenRuntime>,
+    /// Accept the network's correction only as far as it helps ([`guard_correction`]).
+    pub pen_guard: bool,
     pub refine: RefineConfig,
 }
 
 impl<'a> DrapeOptions<'a> {
     pub fn new(stages: Stages, pen: Option<&'a PenRuntime>) -> Self {
-        Self { stages, arap: ArapConfig::default(), pen, refine: RefineConfig::default() }
+        Self { stages, arap: ArapConfig::default(), pen, pen_guard: true, refine: RefineConfig::default() }
     }
 }
 
@@ -33,8 +38,10 @@ pub struct StagesResult {
     pub n_handles: usize,
     /// ARAP energy at the end of each step (ARAP only).
     pub arap_step_energies: Option<Vec<f64>>,
-    /// Milliseconds per stage run (`lbs` or `arap`, `pen`, `refine`).
+    /// Milliseconds per stage run (`lbs` or `arap`, `pen`, `pen_guard`, `refine`).
     pub stage_ms: BTreeMap<String, f64>,
+    /// What the PEN guard did (when the network ran with it).
+    pub pen_guard: Option<PenGuardReport>,
 }
 
 /// Loads the inputs, runs the stages, measures, and writes the draped garment to `out` (when
@@ -67,6 +74,7 @@ pub fn drape(
         n_handles: result.n_handles,
         metrics,
         arap_step_energies: result.arap_step_energies,
+        pen_guard: result.pen_guard,
     };
     Ok((report, draped))
 }
@@ -106,6 +114,7 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
     // The builder returned Ok only after setting the cell.
     let body = body.map(|r| r.map(|took| (cell.into_inner().flatten(), took)));
     let ((mut positions, n_handles, energies), align_ms) = aligned?;
+    let mut guard_report = None;
     stage_ms.insert(stages.alignment_name().to_string(), align_ms);
     if let Some(body) = body {
         let (body, query_ms) = body?;
@@ -115,8 +124,17 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
         if stages.pen {
             let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
             let t = Instant::now();
-            positions = rt.correct(scene, &positions, &body)?;
+            let corrected = rt.correct(scene, &positions, &body)?;
             stage_ms.insert("pen".to_string(), ms(t));
+            if opts.pen_guard {
+                let t = Instant::now();
+                let (guarded, report) = guard_correction(scene, &positions, &corrected, &pin_targets(scene)?, &body)?;
+                stage_ms.insert("pen_guard".to_string(), ms(t));
+                guard_report = Some(report);
+                positions = guarded;
+            } else {
+                positions = corrected;
+            }
         }
         if stages.refine {
             let t = Instant::now();
@@ -126,7 +144,7 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
             stage_ms.insert("refine".to_string(), ms(t));
         }
     }
-    Ok(StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms })
+    Ok(StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms, pen_guard: guard_report })
 }
 
 /// The alignment stage: (positions, number of handles, ARAP step energies).

@@ -3,6 +3,8 @@ use std::collections::BTreeMap;
 use gensim_metrics::DrapeMetrics;
 use serde::Serialize;
 
+use crate::PenGuardReport;
+
 /// The JSON object `gensim drape --json` prints.
 #[derive(Debug, Clone, Serialize)]
 pub struct DrapeReport {
@@ -15,4 +17,7 @@ pub struct DrapeReport {
     /// ARAP energy at the end of each of the n_itr steps (absent for LBS).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub arap_step_energies: Option<Vec<f64>>,
+    /// What the PEN guard kept of the network's correction (absent without the network or guard).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pen_guard: Option<PenGuardReport>,
 }

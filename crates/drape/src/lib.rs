@@ -8,6 +8,7 @@ mod drape;
 mod drape_input;
 mod drape_report;
 mod error;
+mod pen_guard;
 mod pen_runtime;
 mod refine;
 mod stability;
@@ -20,6 +21,9 @@ pub use drape::{DrapeOptions, StagesResult, drape, pin_targets, run_stages, scen
 pub use drape_input::{DrapeInput, read_pins};
 pub use drape_report::DrapeReport;
 pub use error::DrapeError;
+pub use pen_guard::{
+    GUARD_BISECTIONS, GUARD_LOCAL_RINGS, GUARD_SCALES, GuardCandidate, PenGuardReport, guard_correction,
+};
 pub use pen_runtime::PenRuntime;
 pub use refine::{RefineConfig, refine};
 pub use stability::{StabilityRow, stability_suite};

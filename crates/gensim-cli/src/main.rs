@@ -75,6 +75,10 @@ enum Command {
         /// TOML with ARAP settings (keys of configs/arap.toml).
         #[arg(long)]
         arap_config: Option<PathBuf>,
+        /// Take the network's correction as it is, without the PEN guard (which keeps only as
+        /// much of it as lowers the physics energy, and no move into the body).
+        #[arg(long)]
+        no_pen_guard: bool,
         #[arg(short, long)]
         out: Option<PathBuf>,
         /// Print the JSON report.
@@ -316,6 +320,7 @@ fn run(cli: Cli) -> Result<()> {
             checkpoint,
             device,
             arap_config,
+            no_pen_guard,
             out,
             json,
         } => {
@@ -336,6 +341,7 @@ fn run(cli: Cli) -> Result<()> {
             let mut opts = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
             opts.arap = load_arap_config(arap_config.as_deref())?;
             opts.refine.iterations = refine_iters;
+            opts.pen_guard = !no_pen_guard;
             let fabrics = gensim_scene::FabricLibrary::embedded();
             let (report, _) = gensim_drape::drape(&input, &fabrics, &opts, out.as_deref())?;
             if json {

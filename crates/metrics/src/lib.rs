@@ -5,6 +5,7 @@
 mod collision_metrics;
 mod drape_metrics;
 mod edge_metrics;
+mod garment_physics;
 mod loss_weights;
 mod physics_terms;
 mod vertex_distance;
@@ -12,6 +13,7 @@ mod vertex_distance;
 pub use collision_metrics::{CollisionMetrics, collision_metrics};
 pub use drape_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 pub use edge_metrics::{EdgeMetrics, edge_metrics};
+pub use garment_physics::GarmentPhysics;
 pub use loss_weights::LossWeights;
 pub use physics_terms::{
     BodyContact, GRAVITY, HINGE_AREA_FLOOR, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, PhysicsTerms, boundary_vertices,

@@ -1,6 +1,8 @@
-use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
+use gensim_mesh::{Topology, TriMesh, Vec3};
 use gensim_scene::Fabric;
 use serde::Serialize;
+
+use crate::GarmentPhysics;
 
 /// Gravity, m/s² (y up).
 pub const GRAVITY: f64 = 9.81;
@@ -62,6 +64,8 @@ pub fn hinge_stiffness(bending_stiffness_nm: f64, edge_len_sq: f64, area: f64) -
 /// - `pins`, `pin_targets`: in, pinned vertices and where they should be.
 /// - `contacts`: in, #V closest body points and normals (empty: no collision term).
 /// - `collision_margin_m`: in, ε.
+///
+/// Evaluating many deformations of one garment: [`GarmentPhysics`] keeps the rest-state parts.
 pub fn physics_terms(
     rest: &TriMesh,
     x: &[Vec3],
@@ -71,85 +75,7 @@ pub fn physics_terms(
     contacts: &[BodyContact],
     collision_margin_m: f64,
 ) -> PhysicsTerms {
-    let topo = Topology::new(rest);
-    let r = &rest.positions;
-    let areas = face_areas(rest);
-    let vertex_area = vertex_areas(rest);
-    let gravity = (0..x.len()).map(|i| fabric.density_kg_m2 * vertex_area[i] * GRAVITY * (x[i].y - r[i].y)).sum();
-    let (mu, sigma) = (fabric.stretch_mean, fabric.stretch_std);
-    let restrain = topo
-        .edges
-        .iter()
-        .map(|&[a, b]| {
-            let l0 = (r[a as usize] - r[b as usize]).norm().max(1e-9);
-            let phi = ((x[a as usize] - x[b as usize]).norm() - l0) / l0;
-            ((phi - mu).abs() - sigma).max(0.0).powi(2) / (sigma * sigma)
-        })
-        .sum::<f64>()
-        / topo.edges.len().max(1) as f64;
-    let pin = if pins.is_empty() {
-        0.0
-    } else {
-        pins.iter().zip(pin_targets).map(|(&p, t)| (x[p as usize] - t).norm_squared()).sum::<f64>()
-            / (pins.len() as f64 * PIN_SCALE_M * PIN_SCALE_M)
-    };
-    let hinges = interior_edges(rest, &topo);
-    let mean_dihedral_change = hinges
-        .iter()
-        .map(|h| {
-            let [a, b] = h.edge.map(|i| i as usize);
-            let [c, d] = h.opposite.map(|i| i as usize);
-            let (c0, s0) = hinge_cos_sin(r[a], r[b], r[c], r[d]);
-            let (c1, s1) = hinge_cos_sin(x[a], x[b], x[c], x[d]);
-            (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0).abs()
-        })
-        .sum::<f64>()
-        / hinges.len().max(1) as f64;
-    let bending = hinges
-        .iter()
-        .map(|h| {
-            let [a, b] = h.edge.map(|i| i as usize);
-            let [c, d] = h.opposite.map(|i| i as usize);
-            let (cos0, sin0) = hinge_cos_sin(r[a], r[b], r[c], r[d]);
-            let (cos1, sin1) = hinge_cos_sin(x[a], x[b], x[c], x[d]);
-            let area = areas[h.faces[0] as usize] + areas[h.faces[1] as usize];
-            let k = hinge_stiffness(fabric.bending_stiffness_nm, (r[b] - r[a]).norm_squared(), area);
-            k * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0))
-        })
-        .sum();
-    let cot = cotan_weights(rest);
-    let mut lap = vec![Vec3::zeros(); x.len()];
-    for (t, c) in rest.faces.iter().zip(&cot.cot) {
-        for k in 0..3 {
-            let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
-            let w = 0.5 * c[k];
-            lap[i] += (x[j] - x[i]) * w;
-            lap[j] += (x[i] - x[j]) * w;
-        }
-    }
-    let boundary = boundary_vertices(rest, &topo);
-    let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..x.len() {
-        if boundary[i] || vertex_area[i] <= 0.0 {
-            continue;
-        }
-        let delta = lap[i] / (2.0 * vertex_area[i].max(1e-18));
-        num += vertex_area[i] * delta.norm_squared();
-        den += vertex_area[i];
-    }
-    let smoothing = if den > 0.0 { num / den } else { 0.0 };
-    let collision = if contacts.is_empty() {
-        0.0
-    } else {
-        let eps = collision_margin_m.max(1e-9);
-        contacts
-            .iter()
-            .zip(x)
-            .map(|(c, p)| (eps - (p - c.point).dot(&c.normal)).max(0.0).powi(2) / (eps * eps))
-            .sum::<f64>()
-            / x.len() as f64
-    };
-    PhysicsTerms { mean_dihedral_change, gravity, restrain, pin, bending, smoothing, collision }
+    GarmentPhysics::new(rest, fabric).terms(x, pins, pin_targets, contacts, collision_margin_m)
 }
 
 impl PhysicsTerms {

@@ -29,6 +29,11 @@ pub struct EvalConfig {
     pub anny_share: f64,
     /// Pipelines without refinement.
     pub methods: Vec<String>,
+    /// The PEN guard on the network's correction (`gensim_drape::guard_correction`).
+    pub pen_guard: bool,
+    /// Pipelines of `methods` also reported without the guard (rows named `… unguarded`): the
+    /// network's own output.
+    pub unguarded: Vec<String>,
     /// K of the `arap+pen+refine` rows.
     pub refine_iters: Vec<usize>,
     /// K of the converged reference (`arap+pen+refine`), the target of `distance_mm`.
@@ -57,6 +62,8 @@ impl Default for EvalConfig {
             random_shape_share: 0.7,
             anny_share: 0.0,
             methods: ["lbs", "arap", "lbs+pen", "arap+pen"].map(String::from).to_vec(),
+            pen_guard: true,
+            unguarded: vec!["arap+pen".to_string()],
             refine_iters: vec![10, 100, 1000],
             reference_iters: 2000,
             runs: 3,
@@ -145,32 +152,46 @@ pub fn evaluate_methods(
 ) -> Result<Vec<EvalRow>, TrainError> {
     let fabrics = FabricLibrary::embedded();
     let specs = held_out_specs(config)?;
-    let mut methods: Vec<(String, Stages, usize)> = Vec::new();
+    // (row name, stages, refinement K, guard)
+    let mut methods: Vec<(String, Stages, usize, bool)> = Vec::new();
     for m in &config.methods {
-        methods.push((m.clone(), Stages::parse(m)?, 0));
+        methods.push((m.clone(), Stages::parse(m)?, 0, config.pen_guard));
+    }
+    for m in &config.unguarded {
+        let stages = Stages::parse(m)?;
+        if !config.methods.contains(m) || !stages.pen {
+            return Err(TrainError::Config {
+                path: "eval config".into(),
+                message: format!("unguarded '{m}' must be one of methods and run the network"),
+            });
+        }
+        methods.push((format!("{m} unguarded"), stages, 0, false));
     }
     for &k in &config.refine_iters {
-        methods.push((format!("arap+pen+refine K={k}"), Stages::parse("arap+pen+refine")?, k));
+        methods.push((format!("arap+pen+refine K={k}"), Stages::parse("arap+pen+refine")?, k, config.pen_guard));
     }
     let mut per: BTreeMap<String, Vec<[f64; 6]>> = BTreeMap::new();
     let names: Vec<String> = specs.iter().map(|s| s.describe()).collect();
     for (i, spec) in specs.iter().enumerate() {
         progress(&format!("scene {}/{}: {}", i + 1, specs.len(), names[i]));
         let scene = scene_of(spec, &fabrics)?;
-        let opts = |stages: Stages, k: usize| {
+        let opts = |stages: Stages, k: usize, guard: bool| {
             let mut o = DrapeOptions::new(stages, Some(pen));
             o.arap = config.arap.clone();
             o.refine.iterations = k;
+            o.pen_guard = guard;
             o
         };
-        let reference = run_stages(&scene, &opts(Stages::parse("arap+pen+refine")?, config.reference_iters))?.positions;
-        for (name, stages, k) in &methods {
+        let reference =
+            run_stages(&scene, &opts(Stages::parse("arap+pen+refine")?, config.reference_iters, config.pen_guard))?
+                .positions;
+        for (name, stages, k, guard) in &methods {
             let runs = if *k >= 1000 { 1 } else { config.runs.max(1) };
             let mut times = Vec::new();
             let mut positions = Vec::new();
             for _ in 0..runs {
                 let t = Instant::now();
-                positions = run_stages(&scene, &opts(*stages, *k))?.positions;
+                positions = run_stages(&scene, &opts(*stages, *k, *guard))?.positions;
                 times.push(t.elapsed().as_secs_f64() * 1e3);
             }
             let m = scene_metrics(&scene, &positions)?;
@@ -186,7 +207,7 @@ pub fn evaluate_methods(
         }
     }
     let mut rows = Vec::new();
-    for (name, _, _) in &methods {
+    for (name, ..) in &methods {
         let v = &per[name];
         let mean = |k: usize| v.iter().map(|r| r[k]).sum::<f64>() / v.len().max(1) as f64;
         rows.push(EvalRow {

@@ -1,0 +1,168 @@
+use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
+use gensim_scene::Fabric;
+
+use crate::{BodyContact, GRAVITY, PIN_SCALE_M, PhysicsTerms, boundary_vertices, hinge_cos_sin, hinge_stiffness};
+
+/// The rest-state parts of the six physics terms of one garment in one fabric (topology, rest
+/// lengths, hinge angles and stiffnesses, cotangent weights, areas), computed once, so that many
+/// deformations of the garment can be scored (the PEN guard scores several candidates per
+/// drape). [`GarmentPhysics::terms`] gives the same numbers as
+/// [`physics_terms`](crate::physics_terms), bit for bit: the arithmetic is the same, in the
+/// same order.
+#[derive(Debug, Clone)]
+pub struct GarmentPhysics {
+    rest_y: Vec<f64>,
+    /// Per vertex: density × area × g.
+    weight_n: Vec<f64>,
+    vertex_area: Vec<f64>,
+    edges: Vec<[u32; 2]>,
+    rest_length: Vec<f64>,
+    stretch_mean: f64,
+    stretch_std: f64,
+    /// Per interior edge: the edge, the opposite vertices, rest (cos, sin) and stiffness.
+    hinges: Vec<Hinge>,
+    faces: Vec<[u32; 3]>,
+    cot: Vec<[f64; 3]>,
+    boundary: Vec<bool>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Hinge {
+    edge: [usize; 2],
+    opposite: [usize; 2],
+    rest_cos_sin: (f64, f64),
+    stiffness: f64,
+}
+
+impl GarmentPhysics {
+    pub fn new(rest: &TriMesh, fabric: &Fabric) -> Self {
+        let topo = Topology::new(rest);
+        let r = &rest.positions;
+        let areas = face_areas(rest);
+        let vertex_area = vertex_areas(rest);
+        let weight_n = vertex_area.iter().map(|&a| fabric.density_kg_m2 * a * GRAVITY).collect();
+        let rest_length = topo.edges.iter().map(|&[a, b]| (r[a as usize] - r[b as usize]).norm().max(1e-9)).collect();
+        let hinges = interior_edges(rest, &topo)
+            .iter()
+            .map(|h| {
+                let [a, b] = h.edge.map(|i| i as usize);
+                let [c, d] = h.opposite.map(|i| i as usize);
+                let area = areas[h.faces[0] as usize] + areas[h.faces[1] as usize];
+                Hinge {
+                    edge: [a, b],
+                    opposite: [c, d],
+                    rest_cos_sin: hinge_cos_sin(r[a], r[b], r[c], r[d]),
+                    stiffness: hinge_stiffness(fabric.bending_stiffness_nm, (r[b] - r[a]).norm_squared(), area),
+                }
+            })
+            .collect();
+        Self {
+            rest_y: r.iter().map(|p| p.y).collect(),
+            weight_n,
+            vertex_area,
+            edges: topo.edges.clone(),
+            rest_length,
+            stretch_mean: fabric.stretch_mean,
+            stretch_std: fabric.stretch_std,
+            hinges,
+            faces: rest.faces.clone(),
+            cot: cotan_weights(rest).cot,
+            boundary: boundary_vertices(rest, &topo),
+        }
+    }
+
+    pub fn n_vertices(&self) -> usize {
+        self.rest_y.len()
+    }
+
+    /// The six terms of the deformation `x` (#V positions, panics on another length); the
+    /// parameters are those of [`physics_terms`](crate::physics_terms).
+    pub fn terms(
+        &self,
+        x: &[Vec3],
+        pins: &[u32],
+        pin_targets: &[Vec3],
+        contacts: &[BodyContact],
+        collision_margin_m: f64,
+    ) -> PhysicsTerms {
+        assert_eq!(x.len(), self.n_vertices(), "one position per garment vertex");
+        let gravity = (0..x.len()).map(|i| self.weight_n[i] * (x[i].y - self.rest_y[i])).sum();
+        let (mu, sigma) = (self.stretch_mean, self.stretch_std);
+        let restrain = self
+            .edges
+            .iter()
+            .zip(&self.rest_length)
+            .map(|(&[a, b], &l0)| {
+                let phi = ((x[a as usize] - x[b as usize]).norm() - l0) / l0;
+                ((phi - mu).abs() - sigma).max(0.0).powi(2) / (sigma * sigma)
+            })
+            .sum::<f64>()
+            / self.edges.len().max(1) as f64;
+        let pin = if pins.is_empty() {
+            0.0
+        } else {
+            pins.iter().zip(pin_targets).map(|(&p, t)| (x[p as usize] - t).norm_squared()).sum::<f64>()
+                / (pins.len() as f64 * PIN_SCALE_M * PIN_SCALE_M)
+        };
+        let deformed: Vec<(f64, f64)> = self
+            .hinges
+            .iter()
+            .map(|h| {
+                let [a, b] = h.edge;
+                let [c, d] = h.opposite;
+                hinge_cos_sin(x[a], x[b], x[c], x[d])
+            })
+            .collect();
+        let mean_dihedral_change = self
+            .hinges
+            .iter()
+            .zip(&deformed)
+            .map(|(h, &(c1, s1))| {
+                let (c0, s0) = h.rest_cos_sin;
+                (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0).abs()
+            })
+            .sum::<f64>()
+            / self.hinges.len().max(1) as f64;
+        let bending = self
+            .hinges
+            .iter()
+            .zip(&deformed)
+            .map(|(h, &(cos1, sin1))| {
+                let (cos0, sin0) = h.rest_cos_sin;
+                h.stiffness * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0))
+            })
+            .sum();
+        let mut lap = vec![Vec3::zeros(); x.len()];
+        for (t, c) in self.faces.iter().zip(&self.cot) {
+            for k in 0..3 {
+                let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+                let w = 0.5 * c[k];
+                lap[i] += (x[j] - x[i]) * w;
+                lap[j] += (x[i] - x[j]) * w;
+            }
+        }
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..x.len() {
+            let area = self.vertex_area[i];
+            if self.boundary[i] || area <= 0.0 {
+                continue;
+            }
+            let delta = lap[i] / (2.0 * area.max(1e-18));
+            num += area * delta.norm_squared();
+            den += area;
+        }
+        let smoothing = if den > 0.0 { num / den } else { 0.0 };
+        let collision = if contacts.is_empty() {
+            0.0
+        } else {
+            let eps = collision_margin_m.max(1e-9);
+            contacts
+                .iter()
+                .zip(x)
+                .map(|(c, p)| (eps - (p - c.point).dot(&c.normal)).max(0.0).powi(2) / (eps * eps))
+                .sum::<f64>()
+                / x.len() as f64
+        };
+        PhysicsTerms { mean_dihedral_change, gravity, restrain, pin, bending, smoothing, collision }
+    }
+}
