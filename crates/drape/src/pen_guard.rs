@@ -1,6 +1,7 @@
 use gensim_mesh::{BodyQuery, ClosestPoint, Topology, Vec3};
 use gensim_metrics::{BodyContact, GarmentPhysics, LossWeights};
 use gensim_scene::Scene;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::DrapeError;
@@ -61,8 +62,8 @@ pub struct PenGuardReport {
 ///
 /// So a drape with the network never has more vertices inside the body than its alignment, and
 /// never more energy unless it has fewer vertices inside; it is the network's output (scale 1)
-/// whenever that is already the best candidate. Cost: about six body queries of the garment and
-/// five energy evaluations.
+/// whenever that is already the best candidate. Cost: one body query of the garment per candidate
+/// (only of the vertices it moves) and of the alignment, and five energy evaluations.
 ///
 /// # Parameters
 /// - `aligned`, `corrected`: in, #V positions (the alignment, the network's output).
@@ -95,14 +96,21 @@ pub fn guard_correction(
         let topo = Topology::new(&scene.garment);
         candidates.push((GuardCandidate::Local, local_fraction(&topo, &aligned_cps, GUARD_LOCAL_RINGS)));
     }
+    // The candidates are scored in parallel, then chosen in order (deterministic).
+    let scored: Vec<(Vec<Vec3>, PenGuardReport)> = candidates
+        .into_par_iter()
+        .map(|(candidate, fraction)| {
+            let target: Vec<Vec3> =
+                aligned.iter().zip(corrected).zip(&fraction).map(|((a, c), &t)| lerp(*a, *c, t)).collect();
+            let (x, cps, held_vertices) = hold_outside(aligned, &aligned_cps, &target, body)?;
+            let (inside, energy) = score(&x, &cps);
+            Ok((x, PenGuardReport { candidate, held_vertices, inside_aligned, inside, energy_aligned, energy }))
+        })
+        .collect::<Result<_, DrapeError>>()?;
     let mut best: Option<(Vec<Vec3>, PenGuardReport)> = None;
-    for (candidate, fraction) in candidates {
-        let target: Vec<Vec3> =
-            aligned.iter().zip(corrected).zip(&fraction).map(|((a, c), &t)| lerp(*a, *c, t)).collect();
-        let (x, held_vertices) = hold_outside(aligned, &aligned_cps, &target, body)?;
-        let (inside, energy) = score(&x, &body.closest_many(&x)?);
-        let report = PenGuardReport { candidate, held_vertices, inside_aligned, inside, energy_aligned, energy };
-        if energy.is_finite() && best.as_ref().is_none_or(|(_, b)| (inside, energy) < (b.inside, b.energy)) {
+    for (x, report) in scored {
+        let better = best.as_ref().is_none_or(|(_, b)| (report.inside, report.energy) < (b.inside, b.energy));
+        if report.energy.is_finite() && better {
             best = Some((x, report));
         }
     }
@@ -124,37 +132,45 @@ pub fn guard_correction(
 
 /// Step 1 of [`guard_correction`]: `target` with every vertex that it moves from outside the
 /// body (at `aligned`, closest points `aligned_cps`) to inside pulled back along its move to
-/// the largest fraction found outside. Returns the positions and how many were pulled back.
+/// the largest fraction found outside. Returns the positions, their closest body points and
+/// how many were pulled back. Only the vertices that `target` moves are queried.
 fn hold_outside(
     aligned: &[Vec3],
     aligned_cps: &[ClosestPoint],
     target: &[Vec3],
     body: &BodyQuery,
-) -> Result<(Vec<Vec3>, usize), DrapeError> {
-    let ends = body.closest_many(target)?;
+) -> Result<(Vec<Vec3>, Vec<ClosestPoint>, usize), DrapeError> {
+    let moved: Vec<usize> = (0..target.len()).filter(|&i| target[i] != aligned[i]).collect();
+    let mut cps = aligned_cps.to_vec();
+    for (&i, c) in moved.iter().zip(body.closest_many(&moved.iter().map(|&i| target[i]).collect::<Vec<_>>())?) {
+        cps[i] = c;
+    }
     // (vertex, largest fraction known outside, smallest known inside)
-    let mut held: Vec<(usize, f64, f64)> = (0..target.len())
-        .filter(|&i| ends[i].signed_distance < 0.0 && aligned_cps[i].signed_distance >= 0.0)
-        .map(|i| (i, 0.0, 1.0))
+    let mut held: Vec<(usize, f64, f64)> = moved
+        .iter()
+        .filter(|&&i| cps[i].signed_distance < 0.0 && aligned_cps[i].signed_distance >= 0.0)
+        .map(|&i| (i, 0.0, 1.0))
         .collect();
+    for &(i, ..) in &held {
+        cps[i] = aligned_cps[i];
+    }
     for _ in 0..GUARD_BISECTIONS {
         let probes: Vec<Vec3> = held.iter().map(|&(i, lo, hi)| lerp(aligned[i], target[i], 0.5 * (lo + hi))).collect();
         for (h, c) in held.iter_mut().zip(body.closest_many(&probes)?) {
             let mid = 0.5 * (h.1 + h.2);
-            if c.signed_distance >= 0.0 { h.1 = mid } else { h.2 = mid }
+            if c.signed_distance >= 0.0 {
+                h.1 = mid;
+                cps[h.0] = c;
+            } else {
+                h.2 = mid
+            }
         }
     }
     let mut x = target.to_vec();
     for &(i, lo, _) in &held {
         x[i] = lerp(aligned[i], target[i], lo);
     }
-    Ok((x, held.len()))
-}
-
-/// `a + t (b − a)`, exactly `a` at t = 0 and exactly `b` at t = 1 (a kept correction is the
-/// network's output to the bit).
-fn lerp(a: Vec3, b: Vec3, t: f64) -> Vec3 {
-    if t == 1.0 { b } else { a + (b - a) * t }
+    Ok((x, cps, held.len()))
 }
 
 /// Per vertex, the fraction of the correction of the [`GuardCandidate::Local`] candidate: 1 at
@@ -182,4 +198,10 @@ fn local_fraction(topo: &Topology, cps: &[ClosestPoint], rings: usize) -> Vec<f6
         frontier = next;
     }
     fraction
+}
+
+/// `a + t (b − a)`, exactly `a` at t = 0 and exactly `b` at t = 1 (a kept correction is the
+/// network's output to the bit).
+fn lerp(a: Vec3, b: Vec3, t: f64) -> Vec3 {
+    if t == 1.0 { b } else { a + (b - a) * t }
 }

@@ -92,7 +92,23 @@ fn scene_then_drape_prints_the_json_report() {
         assert!(v["n_vertices"].as_u64().is_some_and(|n| n > 800));
         assert!(v["metrics"]["edge_error_mm"].as_f64().is_some_and(f64::is_finite));
         assert!(obj.exists());
+        // The PEN guard reports what it kept whenever the network ran, and never more
+        // vertices inside the body than the alignment had.
+        if keys.contains(&"pen") {
+            let g = &v["pen_guard"];
+            assert!(g["candidate"].is_string() || g["candidate"].is_object(), "{stages}: {g}");
+            assert!(g["inside"].as_u64() <= g["inside_aligned"].as_u64(), "{stages}: {g}");
+            assert!(v["stage_ms"]["pen_guard"].as_f64().is_some(), "{stages}");
+        } else {
+            assert!(v.get("pen_guard").is_none(), "{stages}");
+        }
     }
+    // Without the guard: the network's output as it is, no guard report.
+    let out = gensim(&["drape", "--scene", s, "--no-pen-guard", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert!(v.get("pen_guard").is_none() && v["stage_ms"].get("pen_guard").is_none());
+    assert!(v["stage_ms"]["pen"].as_f64().is_some());
     // Loose files instead of a scene folder, with a pins file.
     std::fs::write(dir.join("pins.txt"), "# waistband\n0\n5\n").expect("pins");
     let p = |f: &str| scene.join(f).to_str().expect("utf-8").to_string();

@@ -93,6 +93,16 @@ mod tests {
         assert_eq!(c.refine_iters, vec![10, 100, 1000]);
         assert!(toml::from_str::<EvalConfig>("scenez = 3").is_err());
     }
+
+    #[test]
+    fn unguarded_rows_must_run_the_network_and_be_listed() {
+        let pen = PenRuntime::shipped(&gensim_losses::cpu_device()).expect("shipped model");
+        for unguarded in [vec!["arap".to_string()], vec!["lbs+pen".to_string()]] {
+            let c = EvalConfig { methods: vec!["arap".into(), "arap+pen".into()], unguarded, ..EvalConfig::default() };
+            let e = evaluate_methods(&c, &pen, &|_| {}).expect_err("rejected before any scene");
+            assert!(e.to_string().contains("unguarded"), "{e}");
+        }
+    }
 }
 
 /// One row of the report: a pipeline's median run time and mean metrics over the scenes.
