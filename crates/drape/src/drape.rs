@@ -124,11 +124,13 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
         if stages.pen {
             let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
             let t = Instant::now();
-            let corrected = rt.correct(scene, &positions, &body)?;
+            let (corrected, contacts) = rt.correct_with_contacts(scene, &positions, &body)?;
             stage_ms.insert("pen".to_string(), ms(t));
             if opts.pen_guard {
                 let t = Instant::now();
-                let (guarded, report) = guard_correction(scene, &positions, &corrected, &pin_targets(scene)?, &body)?;
+                let targets = pin_targets(scene)?;
+                let (guarded, report) =
+                    guard_correction(scene, &positions, &corrected, &targets, &body, Some(&contacts))?;
                 stage_ms.insert("pen_guard".to_string(), ms(t));
                 guard_report = Some(report);
                 positions = guarded;

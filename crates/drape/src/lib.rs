@@ -22,7 +22,7 @@ pub use drape_input::{DrapeInput, read_pins};
 pub use drape_report::DrapeReport;
 pub use error::DrapeError;
 pub use pen_guard::{
-    GUARD_BISECTIONS, GUARD_LOCAL_RINGS, GUARD_SCALES, GuardCandidate, PenGuardReport, guard_correction,
+    GUARD_BISECTIONS, GUARD_LOCAL_RINGS, GUARD_SCALES, GuardCandidate, PenGuardReport, SurfaceContact, guard_correction,
 };
 pub use pen_runtime::PenRuntime;
 pub use refine::{RefineConfig, refine};

@@ -13,6 +13,22 @@ pub const GUARD_SCALES: [f64; 3] = [1.0, 0.5, 0.25];
 /// the largest fraction of it found to leave it outside, to 1/2⁵.
 pub const GUARD_BISECTIONS: usize = 5;
 
+/// A garment vertex's closest body point: where, the outward normal there, the signed
+/// distance (negative inside the body) and the face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceContact {
+    pub point: Vec3,
+    pub normal: Vec3,
+    pub signed_distance: f64,
+    pub face: u32,
+}
+
+impl From<ClosestPoint> for SurfaceContact {
+    fn from(c: ClosestPoint) -> Self {
+        Self { point: c.point, normal: c.normal, signed_distance: c.signed_distance, face: c.face }
+    }
+}
+
 /// Rings of neighbours over which the local candidate's correction fades to zero.
 pub const GUARD_LOCAL_RINGS: usize = 2;
 
@@ -69,12 +85,16 @@ pub struct PenGuardReport {
 /// - `aligned`, `corrected`: in, #V positions (the alignment, the network's output).
 /// - `pin_targets`: in, the pins' targets on the target body ([`crate::pin_targets`]).
 /// - `body`: in, the target body's query.
+/// - `aligned_contacts`: in, the closest body points of `aligned` when already known (the
+///   network's features find them: [`crate::PenRuntime::correct_with_contacts`]); queried when
+///   `None` (or of another length).
 pub fn guard_correction(
     scene: &Scene,
     aligned: &[Vec3],
     corrected: &[Vec3],
     pin_targets: &[Vec3],
     body: &BodyQuery,
+    aligned_contacts: Option<&[SurfaceContact]>,
 ) -> Result<(Vec<Vec3>, PenGuardReport), DrapeError> {
     let n = scene.garment.n_vertices();
     if aligned.len() != n || corrected.len() != n {
@@ -82,12 +102,15 @@ pub fn guard_correction(
     }
     let physics = GarmentPhysics::new(&scene.garment, &scene.fabric);
     let w = LossWeights::default();
-    let score = |x: &[Vec3], cps: &[ClosestPoint]| {
+    let score = |x: &[Vec3], cps: &[SurfaceContact]| {
         let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
         let energy = physics.terms(x, &scene.pins, pin_targets, &contacts, w.collision_margin_m).total(&w);
         (cps.iter().filter(|c| c.signed_distance < 0.0).count(), energy)
     };
-    let aligned_cps = body.closest_many(aligned)?;
+    let aligned_cps: Vec<SurfaceContact> = match aligned_contacts {
+        Some(c) if c.len() == n => c.to_vec(),
+        _ => body.closest_many(aligned)?.into_iter().map(SurfaceContact::from).collect(),
+    };
     let (inside_aligned, energy_aligned) = score(aligned, &aligned_cps);
     // Each candidate: the fraction of the correction per vertex.
     let mut candidates: Vec<(GuardCandidate, Vec<f64>)> =
@@ -136,14 +159,17 @@ pub fn guard_correction(
 /// how many were pulled back. Only the vertices that `target` moves are queried.
 fn hold_outside(
     aligned: &[Vec3],
-    aligned_cps: &[ClosestPoint],
+    aligned_cps: &[SurfaceContact],
     target: &[Vec3],
     body: &BodyQuery,
-) -> Result<(Vec<Vec3>, Vec<ClosestPoint>, usize), DrapeError> {
+) -> Result<(Vec<Vec3>, Vec<SurfaceContact>, usize), DrapeError> {
     let moved: Vec<usize> = (0..target.len()).filter(|&i| target[i] != aligned[i]).collect();
     let mut cps = aligned_cps.to_vec();
-    for (&i, c) in moved.iter().zip(body.closest_many(&moved.iter().map(|&i| target[i]).collect::<Vec<_>>())?) {
-        cps[i] = c;
+    // A vertex's aligned closest face is a good first bound for its moved position.
+    let points: Vec<Vec3> = moved.iter().map(|&i| target[i]).collect();
+    let hints: Vec<u32> = moved.iter().map(|&i| aligned_cps[i].face).collect();
+    for (&i, c) in moved.iter().zip(body.closest_many_hinted(&points, &hints)?) {
+        cps[i] = c.into();
     }
     // (vertex, largest fraction known outside, smallest known inside)
     let mut held: Vec<(usize, f64, f64)> = moved
@@ -160,7 +186,7 @@ fn hold_outside(
             let mid = 0.5 * (h.1 + h.2);
             if c.signed_distance >= 0.0 {
                 h.1 = mid;
-                cps[h.0] = c;
+                cps[h.0] = c.into();
             } else {
                 h.2 = mid
             }
@@ -176,7 +202,7 @@ fn hold_outside(
 /// Per vertex, the fraction of the correction of the [`GuardCandidate::Local`] candidate: 1 at
 /// the vertices inside the body (`cps`: their closest points), falling by 1/(rings + 1) a ring
 /// of neighbours, 0 beyond `rings` rings.
-fn local_fraction(topo: &Topology, cps: &[ClosestPoint], rings: usize) -> Vec<f64> {
+fn local_fraction(topo: &Topology, cps: &[SurfaceContact], rings: usize) -> Vec<f64> {
     let mut fraction = vec![0.0; cps.len()];
     let mut frontier: Vec<usize> = (0..cps.len()).filter(|&i| cps[i].signed_distance < 0.0).collect();
     let mut seen = vec![false; cps.len()];

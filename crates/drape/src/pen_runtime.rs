@@ -6,7 +6,7 @@ use gensim_mesh::{BodyQuery, Vec3};
 use gensim_pen::{PenBatch, PenConfig, PenModel, PenSample, SampleFeatures, load_model, load_model_static};
 use gensim_scene::Scene;
 
-use crate::DrapeError;
+use crate::{DrapeError, SurfaceContact};
 
 /// The shipped model (`checkpoints/pen.bpk`, trained by the `train` binary), compiled in so a
 /// binary runs with no file at hand, and its config.
@@ -43,6 +43,17 @@ impl PenRuntime {
 
     /// Corrects `aligned` (one position per garment vertex) on the scene's target body.
     pub fn correct(&self, scene: &Scene, aligned: &[Vec3], body: &BodyQuery) -> Result<Vec<Vec3>, DrapeError> {
+        Ok(self.correct_with_contacts(scene, aligned, body)?.0)
+    }
+
+    /// [`PenRuntime::correct`], and the closest body points of `aligned` that the network's
+    /// features found (one per vertex).
+    pub fn correct_with_contacts(
+        &self,
+        scene: &Scene,
+        aligned: &[Vec3],
+        body: &BodyQuery,
+    ) -> Result<(Vec<Vec3>, Vec<SurfaceContact>), DrapeError> {
         let sample = PenSample {
             rest: &scene.garment,
             aligned,
@@ -58,6 +69,14 @@ impl PenRuntime {
         if corrected.len() != aligned.len() || corrected.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
             return Err(DrapeError::Invalid("the network returned non-finite positions".into()));
         }
-        Ok(corrected)
+        let contacts = (0..features.n_vertices)
+            .map(|i| SurfaceContact {
+                point: features.contact_points[i],
+                normal: features.contact_normals[i],
+                signed_distance: features.contact_signed_distance[i],
+                face: features.contact_faces[i],
+            })
+            .collect();
+        Ok((corrected, contacts))
     }
 }

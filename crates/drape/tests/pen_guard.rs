@@ -55,7 +55,7 @@ fn guard_never_carries_vertices_into_the_body_and_keeps_what_helps() {
         // (past the surface: most end inside the body).
         let harmful: Vec<Vec3> = aligned.iter().zip(&cps).map(|(a, c)| a + (c.point - a) * 1.5).collect();
         assert!(score(&scene, &harmful, &body).0 > inside_aligned + 100, "{name}: the test correction must push in");
-        let (x, report) = guard_correction(&scene, &aligned, &harmful, &targets, &body).expect("guard");
+        let (x, report) = guard_correction(&scene, &aligned, &harmful, &targets, &body, None).expect("guard");
         let after = body.closest_many(&x).expect("finite");
         for i in 0..x.len() {
             assert!(
@@ -75,7 +75,7 @@ fn guard_never_carries_vertices_into_the_body_and_keeps_what_helps() {
             .zip(&cps)
             .map(|(a, c)| if c.signed_distance < 0.0 { c.point + c.normal * 0.002 } else { *a })
             .collect();
-        let (x, report) = guard_correction(&scene, &aligned, &helpful, &targets, &body).expect("guard");
+        let (x, report) = guard_correction(&scene, &aligned, &helpful, &targets, &body, None).expect("guard");
         let (inside_helpful, _) = score(&scene, &helpful, &body);
         if inside_aligned > 0 {
             assert!(inside_helpful < inside_aligned, "{name}");
@@ -83,7 +83,7 @@ fn guard_never_carries_vertices_into_the_body_and_keeps_what_helps() {
         }
 
         // No correction: the alignment comes back unchanged.
-        let (x0, report) = guard_correction(&scene, &aligned, &aligned, &targets, &body).expect("guard");
+        let (x0, report) = guard_correction(&scene, &aligned, &aligned, &targets, &body, None).expect("guard");
         assert!(x0 == aligned, "{name}: no correction changes nothing");
         assert_eq!((report.inside, report.energy), (inside_aligned, energy_aligned), "{name}");
         assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())));
@@ -113,7 +113,7 @@ fn a_correction_that_only_helps_is_kept_whole() {
     let (inside_g, energy_g) = score(&scene, &good, &body);
     let (_, energy_s) = score(&scene, &shaken, &body);
     assert!(inside_g == 0 && energy_g < energy_s, "the test correction must help: {energy_g} vs {energy_s}");
-    let (x, report) = guard_correction(&scene, &shaken, &good, &targets, &body).expect("guard");
+    let (x, report) = guard_correction(&scene, &shaken, &good, &targets, &body, None).expect("guard");
     assert_eq!(report.candidate, GuardCandidate::Scaled(1.0), "{report:?}");
     assert_eq!(report.held_vertices, 0);
     assert!(x == good, "the kept correction is the network's output exactly");
@@ -124,5 +124,18 @@ fn guard_rejects_mismatched_positions() {
     let scene = &scenes()[0];
     let body = BodyQuery::new(&scene.body_target).expect("body");
     let p = scene.garment.positions.clone();
-    assert!(guard_correction(scene, &p, &p[1..], &[], &body).is_err());
+    assert!(guard_correction(scene, &p, &p[1..], &[], &body, None).is_err());
+}
+
+#[test]
+fn the_networks_contacts_give_the_guard_the_same_answer() {
+    let scene = &scenes()[1];
+    let pen = gensim_drape::PenRuntime::shipped(&gensim_losses::cpu_device()).expect("shipped model");
+    let aligned = run_stages(scene, &DrapeOptions::new(Stages::ARAP, None)).expect("arap").positions;
+    let body = BodyQuery::new(&scene.body_target).expect("body");
+    let targets = pin_targets(scene).expect("pins");
+    let (corrected, contacts) = pen.correct_with_contacts(scene, &aligned, &body).expect("network");
+    let with = guard_correction(scene, &aligned, &corrected, &targets, &body, Some(&contacts)).expect("guard");
+    let without = guard_correction(scene, &aligned, &corrected, &targets, &body, None).expect("guard");
+    assert!(with.0 == without.0 && with.1 == without.1, "{:?} vs {:?}", with.1, without.1);
 }

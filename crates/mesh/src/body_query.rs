@@ -199,8 +199,35 @@ impl BodyQuery {
             .collect())
     }
 
-    /// Parallel grid searches with one deduplication stamp buffer per worker.
+    /// [`BodyQuery::closest_many`] with a face per point that is probably near its answer (the
+    /// answer of a nearby earlier query, say: where the point was before it moved). The hint
+    /// only gives the search a first upper bound, so the answers are those of `closest_many`;
+    /// a good hint makes searches from far off the body much cheaper. A hint out of range (or
+    /// any hint on a culled query, whose face numbering is the whole body's) is ignored.
+    pub fn closest_many_hinted(&self, points: &[Vec3], hints: &[u32]) -> Result<Vec<ClosestPoint>, MeshError> {
+        if hints.len() != points.len() {
+            return Err(MeshError::HintCount { points: points.len(), hints: hints.len() });
+        }
+        let hints = self.cull.is_none().then_some(hints);
+        Ok(self
+            .search_many_hinted(points, f64::INFINITY, hints)?
+            .into_iter()
+            .zip(points)
+            .map(|(c, p)| c.unwrap_or_else(|| self.on_face(p, 0)))
+            .collect())
+    }
+
     fn search_many(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
+        self.search_many_hinted(points, max_dist, None)
+    }
+
+    /// Parallel grid searches with one deduplication stamp buffer per worker.
+    fn search_many_hinted(
+        &self,
+        points: &[Vec3],
+        max_dist: f64,
+        hints: Option<&[u32]>,
+    ) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
         check_queries(points)?;
         // Visit the points in grid-cell order (z-slabs, then rows): neighbouring queries touch the
         // same cells and faces, so the cell lists stay in cache whatever order the caller uses.
@@ -219,7 +246,8 @@ impl BodyQuery {
                         stamp.iter_mut().for_each(|s| *s = 0);
                         *tick = 1;
                     }
-                    self.grid_search(p, stamp, *tick, max_dist)
+                    let hint = hints.map(|h| h[*i as usize] as usize).filter(|&f| f < self.faces.len());
+                    self.grid_search(p, stamp, *tick, max_dist, hint)
                 },
             )
             .collect();
@@ -293,7 +321,7 @@ impl BodyQuery {
 
     fn closest_with(&self, p: &Vec3, stamp: &mut [u32], tick: u32) -> ClosestPoint {
         // Unbounded search always finds a face (the mesh is not empty).
-        self.grid_search(p, stamp, tick, f64::INFINITY).unwrap_or_else(|| self.on_face(p, 0))
+        self.grid_search(p, stamp, tick, f64::INFINITY, None).unwrap_or_else(|| self.on_face(p, 0))
     }
 
     /// Exact closest point on face f with the feature's pseudo-normal sign.
@@ -315,7 +343,15 @@ impl BodyQuery {
     }
 
     /// Exact closest point within `max_dist` (unbounded when infinite); `None` if there is none.
-    fn grid_search(&self, p: &Vec3, stamp: &mut [u32], tick: u32, max_dist: f64) -> Option<ClosestPoint> {
+    /// `hint`: a face that gives a first upper bound (see [`BodyQuery::closest_many_hinted`]).
+    fn grid_search(
+        &self,
+        p: &Vec3,
+        stamp: &mut [u32],
+        tick: u32,
+        max_dist: f64,
+        hint: Option<usize>,
+    ) -> Option<ClosestPoint> {
         let g = &self.grid;
         let home = g.cell_of(p);
         let home_index = g.index(home);
@@ -325,8 +361,15 @@ impl BodyQuery {
         if (g.level[home_index] > GRID_LEVELS || g.outside_distance2(p) > far * far)
             && max_dist > far.max(BOUNDED_GRID_CELLS * g.cell)
         {
-            let hint = g.hint[home_index] as usize;
-            return self.bvh_search(p, max_dist, hint, self.face_distance2(p, hint));
+            let cell_hint = g.hint[home_index] as usize;
+            let (mut face, mut d2) = (cell_hint, self.face_distance2(p, cell_hint));
+            if let Some(h) = hint {
+                let hd2 = self.face_distance2(p, h);
+                if closer(hd2, h, d2, face) {
+                    (face, d2) = (h, hd2);
+                }
+            }
+            return self.bvh_search(p, max_dist, face, d2);
         }
         let mut best_d2 = max_dist * max_dist;
         let mut best_face = usize::MAX;
@@ -843,6 +886,35 @@ mod tests {
             }
             assert_eq!(a.signed_distance < 0.0, crate::winding_number(&s, p) > 0.5);
         }
+    }
+
+    #[test]
+    fn hinted_search_agrees_with_unhinted() {
+        let q = BodyQuery::new(&sphere(0.5, 3)).expect("body");
+        let n = q.n_faces() as u32;
+        // Near and far points, inside and out; hints good (the point's own answer before a
+        // move), arbitrary, and out of range.
+        let pts: Vec<Vec3> = (0..300)
+            .map(|i| {
+                let t = i as f64 * 0.618;
+                Vec3::new(t.sin(), (1.7 * t).cos(), (2.3 * t).sin()).normalize() * (0.2 + 0.004 * i as f64)
+            })
+            .collect();
+        let plain = q.closest_many(&pts).expect("finite");
+        let moved: Vec<Vec3> = pts.iter().map(|p| p * 1.02 + Vec3::new(0.003, -0.002, 0.001)).collect();
+        let moved_plain = q.closest_many(&moved).expect("finite");
+        for hints in [
+            plain.iter().map(|c| c.face).collect::<Vec<_>>(),
+            (0..300).map(|i| (i * 7919) % n).collect(),
+            vec![u32::MAX; 300],
+        ] {
+            let hinted = q.closest_many_hinted(&moved, &hints).expect("finite");
+            for (a, b) in hinted.iter().zip(&moved_plain) {
+                assert_eq!(a.face, b.face);
+                assert_eq!(a.signed_distance, b.signed_distance);
+            }
+        }
+        assert!(matches!(q.closest_many_hinted(&moved, &[0]), Err(MeshError::HintCount { points: 300, hints: 1 })));
     }
 
     #[test]

@@ -28,4 +28,6 @@ pub enum MeshError {
     EmptyBody,
     #[error("point {index} has a non-finite coordinate")]
     NonFiniteQuery { index: usize },
+    #[error("{points} query points but {hints} hint faces")]
+    HintCount { points: usize, hints: usize },
 }

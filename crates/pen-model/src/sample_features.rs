@@ -63,9 +63,13 @@ pub struct SampleFeatures {
     pub normal: Vec<f32>,
     pub tangent1: Vec<f32>,
     pub tangent2: Vec<f32>,
-    /// Closest body points and their normals in f64, for the collision and contact terms.
+    /// Closest body points and their normals in f64, for the collision and contact terms; the
+    /// signed distances and faces there (for the drape pipeline's guard, which would otherwise
+    /// query them again).
     pub contact_points: Vec<Vec3>,
     pub contact_normals: Vec<Vec3>,
+    pub contact_signed_distance: Vec<f64>,
+    pub contact_faces: Vec<u32>,
     pub garment_points: PointGroups,
     pub body_points: PointGroups,
 }
@@ -205,6 +209,8 @@ impl SampleFeatures {
             tangent2,
             contact_points: contacts.iter().map(|c| c.point).collect(),
             contact_normals: contacts.iter().map(|c| c.normal).collect(),
+            contact_signed_distance: contacts.iter().map(|c| c.signed_distance).collect(),
+            contact_faces: contacts.iter().map(|c| c.face).collect(),
             garment_points,
             body_points,
         })
