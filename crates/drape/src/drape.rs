@@ -115,6 +115,8 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
     let body = body.map(|r| r.map(|took| (cell.into_inner().flatten(), took)));
     let ((mut positions, n_handles, energies), align_ms) = aligned?;
     let mut guard_report = None;
+    // The pins' targets on the target body, for the guard and the refinement (found once).
+    let mut targets: Option<Vec<Vec3>> = None;
     stage_ms.insert(stages.alignment_name().to_string(), align_ms);
     if let Some(body) = body {
         let (body, query_ms) = body?;
@@ -128,9 +130,10 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
             stage_ms.insert("pen".to_string(), ms(t));
             if opts.pen_guard {
                 let t = Instant::now();
-                let targets = pin_targets(scene)?;
+                let found = pin_targets(scene)?;
                 let (guarded, report) =
-                    guard_correction(scene, &positions, &corrected, &targets, &body, Some(&contacts))?;
+                    guard_correction(scene, &positions, &corrected, &found, &body, Some(&contacts))?;
+                targets = Some(found);
                 stage_ms.insert("pen_guard".to_string(), ms(t));
                 guard_report = Some(report);
                 positions = guarded;
@@ -140,7 +143,10 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
         }
         if stages.refine {
             let t = Instant::now();
-            let targets = pin_targets(scene)?;
+            let targets = match targets.take() {
+                Some(t) => t,
+                None => pin_targets(scene)?,
+            };
             let device = opts.pen.map(|p| p.device.clone()).unwrap_or_else(gensim_losses::cpu_device);
             positions = refine(scene, &positions, &targets, &body, &opts.refine, &device)?;
             stage_ms.insert("refine".to_string(), ms(t));

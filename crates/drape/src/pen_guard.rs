@@ -13,6 +13,9 @@ pub const GUARD_SCALES: [f64; 3] = [1.0, 0.5, 0.25];
 /// the largest fraction of it found to leave it outside, to 1/2⁵.
 pub const GUARD_BISECTIONS: usize = 5;
 
+/// Rings of neighbours over which the local candidate's correction fades to zero.
+pub const GUARD_LOCAL_RINGS: usize = 2;
+
 /// A garment vertex's closest body point: where, the outward normal there, the signed
 /// distance (negative inside the body) and the face.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,9 +31,6 @@ impl From<ClosestPoint> for SurfaceContact {
         Self { point: c.point, normal: c.normal, signed_distance: c.signed_distance, face: c.face }
     }
 }
-
-/// Rings of neighbours over which the local candidate's correction fades to zero.
-pub const GUARD_LOCAL_RINGS: usize = 2;
 
 /// A candidate of the guard: how much of the network's correction it keeps, where.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
