@@ -117,6 +117,14 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
     };
     let band = sample(-0.02, 0.05);
     let near = sample(0.0, 0.01);
+    let band_moved: Vec<Vec3> = band
+        .iter()
+        .map(|p| {
+            p + Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                * 0.00058
+        })
+        .collect();
+    let band_hints: Vec<u32> = BodyQuery::new(&body)?.closest_many(&band)?.iter().map(|c| c.face).collect();
     let mut t: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
     for _ in 0..runs.max(1) {
         let t0 = Instant::now();
@@ -139,6 +147,14 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
         let t4 = Instant::now();
         std::hint::black_box(q.closest_many_within(&band, 0.02)?);
         t.entry("band_within_2cm").or_default().push(ms(t4));
+        // The same points moved 1 mm, each starting from its previous answer's face (what a
+        // simulator's next query of a moving garment looks like).
+        let t6 = Instant::now();
+        std::hint::black_box(q.closest_many_hinted(&band_moved, &band_hints)?);
+        t.entry("band_moved_hinted").or_default().push(ms(t6));
+        let t7 = Instant::now();
+        std::hint::black_box(q.closest_many(&band_moved)?);
+        t.entry("band_moved").or_default().push(ms(t7));
     }
     Ok(vec![BenchRow {
         vertices: points,

@@ -405,7 +405,12 @@ impl BodyQuery {
                 exact(e.face as usize, best_d2, best_d, best_face);
             }
         };
-        // A first bound from the home cell (or its hint: a face of the nearest non-empty cell).
+        // A first bound from the caller's hint, then the home cell (or the cell's hint: a face of
+        // the nearest non-empty cell).
+        if let Some(h) = hint {
+            let entry = [CellEntry { face: h as u32, centre: [0.0; 3], radius: f32::INFINITY, normal: [0.0; 3] }];
+            scan(&entry, &mut best_d2, &mut best_d, &mut best_face);
+        }
         let home_entries = g.entries_in(home);
         if home_entries.is_empty() {
             if !best_d2.is_finite() {
