@@ -201,8 +201,9 @@ impl BodyQuery {
 
     /// [`BodyQuery::closest_many`] with a face per point that is probably near its answer (the
     /// answer of a nearby earlier query, say: where the point was before it moved). The hint
-    /// only gives the search a first upper bound, so the answers are those of `closest_many`;
-    /// a good hint makes searches from far off the body much cheaper. A hint out of range (or
+    /// only gives the search a first upper bound, so the answers are those of `closest_many`
+    /// (measured gain: about 5 % on points moved by up to 1 mm, `gensim bench query`; the
+    /// rejection bounds, not the first bound, decide most of the work). A hint out of range (or
     /// any hint on a culled query, whose face numbering is the whole body's) is ignored.
     pub fn closest_many_hinted(&self, points: &[Vec3], hints: &[u32]) -> Result<Vec<ClosestPoint>, MeshError> {
         if hints.len() != points.len() {
