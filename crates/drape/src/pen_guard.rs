@@ -1,7 +1,6 @@
 use gensim_mesh::{BodyQuery, ClosestPoint, Topology, Vec3};
 use gensim_metrics::{BodyContact, GarmentPhysics, LossWeights};
 use gensim_scene::Scene;
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::DrapeError;
@@ -119,9 +118,10 @@ pub fn guard_correction(
         let topo = Topology::new(&scene.garment);
         candidates.push((GuardCandidate::Local, local_fraction(&topo, &aligned_cps, GUARD_LOCAL_RINGS)));
     }
-    // The candidates are scored in parallel, then chosen in order (deterministic).
+    // Scored one after the other: each query already runs on both cores (scoring the candidates
+    // in parallel measured no faster: guard 17.2–19.1 against 16.0–18.0 ms, 9 runs twice).
     let scored: Vec<(Vec<Vec3>, PenGuardReport)> = candidates
-        .into_par_iter()
+        .into_iter()
         .map(|(candidate, fraction)| {
             let target: Vec<Vec3> =
                 aligned.iter().zip(corrected).zip(&fraction).map(|((a, c), &t)| lerp(*a, *c, t)).collect();
