@@ -77,8 +77,9 @@ pub struct PenGuardReport {
 ///
 /// So a drape with the network never has more vertices inside the body than its alignment, and
 /// never more energy unless it has fewer vertices inside; it is the network's output (scale 1)
-/// whenever that is already the best candidate. Cost: one body query of the garment per candidate
-/// (only of the vertices it moves) and of the alignment, and five energy evaluations.
+/// whenever that is already the best candidate. Cost: one body query per candidate of the
+/// vertices it moves (the alignment's closest points come with `aligned_contacts`, or one more
+/// query), and five energy evaluations.
 ///
 /// # Parameters
 /// - `aligned`, `corrected`: in, #V positions (the alignment, the network's output).
