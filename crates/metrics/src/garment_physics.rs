@@ -104,34 +104,18 @@ impl GarmentPhysics {
             pins.iter().zip(pin_targets).map(|(&p, t)| (x[p as usize] - t).norm_squared()).sum::<f64>()
                 / (pins.len() as f64 * PIN_SCALE_M * PIN_SCALE_M)
         };
-        let deformed: Vec<(f64, f64)> = self
-            .hinges
-            .iter()
-            .map(|h| {
-                let [a, b] = h.edge;
-                let [c, d] = h.opposite;
-                hinge_cos_sin(x[a], x[b], x[c], x[d])
-            })
-            .collect();
-        let mean_dihedral_change = self
-            .hinges
-            .iter()
-            .zip(&deformed)
-            .map(|(h, &(c1, s1))| {
-                let (c0, s0) = h.rest_cos_sin;
-                (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0).abs()
-            })
-            .sum::<f64>()
-            / self.hinges.len().max(1) as f64;
-        let bending = self
-            .hinges
-            .iter()
-            .zip(&deformed)
-            .map(|(h, &(cos1, sin1))| {
-                let (cos0, sin0) = h.rest_cos_sin;
-                h.stiffness * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0))
-            })
-            .sum();
+        // One pass over the hinges for both sums (each accumulated in hinge order from -0.0,
+        // as `Iterator::sum` does, so the values match `physics_terms` before it to the bit).
+        let (mut dihedral_sum, mut bending) = (-0.0_f64, -0.0_f64);
+        for h in &self.hinges {
+            let [a, b] = h.edge;
+            let [c, d] = h.opposite;
+            let (cos1, sin1) = hinge_cos_sin(x[a], x[b], x[c], x[d]);
+            let (cos0, sin0) = h.rest_cos_sin;
+            dihedral_sum += (sin1 * cos0 - cos1 * sin0).atan2(cos1 * cos0 + sin1 * sin0).abs();
+            bending += h.stiffness * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0));
+        }
+        let mean_dihedral_change = dihedral_sum / self.hinges.len().max(1) as f64;
         let mut lap = vec![Vec3::zeros(); x.len()];
         for (t, c) in self.faces.iter().zip(&self.cot) {
             for k in 0..3 {
