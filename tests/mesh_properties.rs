@@ -94,3 +94,63 @@ fn body_query_signs_match_winding_number() {
         }
     }
 }
+
+/// Every search path of the body query (grid near the surface, BVH off it, bounded searches)
+/// gives the brute-force answer: the nearest face over all faces, the lowest index among equally
+/// near ones (relative 1e-9), on closed and open meshes, a mesh with slivers and a tiny
+/// triangle, and the mannequin; points on vertex normals (where faces tie), on faces, inside
+/// and far outside.
+#[test]
+fn body_query_agrees_with_brute_force() {
+    let mut meshes = test_meshes();
+    // A sphere whose first faces are cut into slivers and one tiny triangle.
+    let mut s = sphere(0.25, 3);
+    let f0 = s.faces[0];
+    let (a, b, c) = (s.positions[f0[0] as usize], s.positions[f0[1] as usize], s.positions[f0[2] as usize]);
+    let n = s.positions.len() as u32;
+    s.positions.extend([a + (b - a) * 1e-4, a + (b - a) * 0.5 + (c - a) * 1e-6]);
+    s.faces[0] = [f0[0], n, f0[2]];
+    s.faces.extend([[n, n + 1, f0[2]], [n, f0[1], n + 1], [n + 1, f0[1], f0[2]]]);
+    meshes.push(("slivers", s));
+    for (name, mesh) in meshes {
+        let q = BodyQuery::new(&mesh).expect("body");
+        let normals = gensim_mesh::vertex_normals(&mesh);
+        let fnormals = gensim_mesh::face_normals(&mesh);
+        let (lo, hi) = mesh.bounding_box();
+        let mut pts = Vec::new();
+        for (i, (p, nv)) in mesh.positions.iter().zip(&normals).enumerate().step_by(7) {
+            pts.push(p + nv * [0.0, 0.003, 0.03, -0.01, 0.2][i % 5]);
+        }
+        for f in (0..mesh.n_faces()).step_by(5) {
+            let t = mesh.triangle(f);
+            let w = [0.2 + 0.1 * (f % 5) as f64, 0.3, 0.0];
+            let on = t[0] * (1.0 - w[0] - w[1]) + t[1] * w[0] + t[2] * w[1];
+            pts.push(on + fnormals[f] * [0.001, 0.02, -0.005, 0.08][f % 4]);
+        }
+        pts.push(lo - (hi - lo));
+        pts.push(hi * 3.0 + Vec3::new(5.0, 0.0, 0.0));
+        let brute = |p: &Vec3| {
+            let mut best = (f64::INFINITY, usize::MAX);
+            for f in 0..mesh.n_faces() {
+                let t = mesh.triangle(f);
+                let (w, _) = gensim_mesh::closest_point_on_triangle(p, &t[0], &t[1], &t[2]);
+                let d2 = (t[0] * w[0] + t[1] * w[1] + t[2] * w[2] - p).norm_squared();
+                if d2 < best.0 * (1.0 - 1e-9) || (d2 <= best.0 * (1.0 + 1e-9) && f < best.1) {
+                    best = (best.0.min(d2), f);
+                }
+            }
+            best
+        };
+        let all = q.closest_many(&pts).expect("finite");
+        let within = q.closest_many_within(&pts, 0.025).expect("finite");
+        for ((p, a), w) in pts.iter().zip(&all).zip(&within) {
+            let (d2, f) = brute(p);
+            assert_eq!(a.face as usize, f, "{name}: face at {p:?}");
+            assert!((a.signed_distance.abs() - d2.sqrt()).abs() < 1e-12, "{name}: distance at {p:?}");
+            match w {
+                Some(w) => assert_eq!(w.face, a.face, "{name}: bounded face at {p:?}"),
+                None => assert!(d2.sqrt() > 0.025 * (1.0 - 1e-9), "{name}: bounded search missed {p:?}"),
+            }
+        }
+    }
+}

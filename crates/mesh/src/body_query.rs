@@ -3,6 +3,7 @@ use std::sync::OnceLock;
 use rayon::prelude::*;
 
 use crate::closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
+use crate::face_bounds::{FaceBounds, LANES};
 use crate::face_bvh::FaceBvh;
 use crate::face_geometry::safe_normalize;
 use crate::tri_mesh::bounding_box;
@@ -28,8 +29,8 @@ pub struct ClosestPoint {
 /// The fast path is an exact search over a uniform grid of triangle references for points whose
 /// grid cell holds faces, and over a bounding-volume hierarchy of the faces for the others
 /// (where rings of grid cells would visit many empty ones); both reject faces by an f32 lower
-/// bound (bounding sphere, then plane and disc) before the exact test, and take the sign from
-/// angle-weighted pseudo-normals.
+/// bound (plane and disc, four faces at a time: [`FaceBounds`]) before the exact test, and take
+/// the sign from angle-weighted pseudo-normals.
 /// [`BodyQuery::closest_many_parry`] answers through parry3d's BVH (built lazily), as the
 /// reference and the benchmark baseline. [`BodyQuery::near`] builds the structures over only
 /// the part of a body near some points, and stays exact (see there).
@@ -41,8 +42,8 @@ pub struct BodyQuery {
     edge_normal: Vec<[Vec3; 3]>,
     vertex_normal: Vec<Vec3>,
     grid: Grid,
-    /// Built on the first query far from the surface: the tree, and per leaf slot the face's
-    /// rejection data and corners (so a leaf reads contiguous memory).
+    /// Built on the first query far from the surface: the tree, its leaves' rejection data and
+    /// per leaf slot the face's corners (so a leaf reads contiguous memory).
     bvh: OnceLock<FarIndex>,
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
     /// Set when the structures hold only the faces near a box ([`BodyQuery::near`]).
@@ -64,9 +65,9 @@ struct Grid {
     origin: Vec3,
     cell: f64,
     dims: [usize; 3],
-    /// CSR over cells (x fastest): cell c holds entries[start[c]..start[c+1]].
+    /// CSR over cells (x fastest): cell c holds blocks start[c]..start[c+1] of `bounds`.
     start: Vec<u32>,
-    entries: Vec<CellEntry>,
+    bounds: FaceBounds,
     /// Per cell, a face of the nearest non-empty cell (6-neighbour BFS): a first upper bound.
     hint: Vec<u32>,
     /// Per cell, its BFS step count from the nearest non-empty cell (saturating).
@@ -92,10 +93,8 @@ impl BodyQuery {
         body.validate()?;
         let face_normal = face_normals(body);
         // The pseudo-normals on one core, the face data and the grid on the other.
-        let ((vertex_normal, edge_normal), grid) = rayon::join(
-            || pseudo_normals(body, &face_normal),
-            || Grid::new(body, &face_entries(&body.positions, &body.faces, &face_normal)),
-        );
+        let ((vertex_normal, edge_normal), grid) =
+            rayon::join(|| pseudo_normals(body, &face_normal), || Grid::new(body, &face_normal));
         Ok(Self {
             positions: body.positions.clone(),
             faces: body.faces.clone(),
@@ -374,9 +373,8 @@ impl BodyQuery {
         }
         let mut best_d2 = max_dist * max_dist;
         let mut best_face = usize::MAX;
-        let mut best_d = max_dist;
         // Exact test of one face (deduplicated across cells by `stamp`).
-        let mut exact = |f: usize, best_d2: &mut f64, best_d: &mut f64, best_face: &mut usize| {
+        let mut exact = |f: usize, best_d2: &mut f64, best_face: &mut usize| {
             if stamp[f] == tick {
                 return;
             }
@@ -384,43 +382,29 @@ impl BodyQuery {
             let d2 = self.face_distance2(p, f);
             if closer(d2, f, *best_d2, *best_face) || (*best_face == usize::MAX && !best_d2.is_finite()) {
                 *best_d2 = best_d2.min(d2);
-                *best_d = best_d2.sqrt();
                 *best_face = f;
-            }
-        };
-        let (px, py, pz) = (p.x as f32, p.y as f32, p.z as f32);
-        // Rejection on the cell's inline copy: the bounding sphere (|p − c| ≥ r + best ⇒ not
-        // closer), then the plane-and-disc bound.
-        let mut scan = |entries: &[CellEntry], best_d2: &mut f64, best_d: &mut f64, best_face: &mut usize| {
-            for e in entries {
-                if best_d2.is_finite() {
-                    let (dx, dy, dz) = (px - e.centre[0], py - e.centre[1], pz - e.centre[2]);
-                    let lim = *best_d as f32 + e.radius;
-                    if dx * dx + dy * dy + dz * dz >= lim * lim {
-                        continue;
-                    }
-                    if e.lower_bound2(px, py, pz) > *best_d2 as f32 * (1.0 + 1e-5) {
-                        continue;
-                    }
-                }
-                exact(e.face as usize, best_d2, best_d, best_face);
             }
         };
         // A first bound from the caller's hint, then the home cell (or the cell's hint: a face of
         // the nearest non-empty cell).
         if let Some(h) = hint {
-            let entry = [CellEntry { face: h as u32, centre: [0.0; 3], radius: f32::INFINITY, normal: [0.0; 3] }];
-            scan(&entry, &mut best_d2, &mut best_d, &mut best_face);
+            exact(h, &mut best_d2, &mut best_face);
         }
-        let home_entries = g.entries_in(home);
-        if home_entries.is_empty() {
-            if !best_d2.is_finite() {
-                let hint =
-                    [CellEntry { face: g.hint[home_index], centre: [0.0; 3], radius: f32::INFINITY, normal: [0.0; 3] }];
-                scan(&hint, &mut best_d2, &mut best_d, &mut best_face);
-            }
-        } else {
-            scan(home_entries, &mut best_d2, &mut best_d, &mut best_face);
+        let home_empty = g.start[home_index] == g.start[home_index + 1];
+        if home_empty && !best_d2.is_finite() {
+            exact(g.hint[home_index] as usize, &mut best_d2, &mut best_face);
+        }
+        let q = [p.x as f32, p.y as f32, p.z as f32];
+        // A cell's faces are tested exactly unless their f32 lower bound rules them out.
+        let mut scan = |cell: usize, best_d2: &mut f64, best_face: &mut usize| {
+            let blocks = g.start[cell] as usize..g.start[cell + 1] as usize;
+            g.bounds.scan(q, blocks, rejection_limit(*best_d2), |_, f| {
+                exact(f, best_d2, best_face);
+                rejection_limit(*best_d2)
+            });
+        };
+        if !home_empty {
+            scan(home_index, &mut best_d2, &mut best_face);
         }
         if !best_d2.is_finite() {
             return None;
@@ -435,10 +419,9 @@ impl BodyQuery {
             if lb * lb > best_d2 * (1.0 + TIE) {
                 break;
             }
-            g.for_ring(home, ring, |cell| {
-                if g.box_distance2(p, cell) <= best_d2 * (1.0 + TIE) {
-                    scan(g.entries_in(cell), &mut best_d2, &mut best_d, &mut best_face);
-                }
+            g.for_ring_within(p, home, ring, best_d2 * (1.0 + TIE), |cell| {
+                scan(g.index(cell), &mut best_d2, &mut best_face);
+                best_d2 * (1.0 + TIE)
             });
         }
         (best_face != usize::MAX).then(|| self.on_face(p, best_face))
@@ -447,7 +430,7 @@ impl BodyQuery {
     /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with each leaf
     /// slot's rejection data and corners in leaf order.
     fn far_index(&self) -> &FarIndex {
-        self.bvh.get_or_init(|| build_far(&self.positions, &self.faces, &self.face_normal))
+        self.bvh.get_or_init(|| FarIndex::new(&self.positions, &self.faces, &self.face_normal))
     }
 
     /// Builds now what the first query far from the surface would build (the BVH), so a caller
@@ -465,18 +448,30 @@ impl BodyQuery {
     /// squared distance `hint_d2`) when that is within `max_dist`.
     fn bvh_search(&self, p: &Vec3, max_dist: f64, hint: usize, hint_d2: f64) -> Option<ClosestPoint> {
         let max_d2 = max_dist * max_dist;
-        let (d2, face) = if hint_d2 <= max_d2 { (hint_d2, hint) } else { (max_d2, usize::MAX) };
-        let (bvh, entries, tris) = self.far_index();
-        let (px, py, pz) = (p.x as f32, p.y as f32, p.z as f32);
-        let test = |slot: usize, _face: usize, best_d2: f64| {
-            if best_d2.is_finite() && entries[slot].lower_bound2(px, py, pz) > best_d2 as f32 * (1.0 + 1e-5) {
-                return f64::INFINITY;
-            }
-            triangle_distance2(p, &tris[slot])
-        };
-        let (_, face) = bvh.nearest(p, d2, face, test);
-        (face != usize::MAX).then(|| self.on_face(p, face))
+        let (mut best_d2, mut best_face) = if hint_d2 <= max_d2 { (hint_d2, hint) } else { (max_d2, usize::MAX) };
+        let far = self.far_index();
+        let q = [p.x as f32, p.y as f32, p.z as f32];
+        far.bvh.nearest(p, best_d2, |slots| {
+            let first = far.leaf_block[slots.start] as usize;
+            let blocks = first..first + slots.len().div_ceil(LANES);
+            far.bounds.scan(q, blocks, rejection_limit(best_d2), |lane, f| {
+                let d2 = triangle_distance2(p, &far.tris[slots.start + lane]);
+                if closer(d2, f, best_d2, best_face) {
+                    best_d2 = best_d2.min(d2);
+                    best_face = f;
+                }
+                rejection_limit(best_d2)
+            });
+            best_d2
+        });
+        (best_face != usize::MAX).then(|| self.on_face(p, best_face))
     }
+}
+
+/// The f32 limit above which a face's lower bound rules it out against the best squared
+/// distance so far (padded by 1e-5 against rounding; none while nothing is found).
+fn rejection_limit(best_d2: f64) -> f32 {
+    if best_d2.is_finite() { best_d2 as f32 * (1.0 + 1e-5) } else { f32::INFINITY }
 }
 
 /// Angle-weighted vertex pseudo-normals and, per face and edge, the normalised sum of the
@@ -536,30 +531,36 @@ fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3
     (vertex_normal, edge_normal)
 }
 
-/// Each face's rejection data (what the grid cells and the BVH leaves hold).
-fn face_entries(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3]) -> Vec<CellEntry> {
-    faces
-        .iter()
-        .enumerate()
-        .map(|(f, t)| CellEntry::new(f, t.map(|i| positions[i as usize]), &face_normal[f]))
-        .collect()
+/// The far-query BVH over a body's faces, its leaves' rejection data (each leaf a group of
+/// blocks), each leaf's first block by its first slot, and per slot the face's corners.
+struct FarIndex {
+    bvh: FaceBvh,
+    bounds: FaceBounds,
+    leaf_block: Vec<u32>,
+    tris: Vec<[Vec3; 3]>,
 }
 
-/// The far-query BVH over `faces`, with each leaf slot's rejection data and corners in leaf order.
-fn build_far(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3]) -> FarIndex {
-    let boxes: Vec<(Vec3, Vec3)> = faces.iter().map(|t| bounding_box(&t.map(|i| positions[i as usize]))).collect();
-    let bvh = FaceBvh::new(&boxes);
-    let face_entry = face_entries(positions, faces, face_normal);
-    let entries = bvh.order().iter().map(|&f| face_entry[f as usize]).collect();
-    let tris = bvh.order().iter().map(|&f| faces[f as usize].map(|i| positions[i as usize])).collect();
-    (bvh, entries, tris)
+impl FarIndex {
+    fn new(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3]) -> Self {
+        let corners = |f: u32| faces[f as usize].map(|i| positions[i as usize]);
+        let boxes: Vec<(Vec3, Vec3)> = (0..faces.len() as u32).map(|f| bounding_box(&corners(f))).collect();
+        let bvh = FaceBvh::new(&boxes);
+        let leaves = bvh.leaves();
+        let order = bvh.order();
+        let (bounds, first) = FaceBounds::new(leaves.iter().map(|&(start, count)| {
+            order[start..start + count].iter().map(|&f| (f, corners(f), face_normal[f as usize]))
+        }));
+        let mut leaf_block = vec![0u32; order.len()];
+        for (&(start, _), &b) in leaves.iter().zip(&first) {
+            leaf_block[start] = b;
+        }
+        let tris = order.iter().map(|&f| corners(f)).collect();
+        Self { bvh, bounds, leaf_block, tris }
+    }
 }
-
-/// The far-query BVH and, per leaf slot, the face's rejection data and corners.
-type FarIndex = (FaceBvh, Vec<CellEntry>, Vec<[Vec3; 3]>);
 
 /// Squared distance from p to the triangle with corners `t`.
-fn triangle_distance2(p: &Vec3, t: &[Vec3; 3]) -> f64 {
+pub(crate) fn triangle_distance2(p: &Vec3, t: &[Vec3; 3]) -> f64 {
     let (w, _) = closest_point_on_triangle(p, &t[0], &t[1], &t[2]);
     (t[0] * w[0] + t[1] * w[1] + t[2] * w[2] - p).norm_squared()
 }
@@ -582,51 +583,12 @@ fn check_queries(points: &[Vec3]) -> Result<(), MeshError> {
     }
 }
 
-/// A face in a grid cell, with an f32 copy of its bounding sphere (radius padded by 10 µm so
-/// the f32 rejection test stays conservative) for cache-friendly rejection.
-#[derive(Debug, Clone, Copy)]
-struct CellEntry {
-    face: u32,
-    centre: [f32; 3],
-    radius: f32,
-    /// Unit face normal (zero for a degenerate face).
-    normal: [f32; 3],
-}
-
-impl CellEntry {
-    /// Face f with corners `p` and unit normal `n`.
-    fn new(f: usize, p: [Vec3; 3], n: &Vec3) -> Self {
-        let c = (p[0] + p[1] + p[2]) / 3.0;
-        let r = p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max);
-        Self {
-            face: f as u32,
-            centre: [c.x as f32, c.y as f32, c.z as f32],
-            radius: r as f32 + 1e-5,
-            normal: [n.x as f32, n.y as f32, n.z as f32],
-        }
-    }
-
-    /// A lower bound of the squared distance from (px, py, pz) to the face: the face lies in
-    /// its plane within the disc of radius r around its centroid, so the distance is at least
-    /// √(h² + (ℓ − r)₊²) with h the distance to the plane and ℓ the in-plane distance to the
-    /// centroid. The plane distance is shrunk by 10 µm (and r is padded) against f32 rounding;
-    /// a degenerate face (zero normal) gets the bounding-sphere bound.
-    #[inline]
-    fn lower_bound2(&self, px: f32, py: f32, pz: f32) -> f32 {
-        let (dx, dy, dz) = (px - self.centre[0], py - self.centre[1], pz - self.centre[2]);
-        let plane = (dx * self.normal[0] + dy * self.normal[1] + dz * self.normal[2]).abs();
-        let lateral = (dx * dx + dy * dy + dz * dz - plane * plane).max(0.0).sqrt();
-        let h = (plane - 1e-5).max(0.0);
-        let l = (lateral - self.radius).max(0.0);
-        h * h + l * l
-    }
-}
-
 /// Grid cell size in mean body edge lengths.
 const CELL_EDGES: f64 = 2.0;
 
 impl Grid {
-    fn new(body: &TriMesh, face_entry: &[CellEntry]) -> Self {
+    /// The grid over `body`, with the faces' rejection data (`face_normal`: their unit normals).
+    fn new(body: &TriMesh, face_normal: &[Vec3]) -> Self {
         let (lo, hi) = bounding_box(&body.positions);
         let mut edge_sum = 0.0;
         for f in 0..body.n_faces() {
@@ -645,7 +607,7 @@ impl Grid {
             cell,
             dims,
             start: vec![0; n_cells + 1],
-            entries: Vec::new(),
+            bounds: FaceBounds::new(std::iter::empty::<Vec<_>>()).0,
             hint: Vec::new(),
             level: Vec::new(),
         };
@@ -668,13 +630,20 @@ impl Grid {
         for c in 0..n_cells {
             grid.start[c + 1] += grid.start[c];
         }
+        // Each cell's faces in index order (a counting sort), then as a group of blocks.
         let mut fill = grid.start.clone();
-        let blank = CellEntry { face: 0, centre: [0.0; 3], radius: 0.0, normal: [0.0; 3] };
-        grid.entries = vec![blank; pairs.len()];
-        for (c, f) in pairs {
-            grid.entries[fill[c as usize] as usize] = face_entry[f as usize];
+        let mut order = vec![0u32; pairs.len()];
+        for &(c, f) in &pairs {
+            order[fill[c as usize] as usize] = f;
             fill[c as usize] += 1;
         }
+        let entry_start = &grid.start;
+        let (bounds, block_start) = FaceBounds::new((0..n_cells).map(|c| {
+            order[entry_start[c] as usize..entry_start[c + 1] as usize]
+                .iter()
+                .map(|&f| (f, body.triangle(f as usize), face_normal[f as usize]))
+        }));
+        (grid.bounds, grid.start) = (bounds, block_start);
         (grid.hint, grid.level) = grid.nearest_face_hints();
         grid
     }
@@ -687,7 +656,7 @@ impl Grid {
         let mut queue = std::collections::VecDeque::new();
         for c in 0..n {
             if self.start[c + 1] > self.start[c] {
-                hint[c] = self.entries[self.start[c] as usize].face;
+                hint[c] = self.bounds.face(self.start[c] as usize * LANES).unwrap_or(0) as u32;
                 level[c] = 0;
                 queue.push_back(c);
             }
@@ -725,44 +694,55 @@ impl Grid {
         (hint, level)
     }
 
-    /// Calls `visit` on each in-grid cell at Chebyshev distance exactly `ring` (≥ 1) from `home`:
-    /// the two z faces of the shell whole, then the y faces and x faces without their rims.
-    fn for_ring(&self, home: [usize; 3], ring: usize, mut visit: impl FnMut([usize; 3])) {
+    /// Calls `visit` on each in-grid cell at Chebyshev distance exactly `ring` (≥ 1) from `home`
+    /// whose box is within √`bound2` of p; `visit` returns the bound as it then is. Per axis the
+    /// distance from p to each slab of cells is found once, and a row of cells is skipped as soon
+    /// as the slabs chosen so far are too far: a point near the surface visits a few of ring 1's
+    /// 26 cells, and computes no box distance for the others.
+    fn for_ring_within(
+        &self,
+        p: &Vec3,
+        home: [usize; 3],
+        ring: usize,
+        mut bound2: f64,
+        mut visit: impl FnMut([usize; 3]) -> f64,
+    ) {
         let r = ring as i64;
-        let h = home.map(|x| x as i64);
-        let lim = self.dims.map(|d| d as i64 - 1);
-        let span = |k: usize, shrink: i64| ((h[k] - r + shrink).max(0), (h[k] + r - shrink).min(lim[k]));
-        let (x0, x1) = span(0, 0);
-        let (y0, y1) = span(1, 0);
-        for z in [h[2] - r, h[2] + r] {
-            if z < 0 || z > lim[2] {
+        // Squared distance from p to the slab of cells at offset o from home along axis k (the
+        // distance of p to the cell box along k), or None when the slab is outside the grid.
+        let slab = |k: usize, o: i64| -> Option<f64> {
+            let c = home[k] as i64 + o;
+            if c < 0 || c >= self.dims[k] as i64 {
+                return None;
+            }
+            let lo = self.origin[k] + c as f64 * self.cell;
+            let e = (lo - p[k]).max(p[k] - lo - self.cell).max(0.0);
+            Some(e * e)
+        };
+        let cell = |ox: i64, oy: i64, oz: i64| {
+            [(home[0] as i64 + ox) as usize, (home[1] as i64 + oy) as usize, (home[2] as i64 + oz) as usize]
+        };
+        for ox in -r..=r {
+            let Some(ex) = slab(0, ox) else { continue };
+            if ex > bound2 {
                 continue;
             }
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    visit([x as usize, y as usize, z as usize]);
+            for oy in -r..=r {
+                let Some(ey) = slab(1, oy) else { continue };
+                let exy = ex + ey;
+                if exy > bound2 {
+                    continue;
                 }
-            }
-        }
-        let (z0, z1) = span(2, 1);
-        for y in [h[1] - r, h[1] + r] {
-            if y < 0 || y > lim[1] {
-                continue;
-            }
-            for z in z0..=z1 {
-                for x in x0..=x1 {
-                    visit([x as usize, y as usize, z as usize]);
-                }
-            }
-        }
-        let (y0, y1) = span(1, 1);
-        for x in [h[0] - r, h[0] + r] {
-            if x < 0 || x > lim[0] {
-                continue;
-            }
-            for z in z0..=z1 {
-                for y in y0..=y1 {
-                    visit([x as usize, y as usize, z as usize]);
+                // On the shell: any z if x or y is at the ring, else only the two z ends.
+                let rim = ox.abs() == r || oy.abs() == r;
+                let mut oz = -r;
+                while oz <= r {
+                    if let Some(ez) = slab(2, oz)
+                        && exy + ez <= bound2
+                    {
+                        bound2 = visit(cell(ox, oy, oz));
+                    }
+                    oz += if rim { 1 } else { 2 * r };
                 }
             }
         }
@@ -779,17 +759,6 @@ impl Grid {
         d2
     }
 
-    /// Squared distance from p to the box of a cell.
-    fn box_distance2(&self, p: &Vec3, c: [usize; 3]) -> f64 {
-        let mut d2 = 0.0;
-        for k in 0..3 {
-            let lo = self.origin[k] + c[k] as f64 * self.cell;
-            let e = (lo - p[k]).max(p[k] - lo - self.cell).max(0.0);
-            d2 += e * e;
-        }
-        d2
-    }
-
     fn cell_of(&self, p: &Vec3) -> [usize; 3] {
         std::array::from_fn(|k| {
             let x = ((p[k] - self.origin[k]) / self.cell).floor();
@@ -799,11 +768,6 @@ impl Grid {
 
     fn index(&self, c: [usize; 3]) -> usize {
         c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
-    }
-
-    fn entries_in(&self, c: [usize; 3]) -> &[CellEntry] {
-        let i = self.index(c);
-        &self.entries[self.start[i] as usize..self.start[i + 1] as usize]
     }
 }
 
@@ -832,37 +796,6 @@ mod tests {
             faces = next;
         }
         TriMesh::new(pos.into_iter().map(|p| p * r).collect(), faces).expect("valid sphere")
-    }
-
-    #[test]
-    fn face_lower_bound_never_exceeds_the_distance() {
-        // Ordinary, sliver and degenerate (zero-area) triangles, points all around them.
-        let tris = [
-            [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.02, 0.0, 0.0), Vec3::new(0.0, 0.02, 0.0)],
-            [Vec3::new(0.3, 1.2, -0.1), Vec3::new(0.31, 1.2, -0.1), Vec3::new(0.6, 1.2001, -0.1)],
-            [Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.12, 0.1, 0.1)],
-        ];
-        for (f, t) in tris.iter().enumerate() {
-            let n = crate::face_geometry::safe_normalize((t[1] - t[0]).cross(&(t[2] - t[0])));
-            let e = CellEntry::new(f, *t, &n);
-            let mut strict = 0;
-            for i in 0..2000 {
-                let u = i as f64;
-                let p = t[0]
-                    + Vec3::new((u * 0.37).sin(), (u * 0.71).cos(), (u * 1.13).sin())
-                        * (0.001 + 0.1 * (u * 0.05).sin().abs());
-                let d2 = triangle_distance2(&p, t);
-                let lb2 = e.lower_bound2(p.x as f32, p.y as f32, p.z as f32);
-                // The search rejects a face when lb2 > best_d2·(1 + 1e-5): never the closest.
-                assert!(f64::from(lb2) <= d2 * (1.0 + 1e-5) + 1e-12, "face {f} point {i}: {lb2} > {d2}");
-                strict += usize::from(f64::from(lb2) > 0.5 * d2);
-            }
-            // And on the ordinary triangle it is a useful bound, not zero: most points get at
-            // least half the squared distance (a sliver's disc is loose by construction).
-            if f == 0 {
-                assert!(strict > 1500, "only {strict} of 2000 points bounded usefully");
-            }
-        }
     }
 
     #[test]

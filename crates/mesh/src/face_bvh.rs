@@ -93,46 +93,32 @@ impl FaceBvh {
         Built { lo, hi, child: node as u32, count: 0 }
     }
 
-    /// Exact nearest face to `p` among those `test` can beat `best_d2` with: visits the
-    /// children nearest first and prunes any whose box is no nearer than the best so far.
-    /// `test(slot, face, best_d2)` returns the face's squared distance to `p` (or anything not
-    /// below `best_d2` when a cheaper bound already rules it out); `slot` is the face's place in
-    /// [`FaceBvh::order`]. `best` starts at (`best_d2`, `best_face`) and is returned updated.
-    pub(crate) fn nearest(
-        &self,
-        p: &Vec3,
-        mut best_d2: f64,
-        mut best_face: usize,
-        mut test: impl FnMut(usize, usize, f64) -> f64,
-    ) -> (f64, usize) {
+    /// Visits, nearest box first, every leaf whose box is nearer to `p` than the bound
+    /// (squared distance, starting at `bound2`): `leaf(slots)` tests the faces of one leaf
+    /// (slots `slots` of [`FaceBvh::order`]) and returns the bound as it then is (the best
+    /// squared distance so far, say).
+    pub(crate) fn nearest(&self, p: &Vec3, mut bound2: f64, mut leaf: impl FnMut(std::ops::Range<usize>) -> f64) {
         let q = [p.x as f32, p.y as f32, p.z as f32];
         // (child reference, count, squared box distance); the depth is ~log2(n / LEAF_SIZE).
         let mut stack: [(u32, u32, f32); 64] = [(0, 0, 0.0); 64];
         stack[0] = (self.nodes[0].child[0], self.nodes[0].count[0], box_distance2(&q, &self.nodes[0], 0));
         let mut top = 1usize;
-        let keep = |best_d2: f64| (best_d2 * (1.0 + crate::body_query::TIE)) as f32 * (1.0 + 1e-6);
+        let keep = |bound2: f64| (bound2 * (1.0 + crate::body_query::TIE)) as f32 * (1.0 + 1e-6);
         while top > 0 {
             top -= 1;
             let (child, count, d2) = stack[top];
-            if d2 > keep(best_d2) {
+            if d2 > keep(bound2) {
                 continue;
             }
             if child & LEAF != 0 {
                 let first = (child & !LEAF) as usize;
-                for slot in first..first + count as usize {
-                    let f = self.order[slot] as usize;
-                    let d2 = test(slot, f, best_d2);
-                    if crate::body_query::closer(d2, f, best_d2, best_face) {
-                        best_d2 = best_d2.min(d2);
-                        best_face = f;
-                    }
-                }
+                bound2 = leaf(first..first + count as usize);
                 continue;
             }
             let n = &self.nodes[child as usize];
             let (dl, dr) = (box_distance2(&q, n, 0), box_distance2(&q, n, 1));
             let (near, far, dnear, dfar) = if dl <= dr { (0, 1, dl, dr) } else { (1, 0, dr, dl) };
-            let keep = keep(best_d2);
+            let keep = keep(bound2);
             // Nearer child on top of the stack.
             if dfar <= keep && top < stack.len() {
                 stack[top] = (n.child[far], n.count[far], dfar);
@@ -143,7 +129,19 @@ impl FaceBvh {
                 top += 1;
             }
         }
-        (best_d2, best_face)
+    }
+
+    /// Each leaf's slots (first, count), in slot order.
+    pub(crate) fn leaves(&self) -> Vec<(usize, usize)> {
+        let mut leaves: Vec<(usize, usize)> = self
+            .nodes
+            .iter()
+            .flat_map(|n| (0..2).map(move |k| (n.child[k], n.count[k])))
+            .filter(|&(child, count)| child & LEAF != 0 && count > 0)
+            .map(|(child, count)| ((child & !LEAF) as usize, count as usize))
+            .collect();
+        leaves.sort_unstable();
+        leaves
     }
 
     /// Face index of each leaf slot (leaves hold consecutive slots).
@@ -158,12 +156,19 @@ fn pad(lo: Vec3, hi: Vec3, side: f64) -> [f32; 3] {
     std::array::from_fn(|k| (c[k] + side * (1e-5 + 1e-6 * (hi[k] - lo[k]).abs() + 1e-7 * c[k].abs())) as f32)
 }
 
+/// The larger of a and b (b when either is NaN): one `maxss`, where `f32::max` also handles NaN.
+/// Query points are checked finite, so no NaN reaches the searches.
+#[inline(always)]
+pub(crate) fn fast_max(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
 /// Squared distance from q to child k's box of node n (0 inside, infinite for an empty child).
 #[inline]
 fn box_distance2(q: &[f32; 3], n: &Node, k: usize) -> f32 {
     let mut d2 = 0.0;
     for ((lo, hi), x) in n.lo[k].iter().zip(&n.hi[k]).zip(q) {
-        let e = (lo - x).max(x - hi).max(0.0);
+        let e = fast_max(fast_max(lo - x, x - hi), 0.0);
         d2 += e * e;
     }
     d2
@@ -191,13 +196,28 @@ mod tests {
         for i in 0..300 {
             let t = i as f64;
             let p = Vec3::new((t * 0.11).sin() * 3.0 + 1.5, (t * 0.07).cos() * 3.0, (t * 0.05).sin() * 2.0 + 0.6);
-            let (d2, f) = bvh.nearest(&p, f64::INFINITY, usize::MAX, |_, f, _| dist2(&p, f));
+            let (d2, f) = search(&bvh, &p, f64::INFINITY, usize::MAX, &dist2);
             let brute = (0..boxes.len()).map(|f| dist2(&p, f)).fold(f64::INFINITY, f64::min);
             assert!((d2 - brute).abs() < 1e-12, "{d2} vs {brute}");
             assert!((dist2(&p, f) - brute).abs() < 1e-12);
         }
         // An upper bound that nothing beats leaves the answer as it was.
-        let (d2, f) = bvh.nearest(&Vec3::zeros(), 0.0, 7, |_, f, _| dist2(&Vec3::zeros(), f));
-        assert_eq!((d2, f), (0.0, 7));
+        assert_eq!(search(&bvh, &Vec3::zeros(), 0.0, 7, &dist2), (0.0, 7));
+    }
+
+    /// The nearest box through `FaceBvh::nearest`, from the bound (`d2`, `face`).
+    fn search(bvh: &FaceBvh, p: &Vec3, d2: f64, face: usize, dist2: &dyn Fn(&Vec3, usize) -> f64) -> (f64, usize) {
+        let mut best = (d2, face);
+        bvh.nearest(p, d2, |slots| {
+            for slot in slots {
+                let f = bvh.order()[slot] as usize;
+                let d2 = dist2(p, f);
+                if crate::body_query::closer(d2, f, best.0, best.1) {
+                    best = (best.0.min(d2), f);
+                }
+            }
+            best.0
+        });
+        best
     }
 }

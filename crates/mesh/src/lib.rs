@@ -10,6 +10,7 @@ mod connected_components;
 mod cotan_laplacian;
 mod dihedral_angles;
 mod error;
+mod face_bounds;
 mod face_bvh;
 mod face_geometry;
 mod interior_edges;

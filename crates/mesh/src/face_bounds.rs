@@ -1,0 +1,169 @@
+//! f32 lower bounds of the distance from a point to faces, four faces at a time: what decides
+//! which faces a body query tests exactly.
+
+use wide::f32x4;
+
+use crate::Vec3;
+
+/// Faces bounded together (one SSE vector).
+pub(crate) const LANES: usize = 4;
+
+/// Face index of a padding lane.
+const PAD: u32 = u32::MAX;
+
+/// Four faces: centroid, radius and unit normal, each component for the four side by side
+/// (cx ×4, cy ×4, cz ×4, r ×4, nx ×4, ny ×4, nz ×4), and their indices (`PAD` for padding).
+#[derive(Clone, Copy)]
+#[repr(C, align(16))]
+struct Block {
+    comp: [[f32; LANES]; 7],
+    face: [u32; LANES],
+}
+
+/// The faces' bounding data in groups (a grid cell's faces, a BVH leaf's), each starting a new
+/// block of four.
+pub(crate) struct FaceBounds {
+    blocks: Vec<Block>,
+}
+
+impl FaceBounds {
+    /// The groups of faces `(index, corners, unit normal)`, each padded to whole blocks; with the
+    /// first block of each group and one past the last (n_groups + 1 entries).
+    pub(crate) fn new<G>(groups: impl Iterator<Item = G>) -> (Self, Vec<u32>)
+    where
+        G: IntoIterator<Item = (u32, [Vec3; 3], Vec3)>,
+    {
+        // Padding: far away (a huge but finite bound), never tested (see `scan`).
+        let pad = Block { comp: [[1e17; LANES]; 7], face: [PAD; LANES] };
+        let mut blocks = Vec::new();
+        let mut first = vec![0u32];
+        for group in groups {
+            let mut lane = LANES;
+            for (f, p, n) in group {
+                if lane == LANES {
+                    blocks.push(pad);
+                    lane = 0;
+                }
+                let c = (p[0] + p[1] + p[2]) / 3.0;
+                // The radius is padded by 10 µm so the f32 bound stays conservative.
+                let r = p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max) + 1e-5;
+                let values = [c.x, c.y, c.z, r, n.x, n.y, n.z];
+                let b = blocks.last_mut().expect("a block was pushed");
+                for (k, v) in values.iter().enumerate() {
+                    b.comp[k][lane] = *v as f32;
+                }
+                b.face[lane] = f;
+                lane += 1;
+            }
+            first.push(blocks.len() as u32);
+        }
+        (Self { blocks }, first)
+    }
+
+    /// Face of lane `i` (counted from the first block), `None` for padding.
+    pub(crate) fn face(&self, i: usize) -> Option<usize> {
+        let f = self.blocks[i / LANES].face[i % LANES];
+        (f != PAD).then_some(f as usize)
+    }
+
+    /// Calls `visit(lane, face)` on each face of `blocks` whose lower bound of the squared
+    /// distance to `q` is at most `limit`, in order; `visit` returns the limit as it then is
+    /// (`lane` counts from the first block of the call).
+    #[inline]
+    pub(crate) fn scan(
+        &self,
+        q: [f32; 3],
+        blocks: std::ops::Range<usize>,
+        mut limit: f32,
+        mut visit: impl FnMut(usize, usize) -> f32,
+    ) {
+        let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
+        for (k, b) in self.blocks[blocks].iter().enumerate() {
+            let lb = lower_bounds2(q, &b.comp);
+            let mut mask = lb.simd_le(f32x4::splat(limit)).to_bitmask();
+            if mask == 0 {
+                continue;
+            }
+            let lb = lb.to_array();
+            while mask != 0 {
+                let lane = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                // The limit may have shrunk since the block was bounded.
+                if b.face[lane] != PAD && lb[lane] <= limit {
+                    limit = visit(k * LANES + lane, b.face[lane] as usize);
+                }
+            }
+        }
+    }
+}
+
+/// Lower bounds of the squared distances from q to four faces: each face lies in its plane
+/// within the disc of radius r around its centroid, so the distance is at least √(h² + (ℓ − r)₊²)
+/// with h the distance to the plane and ℓ the in-plane distance to the centroid. The plane
+/// distance is shrunk by 10 µm (and r is padded) against f32 rounding; a degenerate face (zero
+/// normal) gets the bounding-sphere bound.
+#[inline(always)]
+fn lower_bounds2(q: [f32x4; 3], comp: &[[f32; LANES]; 7]) -> f32x4 {
+    let ld = |k: usize| f32x4::new(comp[k]);
+    let (dx, dy, dz) = (q[0] - ld(0), q[1] - ld(1), q[2] - ld(2));
+    let plane = (dx * ld(4) + dy * ld(5) + dz * ld(6)).abs();
+    let lateral = (dx * dx + dy * dy + dz * dz - plane * plane).fast_max(f32x4::ZERO).sqrt();
+    let h = (plane - f32x4::splat(1e-5)).fast_max(f32x4::ZERO);
+    let l = (lateral - ld(3)).fast_max(f32x4::ZERO);
+    h * h + l * l
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lower_bounds_never_exceed_the_distance() {
+        // Ordinary, sliver and degenerate (zero-area) triangles, points all around them.
+        let tris = [
+            [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.02, 0.0, 0.0), Vec3::new(0.0, 0.02, 0.0)],
+            [Vec3::new(0.3, 1.2, -0.1), Vec3::new(0.31, 1.2, -0.1), Vec3::new(0.6, 1.2001, -0.1)],
+            [Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.12, 0.1, 0.1)],
+        ];
+        let faces: Vec<(u32, [Vec3; 3], Vec3)> = tris
+            .iter()
+            .enumerate()
+            .map(|(f, t)| (f as u32, *t, crate::face_geometry::safe_normalize((t[1] - t[0]).cross(&(t[2] - t[0])))))
+            .collect();
+        // Two groups: faces 0, 1 and face 2, so face 2 starts the second block.
+        let (bounds, first) = FaceBounds::new([faces[..2].to_vec(), faces[2..].to_vec()].into_iter());
+        assert_eq!(first, [0, 1, 2]);
+        assert_eq!((bounds.face(1), bounds.face(2), bounds.face(4)), (Some(1), None, Some(2)));
+        let mut useful = 0;
+        for i in 0..3000 {
+            let u = i as f64;
+            let f = i % 3;
+            let t = &tris[f];
+            let p = t[0]
+                + Vec3::new((u * 0.37).sin(), (u * 0.71).cos(), (u * 1.13).sin())
+                    * (0.001 + 0.1 * (u * 0.05).sin().abs());
+            let d2 = crate::body_query::triangle_distance2(&p, t);
+            // With the limit at the exact distance (plus the search's 1e-5), every face
+            // within it is visited: the bound never exceeds the distance.
+            let limit = (d2 * (1.0 + 1e-5) + 1e-12) as f32;
+            let mut seen = Vec::new();
+            bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..2, limit, |lane, face| {
+                seen.push((lane, face));
+                limit
+            });
+            assert!(seen.iter().any(|&(_, g)| g == f), "face {f} point {i}: not visited within its distance");
+            assert!(seen.iter().all(|&(lane, g)| bounds.face(lane) == Some(g)));
+            // And on the ordinary triangle it is a useful bound: at half the squared distance
+            // most points do not visit it.
+            if f == 0 {
+                let mut hit = false;
+                bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..1, (0.5 * d2) as f32, |_, g| {
+                    hit |= g == 0;
+                    0.5 * d2 as f32
+                });
+                useful += usize::from(!hit);
+            }
+        }
+        assert!(useful > 750, "only {useful} of 1000 points bounded usefully");
+    }
+}
