@@ -1,5 +1,7 @@
 //! A bounding-volume hierarchy over the faces of a mesh, for exact closest-face searches.
 
+use wide::f32x4;
+
 use crate::Vec3;
 
 /// Faces per leaf at most: 8 and 16 measured faster than 2 and 4 (fewer nodes; the per-face
@@ -22,8 +24,8 @@ const LEAF: u32 = 1 << 31;
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
 struct Node {
-    lo: [[f32; 3]; 2],
-    hi: [[f32; 3]; 2],
+    /// Per axis, both children's box bounds as one vector: (lo₀, lo₁, −hi₀, −hi₁).
+    bounds: [[f32; 4]; 3],
     child: [u32; 2],
     /// Faces of each child when it is a leaf (0 for an internal node or an empty child).
     count: [u32; 2],
@@ -44,12 +46,11 @@ impl FaceBvh {
         let centre: Vec<[f64; 3]> = boxes.iter().map(|(a, b)| std::array::from_fn(|k| 0.5 * (a[k] + b[k]))).collect();
         let mut tree =
             Self { nodes: Vec::with_capacity(boxes.len() / LEAF_SIZE + 2), order: (0..boxes.len() as u32).collect() };
-        let empty = Node { lo: [[f32::INFINITY; 3]; 2], hi: [[f32::NEG_INFINITY; 3]; 2], child: [0; 2], count: [0; 2] };
+        let empty = Node { bounds: [[f32::INFINITY; 4]; 3], child: [0; 2], count: [0; 2] };
         tree.nodes.push(empty);
         if !boxes.is_empty() {
             let root = tree.build(boxes, &centre, 0, boxes.len());
-            tree.nodes[0].lo[0] = root.lo;
-            tree.nodes[0].hi[0] = root.hi;
+            tree.nodes[0].set_box(0, root.lo, root.hi);
             tree.nodes[0].child[0] = root.child;
             tree.nodes[0].count[0] = root.count;
         }
@@ -81,12 +82,11 @@ impl FaceBvh {
             centre[x as usize][axis].total_cmp(&centre[y as usize][axis])
         });
         let node = self.nodes.len();
-        self.nodes.push(Node { lo: [[0.0; 3]; 2], hi: [[0.0; 3]; 2], child: [0; 2], count: [0; 2] });
+        self.nodes.push(Node { bounds: [[0.0; 4]; 3], child: [0; 2], count: [0; 2] });
         let halves = [self.build(boxes, centre, start, mid), self.build(boxes, centre, mid, end)];
         for (k, h) in halves.into_iter().enumerate() {
             let n = &mut self.nodes[node];
-            n.lo[k] = h.lo;
-            n.hi[k] = h.hi;
+            n.set_box(k, h.lo, h.hi);
             n.child[k] = h.child;
             n.count[k] = h.count;
         }
@@ -98,10 +98,10 @@ impl FaceBvh {
     /// (slots `slots` of [`FaceBvh::order`]) and returns the bound as it then is (the best
     /// squared distance so far, say).
     pub(crate) fn nearest(&self, p: &Vec3, mut bound2: f64, mut leaf: impl FnMut(std::ops::Range<usize>) -> f64) {
-        let q = [p.x as f32, p.y as f32, p.z as f32];
+        let q = [p.x as f32, p.y as f32, p.z as f32].map(|x| f32x4::new([x, x, -x, -x]));
         // (child reference, count, squared box distance); the depth is ~log2(n / LEAF_SIZE).
         let mut stack: [(u32, u32, f32); 64] = [(0, 0, 0.0); 64];
-        stack[0] = (self.nodes[0].child[0], self.nodes[0].count[0], box_distance2(&q, &self.nodes[0], 0));
+        stack[0] = (self.nodes[0].child[0], self.nodes[0].count[0], box_distances2(&q, &self.nodes[0]).0);
         let mut top = 1usize;
         let keep = |bound2: f64| (bound2 * (1.0 + crate::body_query::TIE)) as f32 * (1.0 + 1e-6);
         while top > 0 {
@@ -116,7 +116,7 @@ impl FaceBvh {
                 continue;
             }
             let n = &self.nodes[child as usize];
-            let (dl, dr) = (box_distance2(&q, n, 0), box_distance2(&q, n, 1));
+            let (dl, dr) = box_distances2(&q, n);
             let (near, far, dnear, dfar) = if dl <= dr { (0, 1, dl, dr) } else { (1, 0, dr, dl) };
             let keep = keep(bound2);
             // Nearer child on top of the stack.
@@ -156,22 +156,31 @@ fn pad(lo: Vec3, hi: Vec3, side: f64) -> [f32; 3] {
     std::array::from_fn(|k| (c[k] + side * (1e-5 + 1e-6 * (hi[k] - lo[k]).abs() + 1e-7 * c[k].abs())) as f32)
 }
 
-/// The larger of a and b (b when either is NaN): one `maxss`, where `f32::max` also handles NaN.
-/// Query points are checked finite, so no NaN reaches the searches.
-#[inline(always)]
-pub(crate) fn fast_max(a: f32, b: f32) -> f32 {
-    if a > b { a } else { b }
+impl Node {
+    /// Sets child k's box.
+    fn set_box(&mut self, k: usize, lo: [f32; 3], hi: [f32; 3]) {
+        for a in 0..3 {
+            self.bounds[a][k] = lo[a];
+            self.bounds[a][2 + k] = -hi[a];
+        }
+    }
 }
 
-/// Squared distance from q to child k's box of node n (0 inside, infinite for an empty child).
+/// Squared distances from q (per axis (x, x, −x, −x)) to both children's boxes of node n (0
+/// inside, infinite for an empty child): per axis max(lo − x, x − hi, 0)², summed over the axes,
+/// for both children in one vector.
 #[inline]
-fn box_distance2(q: &[f32; 3], n: &Node, k: usize) -> f32 {
-    let mut d2 = 0.0;
-    for ((lo, hi), x) in n.lo[k].iter().zip(&n.hi[k]).zip(q) {
-        let e = fast_max(fast_max(lo - x, x - hi), 0.0);
-        d2 += e * e;
+fn box_distances2(q: &[f32x4; 3], n: &Node) -> (f32, f32) {
+    let mut d2 = f32x4::ZERO;
+    for (b, x) in n.bounds.iter().zip(q) {
+        // (lo₀ − x, lo₁ − x, x − hi₀, x − hi₁), clamped at 0 and squared.
+        let e = (f32x4::new(*b) - *x).fast_max(f32x4::ZERO);
+        let e = e * e;
+        // Each child's larger side, in lanes 0 (child 0) and 2 (child 1).
+        d2 += e.unpack_lo(e).fast_max(e.unpack_hi(e));
     }
-    d2
+    let d2 = d2.to_array();
+    (d2[0], d2[2])
 }
 
 #[cfg(test)]
