@@ -96,10 +96,10 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
 }
 
 /// `gensim bench query`: closest point + signed distance for `points` points against a
-/// mannequin of about `body_vertices` vertices, in three placements: a band 2 cm inside to 5 cm
-/// outside the surface (unbounded search, grid and parry3d), within 1 cm of it (where garment
-/// handles live), and the band again with the search bounded to 2 cm (what ARAP's handle
-/// selection runs). Also the cost of building the query structure, and of the BVH that the
+/// mannequin of about `body_vertices` vertices, in four placements: a band 2 cm inside to 5 cm
+/// outside the surface (unbounded search, grid and parry3d), within 1 cm of it along vertex
+/// normals and above random points of faces (where garment handles live), and the band again
+/// with the search bounded to 2 cm (what ARAP's handle selection runs). Also the cost of building the query structure, and of the BVH that the
 /// first query far from the surface builds.
 pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<Vec<BenchRow>, DrapeError> {
     // Vertex count goes as 1/h² at the canonical 0.025 m spacing (about 11k vertices).
@@ -117,6 +117,20 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
     };
     let band = sample(-0.02, 0.05);
     let near = sample(0.0, 0.01);
+    // Within 1 cm above random points of random faces (where garment vertices sit; on vertex
+    // normals, as above, several faces are equally near and all need the exact test). A
+    // generator of their own, so the other placements stay as they were.
+    let face_normal = gensim_mesh::face_normals(&body);
+    let mut face_rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let on_faces: Vec<Vec3> = (0..points)
+        .map(|_| {
+            let f = face_rng.random_range(0..body.n_faces());
+            let t = body.triangle(f);
+            let (u, v): (f64, f64) = (face_rng.random(), face_rng.random());
+            let (u, v) = if u + v > 1.0 { (1.0 - u, 1.0 - v) } else { (u, v) };
+            t[0] + (t[1] - t[0]) * u + (t[2] - t[0]) * v + face_normal[f] * face_rng.random_range(0.0..0.01)
+        })
+        .collect();
     let band_moved: Vec<Vec3> = band
         .iter()
         .map(|p| {
@@ -144,6 +158,9 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
         let t3 = Instant::now();
         std::hint::black_box(q.closest_many(&near)?);
         t.entry("near_grid").or_default().push(ms(t3));
+        let t8 = Instant::now();
+        std::hint::black_box(q.closest_many(&on_faces)?);
+        t.entry("near_faces").or_default().push(ms(t8));
         let t4 = Instant::now();
         std::hint::black_box(q.closest_many_within(&band, 0.02)?);
         t.entry("band_within_2cm").or_default().push(ms(t4));
