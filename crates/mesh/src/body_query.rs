@@ -3,7 +3,7 @@ use std::sync::OnceLock;
 use rayon::prelude::*;
 
 use crate::closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
-use crate::face_bounds::{FaceBounds, LANES};
+use crate::face_bounds::{FaceBounds, LANES, face_data};
 use crate::face_bvh::FaceBvh;
 use crate::face_geometry::safe_normalize;
 use crate::tri_mesh::bounding_box;
@@ -548,7 +548,7 @@ impl FarIndex {
         let leaves = bvh.leaves();
         let order = bvh.order();
         let (bounds, first) = FaceBounds::new(leaves.iter().map(|&(start, count)| {
-            order[start..start + count].iter().map(|&f| (f, corners(f), face_normal[f as usize]))
+            order[start..start + count].iter().map(|&f| (f, face_data(&corners(f), &face_normal[f as usize])))
         }));
         let mut leaf_block = vec![0u32; order.len()];
         for (&(start, _), &b) in leaves.iter().zip(&first) {
@@ -637,11 +637,11 @@ impl Grid {
             order[fill[c as usize] as usize] = f;
             fill[c as usize] += 1;
         }
+        // Each face's bounding data once (a face lies in about two cells).
+        let data: Vec<_> = (0..body.n_faces()).map(|f| face_data(&body.triangle(f), &face_normal[f])).collect();
         let entry_start = &grid.start;
         let (bounds, block_start) = FaceBounds::new((0..n_cells).map(|c| {
-            order[entry_start[c] as usize..entry_start[c + 1] as usize]
-                .iter()
-                .map(|&f| (f, body.triangle(f as usize), face_normal[f as usize]))
+            order[entry_start[c] as usize..entry_start[c + 1] as usize].iter().map(|&f| (f, data[f as usize]))
         }));
         (grid.bounds, grid.start) = (bounds, block_start);
         (grid.hint, grid.level) = grid.nearest_face_hints();

@@ -26,12 +26,23 @@ pub(crate) struct FaceBounds {
     blocks: Vec<Block>,
 }
 
+/// One face's bounding data (see [`Block`]) from its corners `p` and unit normal `n`.
+pub(crate) fn face_data(p: &[Vec3; 3], n: &Vec3) -> FaceData {
+    let c = (p[0] + p[1] + p[2]) / 3.0;
+    // The radius is padded by 10 µm so the f32 bound stays conservative.
+    let r = p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max) + 1e-5;
+    [c.x, c.y, c.z, r, n.x, n.y, n.z].map(|v| v as f32)
+}
+
+/// A face's centroid, radius and unit normal in f32 (see [`Block`]).
+pub(crate) type FaceData = [f32; 7];
+
 impl FaceBounds {
-    /// The groups of faces `(index, corners, unit normal)`, each padded to whole blocks; with the
+    /// The groups of faces `(index, data from face_data)`, each padded to whole blocks; with the
     /// first block of each group and one past the last (n_groups + 1 entries).
     pub(crate) fn new<G>(groups: impl Iterator<Item = G>) -> (Self, Vec<u32>)
     where
-        G: IntoIterator<Item = (u32, [Vec3; 3], Vec3)>,
+        G: IntoIterator<Item = (u32, FaceData)>,
     {
         // Padding: far away (a huge but finite bound), never tested (see `scan`).
         let pad = Block { comp: [[1e17; LANES]; 7], face: [PAD; LANES] };
@@ -39,18 +50,14 @@ impl FaceBounds {
         let mut first = vec![0u32];
         for group in groups {
             let mut lane = LANES;
-            for (f, p, n) in group {
+            for (f, values) in group {
                 if lane == LANES {
                     blocks.push(pad);
                     lane = 0;
                 }
-                let c = (p[0] + p[1] + p[2]) / 3.0;
-                // The radius is padded by 10 µm so the f32 bound stays conservative.
-                let r = p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max) + 1e-5;
-                let values = [c.x, c.y, c.z, r, n.x, n.y, n.z];
                 let b = blocks.last_mut().expect("a block was pushed");
                 for (k, v) in values.iter().enumerate() {
-                    b.comp[k][lane] = *v as f32;
+                    b.comp[k][lane] = *v;
                 }
                 b.face[lane] = f;
                 lane += 1;
@@ -125,10 +132,12 @@ mod tests {
             [Vec3::new(0.3, 1.2, -0.1), Vec3::new(0.31, 1.2, -0.1), Vec3::new(0.6, 1.2001, -0.1)],
             [Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.12, 0.1, 0.1)],
         ];
-        let faces: Vec<(u32, [Vec3; 3], Vec3)> = tris
+        let faces: Vec<(u32, FaceData)> = tris
             .iter()
             .enumerate()
-            .map(|(f, t)| (f as u32, *t, crate::face_geometry::safe_normalize((t[1] - t[0]).cross(&(t[2] - t[0])))))
+            .map(|(f, t)| {
+                (f as u32, face_data(t, &crate::face_geometry::safe_normalize((t[1] - t[0]).cross(&(t[2] - t[0])))))
+            })
             .collect();
         // Two groups: faces 0, 1 and face 2, so face 2 starts the second block.
         let (bounds, first) = FaceBounds::new([faces[..2].to_vec(), faces[2..].to_vec()].into_iter());
