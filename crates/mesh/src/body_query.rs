@@ -547,9 +547,11 @@ impl FarIndex {
         let bvh = FaceBvh::new(&boxes);
         let leaves = bvh.leaves();
         let order = bvh.order();
-        let (bounds, first) = FaceBounds::new(leaves.iter().map(|&(start, count)| {
+        let sizes: Vec<usize> = leaves.iter().map(|&(_, count)| count).collect();
+        let groups = leaves.iter().map(|&(start, count)| {
             order[start..start + count].iter().map(|&f| (f, face_data(&corners(f), &face_normal[f as usize])))
-        }));
+        });
+        let (bounds, first) = FaceBounds::new(groups, Some(&sizes));
         let mut leaf_block = vec![0u32; order.len()];
         for (&(start, _), &b) in leaves.iter().zip(&first) {
             leaf_block[start] = b;
@@ -607,7 +609,7 @@ impl Grid {
             cell,
             dims,
             start: vec![0; n_cells + 1],
-            bounds: FaceBounds::new(std::iter::empty::<Vec<_>>()).0,
+            bounds: FaceBounds::new(std::iter::empty::<Vec<_>>(), None).0,
             hint: Vec::new(),
             level: Vec::new(),
         };
@@ -640,9 +642,11 @@ impl Grid {
         // Each face's bounding data once (a face lies in about two cells).
         let data: Vec<_> = (0..body.n_faces()).map(|f| face_data(&body.triangle(f), &face_normal[f])).collect();
         let entry_start = &grid.start;
-        let (bounds, block_start) = FaceBounds::new((0..n_cells).map(|c| {
+        let sizes: Vec<usize> = entry_start.windows(2).map(|w| (w[1] - w[0]) as usize).collect();
+        let groups = (0..n_cells).map(|c| {
             order[entry_start[c] as usize..entry_start[c + 1] as usize].iter().map(|&f| (f, data[f as usize]))
-        }));
+        });
+        let (bounds, block_start) = FaceBounds::new(groups, Some(&sizes));
         (grid.bounds, grid.start) = (bounds, block_start);
         (grid.hint, grid.level) = grid.nearest_face_hints();
         grid
