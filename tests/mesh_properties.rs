@@ -112,6 +112,10 @@ fn body_query_agrees_with_brute_force() {
     s.faces[0] = [f0[0], n, f0[2]];
     s.faces.extend([[n, n + 1, f0[2]], [n, f0[1], n + 1], [n + 1, f0[1], f0[2]]]);
     meshes.push(("slivers", s));
+    // The mannequin far from the origin (world coordinates of a scene 1 km away).
+    let mut far = mannequin().mesh.clone();
+    far.positions.iter_mut().for_each(|p| *p += Vec3::new(1000.0, -20.0, 500.0));
+    meshes.push(("mannequin 1 km away", far));
     for (name, mesh) in meshes {
         let q = BodyQuery::new(&mesh).expect("body");
         let normals = gensim_mesh::vertex_normals(&mesh);

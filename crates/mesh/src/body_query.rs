@@ -42,6 +42,9 @@ pub struct BodyQuery {
     edge_normal: Vec<[Vec3; 3]>,
     vertex_normal: Vec<Vec3>,
     grid: Grid,
+    /// The f32 copies (face bounds, BVH boxes) hold coordinates relative to this point, the
+    /// body's box centre, so that they keep f32's precision wherever the body stands.
+    origin: Vec3,
     /// Built on the first query far from the surface: the tree, its leaves' rejection data and
     /// per leaf slot the face's corners (so a leaf reads contiguous memory).
     bvh: OnceLock<FarIndex>,
@@ -92,9 +95,11 @@ impl BodyQuery {
         }
         body.validate()?;
         let face_normal = face_normals(body);
+        let (lo, hi) = bounding_box(&body.positions);
+        let origin = (lo + hi) * 0.5;
         // The pseudo-normals on one core, the face data and the grid on the other.
         let ((vertex_normal, edge_normal), grid) =
-            rayon::join(|| pseudo_normals(body, &face_normal), || Grid::new(body, &face_normal));
+            rayon::join(|| pseudo_normals(body, &face_normal), || Grid::new(body, &face_normal, &origin));
         Ok(Self {
             positions: body.positions.clone(),
             faces: body.faces.clone(),
@@ -102,6 +107,7 @@ impl BodyQuery {
             edge_normal,
             vertex_normal,
             grid,
+            origin,
             bvh: OnceLock::new(),
             parry: OnceLock::new(),
             cull: None,
@@ -394,7 +400,7 @@ impl BodyQuery {
         if home_empty && !best_d2.is_finite() {
             exact(g.hint[home_index] as usize, &mut best_d2, &mut best_face);
         }
-        let q = [p.x as f32, p.y as f32, p.z as f32];
+        let q = self.relative(p);
         // A cell's faces are tested exactly unless their f32 lower bound rules them out.
         let mut scan = |cell: usize, best_d2: &mut f64, best_face: &mut usize| {
             let blocks = g.start[cell] as usize..g.start[cell + 1] as usize;
@@ -430,13 +436,19 @@ impl BodyQuery {
     /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with each leaf
     /// slot's rejection data and corners in leaf order.
     fn far_index(&self) -> &FarIndex {
-        self.bvh.get_or_init(|| FarIndex::new(&self.positions, &self.faces, &self.face_normal))
+        self.bvh.get_or_init(|| FarIndex::new(&self.positions, &self.faces, &self.face_normal, &self.origin))
     }
 
     /// Builds now what the first query far from the surface would build (the BVH), so a caller
     /// with a spare core can take that cost off a later critical path.
     pub fn prepare_far_queries(&self) {
         self.far_index();
+    }
+
+    /// `p` relative to the origin of the f32 copies, in f32.
+    fn relative(&self, p: &Vec3) -> [f32; 3] {
+        let q = p - self.origin;
+        [q.x as f32, q.y as f32, q.z as f32]
     }
 
     /// Squared distance from p to face f.
@@ -450,8 +462,8 @@ impl BodyQuery {
         let max_d2 = max_dist * max_dist;
         let (mut best_d2, mut best_face) = if hint_d2 <= max_d2 { (hint_d2, hint) } else { (max_d2, usize::MAX) };
         let far = self.far_index();
-        let q = [p.x as f32, p.y as f32, p.z as f32];
-        far.bvh.nearest(p, best_d2, |slots| {
+        let q = self.relative(p);
+        far.bvh.nearest(&(p - self.origin), best_d2, |slots| {
             let first = far.leaf_block[slots.start] as usize;
             let blocks = first..first + slots.len().div_ceil(LANES);
             far.bounds.scan(q, blocks, rejection_limit(best_d2), |lane, f| {
@@ -541,15 +553,18 @@ struct FarIndex {
 }
 
 impl FarIndex {
-    fn new(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3]) -> Self {
+    /// The index over `faces`, its boxes and bounds relative to `origin` (the exact tests'
+    /// corners are not).
+    fn new(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3], origin: &Vec3) -> Self {
         let corners = |f: u32| faces[f as usize].map(|i| positions[i as usize]);
-        let boxes: Vec<(Vec3, Vec3)> = (0..faces.len() as u32).map(|f| bounding_box(&corners(f))).collect();
+        let relative = |f: u32| corners(f).map(|c| c - origin);
+        let boxes: Vec<(Vec3, Vec3)> = (0..faces.len() as u32).map(|f| bounding_box(&relative(f))).collect();
         let bvh = FaceBvh::new(&boxes);
         let leaves = bvh.leaves();
         let order = bvh.order();
         let sizes: Vec<usize> = leaves.iter().map(|&(_, count)| count).collect();
         let groups = leaves.iter().map(|&(start, count)| {
-            order[start..start + count].iter().map(|&f| (f, face_data(&corners(f), &face_normal[f as usize])))
+            order[start..start + count].iter().map(|&f| (f, face_data(&relative(f), &face_normal[f as usize])))
         });
         let (bounds, first) = FaceBounds::new(groups, Some(&sizes));
         let mut leaf_block = vec![0u32; order.len()];
@@ -589,8 +604,9 @@ fn check_queries(points: &[Vec3]) -> Result<(), MeshError> {
 const CELL_EDGES: f64 = 2.0;
 
 impl Grid {
-    /// The grid over `body`, with the faces' rejection data (`face_normal`: their unit normals).
-    fn new(body: &TriMesh, face_normal: &[Vec3]) -> Self {
+    /// The grid over `body`, with the faces' rejection data (`face_normal`: their unit normals)
+    /// relative to `origin`.
+    fn new(body: &TriMesh, face_normal: &[Vec3], origin: &Vec3) -> Self {
         let (lo, hi) = bounding_box(&body.positions);
         let mut edge_sum = 0.0;
         for f in 0..body.n_faces() {
@@ -640,7 +656,8 @@ impl Grid {
             fill[c as usize] += 1;
         }
         // Each face's bounding data once (a face lies in about two cells).
-        let data: Vec<_> = (0..body.n_faces()).map(|f| face_data(&body.triangle(f), &face_normal[f])).collect();
+        let data: Vec<_> =
+            (0..body.n_faces()).map(|f| face_data(&body.triangle(f).map(|c| c - origin), &face_normal[f])).collect();
         let entry_start = &grid.start;
         let sizes: Vec<usize> = entry_start.windows(2).map(|w| (w[1] - w[0]) as usize).collect();
         let groups = (0..n_cells).map(|c| {
