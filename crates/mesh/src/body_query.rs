@@ -68,6 +68,9 @@ struct Grid {
     origin: Vec3,
     cell: f64,
     dims: [usize; 3],
+    /// Each face's corners (one read for an exact test instead of its indices and then three
+    /// positions).
+    tris: Vec<[Vec3; 3]>,
     /// CSR over cells (x fastest): cell c holds blocks start[c]..start[c+1] of `bounds`.
     start: Vec<u32>,
     bounds: FaceBounds,
@@ -453,7 +456,7 @@ impl BodyQuery {
 
     /// Squared distance from p to face f.
     fn face_distance2(&self, p: &Vec3, f: usize) -> f64 {
-        triangle_distance2(p, &self.faces[f].map(|i| self.positions[i as usize]))
+        triangle_distance2(p, &self.grid.tris[f])
     }
 
     /// Exact closest point within `max_dist` through the BVH, starting from face `hint` (at
@@ -626,6 +629,7 @@ impl Grid {
             dims,
             start: vec![0; n_cells + 1],
             bounds: FaceBounds::new(std::iter::empty::<Vec<_>>(), None).0,
+            tris: (0..body.n_faces()).map(|f| body.triangle(f)).collect(),
             hint: Vec::new(),
             level: Vec::new(),
         };
