@@ -45,8 +45,7 @@ pub struct BodyQuery {
     /// The f32 copies (face bounds, BVH boxes) hold coordinates relative to this point, the
     /// body's box centre, so that they keep f32's precision wherever the body stands.
     origin: Vec3,
-    /// Built on the first query far from the surface: the tree, its leaves' rejection data and
-    /// per leaf slot the face's corners (so a leaf reads contiguous memory).
+    /// Built on the first query far from the surface: the tree and its leaves' rejection data.
     bvh: OnceLock<FarIndex>,
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
     /// Set when the structures hold only the faces near a box ([`BodyQuery::near`]).
@@ -407,7 +406,7 @@ impl BodyQuery {
         // A cell's faces are tested exactly unless their f32 lower bound rules them out.
         let mut scan = |cell: usize, best_d2: &mut f64, best_face: &mut usize| {
             let blocks = g.start[cell] as usize..g.start[cell + 1] as usize;
-            g.bounds.scan(q, blocks, rejection_limit(*best_d2), |_, f| {
+            g.bounds.scan(q, blocks, rejection_limit(*best_d2), |f| {
                 exact(f, best_d2, best_face);
                 rejection_limit(*best_d2)
             });
@@ -436,10 +435,10 @@ impl BodyQuery {
         (best_face != usize::MAX).then(|| self.on_face(p, best_face))
     }
 
-    /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with each leaf
-    /// slot's rejection data and corners in leaf order.
+    /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with its leaves'
+    /// rejection data.
     fn far_index(&self) -> &FarIndex {
-        self.bvh.get_or_init(|| FarIndex::new(&self.positions, &self.faces, &self.face_normal, &self.origin))
+        self.bvh.get_or_init(|| FarIndex::new(&self.grid.tris, &self.face_normal, &self.origin))
     }
 
     /// Builds now what the first query far from the surface would build (the BVH), so a caller
@@ -469,8 +468,8 @@ impl BodyQuery {
         far.bvh.nearest(&(p - self.origin), best_d2, |slots| {
             let first = far.leaf_block[slots.start] as usize;
             let blocks = first..first + slots.len().div_ceil(LANES);
-            far.bounds.scan(q, blocks, rejection_limit(best_d2), |lane, f| {
-                let d2 = triangle_distance2(p, &far.tris[slots.start + lane]);
+            far.bounds.scan(q, blocks, rejection_limit(best_d2), |f| {
+                let d2 = self.face_distance2(p, f);
                 if closer(d2, f, best_d2, best_face) {
                     best_d2 = best_d2.min(d2);
                     best_face = f;
@@ -547,21 +546,18 @@ fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3
 }
 
 /// The far-query BVH over a body's faces, its leaves' rejection data (each leaf a group of
-/// blocks), each leaf's first block by its first slot, and per slot the face's corners.
+/// blocks), and each leaf's first block by its first slot.
 struct FarIndex {
     bvh: FaceBvh,
     bounds: FaceBounds,
     leaf_block: Vec<u32>,
-    tris: Vec<[Vec3; 3]>,
 }
 
 impl FarIndex {
-    /// The index over `faces`, its boxes and bounds relative to `origin` (the exact tests'
-    /// corners are not).
-    fn new(positions: &[Vec3], faces: &[[u32; 3]], face_normal: &[Vec3], origin: &Vec3) -> Self {
-        let corners = |f: u32| faces[f as usize].map(|i| positions[i as usize]);
-        let relative = |f: u32| corners(f).map(|c| c - origin);
-        let boxes: Vec<(Vec3, Vec3)> = (0..faces.len() as u32).map(|f| bounding_box(&relative(f))).collect();
+    /// The index over the faces `tris` (corners), its boxes and bounds relative to `origin`.
+    fn new(tris: &[[Vec3; 3]], face_normal: &[Vec3], origin: &Vec3) -> Self {
+        let relative = |f: u32| tris[f as usize].map(|c| c - origin);
+        let boxes: Vec<(Vec3, Vec3)> = (0..tris.len() as u32).map(|f| bounding_box(&relative(f))).collect();
         let bvh = FaceBvh::new(&boxes);
         let leaves = bvh.leaves();
         let order = bvh.order();
@@ -574,8 +570,7 @@ impl FarIndex {
         for (&(start, _), &b) in leaves.iter().zip(&first) {
             leaf_block[start] = b;
         }
-        let tris = order.iter().map(|&f| corners(f)).collect();
-        Self { bvh, bounds, leaf_block, tris }
+        Self { bvh, bounds, leaf_block }
     }
 }
 

@@ -75,19 +75,18 @@ impl FaceBounds {
         (f != PAD).then_some(f as usize)
     }
 
-    /// Calls `visit(lane, face)` on each face of `blocks` whose lower bound of the squared
-    /// distance to `q` is at most `limit`, in order; `visit` returns the limit as it then is
-    /// (`lane` counts from the first block of the call).
+    /// Calls `visit(face)` on each face of `blocks` whose lower bound of the squared distance to
+    /// `q` is at most `limit`, in order; `visit` returns the limit as it then is.
     #[inline]
     pub(crate) fn scan(
         &self,
         q: [f32; 3],
         blocks: std::ops::Range<usize>,
         mut limit: f32,
-        mut visit: impl FnMut(usize, usize) -> f32,
+        mut visit: impl FnMut(usize) -> f32,
     ) {
         let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
-        for (k, b) in self.blocks[blocks].iter().enumerate() {
+        for b in &self.blocks[blocks] {
             let lb = lower_bounds2(q, &b.comp);
             let mut mask = lb.simd_le(f32x4::splat(limit)).to_bitmask();
             if mask == 0 {
@@ -99,7 +98,7 @@ impl FaceBounds {
                 mask &= mask - 1;
                 // The limit may have shrunk since the block was bounded.
                 if b.face[lane] != PAD && lb[lane] <= limit {
-                    limit = visit(k * LANES + lane, b.face[lane] as usize);
+                    limit = visit(b.face[lane] as usize);
                 }
             }
         }
@@ -158,17 +157,18 @@ mod tests {
             // within it is visited: the bound never exceeds the distance.
             let limit = (d2 * (1.0 + 1e-5) + 1e-12) as f32;
             let mut seen = Vec::new();
-            bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..2, limit, |lane, face| {
-                seen.push((lane, face));
+            bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..2, limit, |face| {
+                seen.push(face);
                 limit
             });
-            assert!(seen.iter().any(|&(_, g)| g == f), "face {f} point {i}: not visited within its distance");
-            assert!(seen.iter().all(|&(lane, g)| bounds.face(lane) == Some(g)));
+            assert!(seen.contains(&f), "face {f} point {i}: not visited within its distance");
+            // Never a padding lane.
+            assert!(seen.iter().all(|&g| g < tris.len()));
             // And on the ordinary triangle it is a useful bound: at half the squared distance
             // most points do not visit it.
             if f == 0 {
                 let mut hit = false;
-                bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..1, (0.5 * d2) as f32, |_, g| {
+                bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..1, (0.5 * d2) as f32, |g| {
                     hit |= g == 0;
                     0.5 * d2 as f32
                 });
