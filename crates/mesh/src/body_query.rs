@@ -68,7 +68,8 @@ struct Grid {
     cell: f64,
     dims: [usize; 3],
     /// Each face's corners (one read for an exact test instead of its indices and then three
-    /// positions).
+    /// positions), for the grid and the BVH alike; here because it is built with the grid, on
+    /// the second core.
     tris: Vec<[Vec3; 3]>,
     /// CSR over cells (x fastest): cell c holds blocks start[c]..start[c+1] of `bounds`.
     start: Vec<u32>,
@@ -565,7 +566,7 @@ impl FarIndex {
         let groups = leaves.iter().map(|&(start, count)| {
             order[start..start + count].iter().map(|&f| (f, face_data(&relative(f), &face_normal[f as usize])))
         });
-        let (bounds, first) = FaceBounds::new(groups, Some(&sizes));
+        let (bounds, first) = FaceBounds::new(groups, &sizes);
         let mut leaf_block = vec![0u32; order.len()];
         for (&(start, _), &b) in leaves.iter().zip(&first) {
             leaf_block[start] = b;
@@ -623,7 +624,7 @@ impl Grid {
             cell,
             dims,
             start: vec![0; n_cells + 1],
-            bounds: FaceBounds::new(std::iter::empty::<Vec<_>>(), None).0,
+            bounds: FaceBounds::new(std::iter::empty::<Vec<_>>(), &[]).0,
             tris: (0..body.n_faces()).map(|f| body.triangle(f)).collect(),
             hint: Vec::new(),
             level: Vec::new(),
@@ -662,7 +663,7 @@ impl Grid {
         let groups = (0..n_cells).map(|c| {
             order[entry_start[c] as usize..entry_start[c + 1] as usize].iter().map(|&f| (f, data[f as usize]))
         });
-        let (bounds, block_start) = FaceBounds::new(groups, Some(&sizes));
+        let (bounds, block_start) = FaceBounds::new(groups, &sizes);
         (grid.bounds, grid.start) = (bounds, block_start);
         (grid.hint, grid.level) = grid.nearest_face_hints();
         grid

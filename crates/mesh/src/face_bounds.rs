@@ -40,14 +40,14 @@ pub(crate) type FaceData = [f32; 7];
 impl FaceBounds {
     /// The groups of faces `(index, data from face_data)`, each padded to whole blocks; with the
     /// first block of each group and one past the last (n_groups + 1 entries). `sizes`: the
-    /// groups' face counts, if known, to allocate once.
-    pub(crate) fn new<G>(groups: impl ExactSizeIterator<Item = G>, sizes: Option<&[usize]>) -> (Self, Vec<u32>)
+    /// groups' face counts (to allocate once).
+    pub(crate) fn new<G>(groups: impl ExactSizeIterator<Item = G>, sizes: &[usize]) -> (Self, Vec<u32>)
     where
         G: IntoIterator<Item = (u32, FaceData)>,
     {
         // Padding: far away (a huge but finite bound), never tested (see `scan`).
         let pad = Block { comp: [[1e17; LANES]; 7], face: [PAD; LANES] };
-        let mut blocks = Vec::with_capacity(sizes.map_or(0, |s| s.iter().map(|n| n.div_ceil(LANES)).sum()));
+        let mut blocks = Vec::with_capacity(sizes.iter().map(|n| n.div_ceil(LANES)).sum());
         let mut first = Vec::with_capacity(groups.len() + 1);
         first.push(0u32);
         for group in groups {
@@ -141,7 +141,7 @@ mod tests {
             })
             .collect();
         // Two groups: faces 0, 1 and face 2, so face 2 starts the second block.
-        let (bounds, first) = FaceBounds::new([faces[..2].to_vec(), faces[2..].to_vec()].into_iter(), Some(&[2, 1]));
+        let (bounds, first) = FaceBounds::new([faces[..2].to_vec(), faces[2..].to_vec()].into_iter(), &[2, 1]);
         assert_eq!(first, [0, 1, 2]);
         assert_eq!((bounds.face(1), bounds.face(2), bounds.face(4)), (Some(1), None, Some(2)));
         let mut useful = 0;
