@@ -1,3 +1,4 @@
+use std::cell::RefCell;
 use std::sync::OnceLock;
 
 use rayon::prelude::*;
@@ -185,8 +186,10 @@ impl BodyQuery {
 
     /// Closest point to `p` (which must be finite).
     pub fn closest(&self, p: &Vec3) -> ClosestPoint {
-        let mut stamp = vec![0u32; self.faces.len()];
-        let c = self.closest_with(p, &mut stamp, 1);
+        let c = with_stamps(|s| {
+            let tick = s.next(self.faces.len());
+            self.closest_with(p, &mut s.stamp, tick)
+        });
         if self.vouched(p, Some(c.signed_distance.abs()), f64::INFINITY) {
             return c;
         }
@@ -230,7 +233,7 @@ impl BodyQuery {
         self.search_many_hinted(points, max_dist, None)
     }
 
-    /// Parallel grid searches with one deduplication stamp buffer per worker.
+    /// Parallel grid searches, chunks of points under their thread's stamps.
     fn search_many_hinted(
         &self,
         points: &[Vec3],
@@ -243,23 +246,18 @@ impl BodyQuery {
         let mut order: Vec<(u32, u32)> =
             points.iter().enumerate().map(|(i, p)| (self.grid.index(self.grid.cell_of(p)) as u32, i as u32)).collect();
         order.sort_unstable();
-        let answers: Vec<Option<ClosestPoint>> = order
-            .par_iter()
-            .with_min_len(256)
-            .map_init(
-                || (vec![0u32; self.faces.len()], 0u32),
-                |(stamp, tick), (_, i)| {
+        // Each chunk of points runs under its thread's stamps (see `Stamps`).
+        let mut answers: Vec<Option<ClosestPoint>> = vec![None; order.len()];
+        answers.par_chunks_mut(STAMP_CHUNK).zip(order.par_chunks(STAMP_CHUNK)).for_each(|(answers, order)| {
+            with_stamps(|s| {
+                for (a, (_, i)) in answers.iter_mut().zip(order) {
                     let p = &points[*i as usize];
-                    *tick = tick.wrapping_add(1);
-                    if *tick == 0 {
-                        stamp.iter_mut().for_each(|s| *s = 0);
-                        *tick = 1;
-                    }
+                    let tick = s.next(self.faces.len());
                     let hint = hints.map(|h| h[*i as usize] as usize).filter(|&f| f < self.faces.len());
-                    self.grid_search(p, stamp, *tick, max_dist, hint)
-                },
-            )
-            .collect();
+                    *a = self.grid_search(p, &mut s.stamp, tick, max_dist, hint);
+                }
+            })
+        });
         let mut out = vec![None; points.len()];
         for (&(_, i), a) in order.iter().zip(answers) {
             out[i as usize] = a;
@@ -316,8 +314,10 @@ impl BodyQuery {
     fn closest_parry(&self, p: &Vec3) -> ClosestPoint {
         use parry3d::query::PointQueryWithLocation;
         let Some(mesh) = self.parry_mesh() else {
-            let mut stamp = vec![0u32; self.faces.len()];
-            return self.closest_with(p, &mut stamp, 1);
+            return with_stamps(|s| {
+                let tick = s.next(self.faces.len());
+                self.closest_with(p, &mut s.stamp, tick)
+            });
         };
         let q = parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32);
         let (proj, (face, _)) = mesh.project_local_point_and_get_location(q, false);
@@ -335,14 +335,15 @@ impl BodyQuery {
 
     /// Exact closest point on face f with the feature's pseudo-normal sign.
     fn on_face(&self, p: &Vec3, f: usize) -> ClosestPoint {
-        let t = self.faces[f];
-        let [a, b, c] = t.map(|i| self.positions[i as usize]);
+        // The corners from the per-face copy the search has just read (same values as through
+        // `faces` and `positions`, one cache line instead of four).
+        let [a, b, c] = self.grid.tris[f];
         let (bary, feature) = closest_point_on_triangle(p, &a, &b, &c);
         let point = a * bary[0] + b * bary[1] + c * bary[2];
         let normal = match feature {
             TriangleFeature::Face => self.face_normal[f],
             TriangleFeature::Edge(k) => self.edge_normal[f][k as usize],
-            TriangleFeature::Vertex(k) => self.vertex_normal[t[k as usize] as usize],
+            TriangleFeature::Vertex(k) => self.vertex_normal[self.faces[f][k as usize] as usize],
         };
         let d = p - point;
         let dist = d.norm();
@@ -404,6 +405,14 @@ impl BodyQuery {
             exact(g.hint[home_index] as usize, &mut best_d2, &mut best_face);
         }
         let q = self.relative(p);
+        if !home_empty {
+            // The home cell's face of lowest bound first: usually the answer or close to it, so
+            // that the bounds rule out most of the others.
+            let blocks = g.start[home_index] as usize..g.start[home_index + 1] as usize;
+            if let Some(f) = g.bounds.lowest(q, blocks, rejection_limit(best_d2)) {
+                exact(f, &mut best_d2, &mut best_face);
+            }
+        }
         // A cell's faces are tested exactly unless their f32 lower bound rules them out.
         let mut scan = |cell: usize, best_d2: &mut f64, best_face: &mut usize| {
             let blocks = g.start[cell] as usize..g.start[cell + 1] as usize;
@@ -422,7 +431,8 @@ impl BodyQuery {
         // least (k − 1) cells away, so the search stops once that exceeds the best distance.
         // (For a point outside the grid the bound holds for its projection onto the grid box,
         // which is never farther from a cell than the point itself.)
-        let max_ring = ((best_d2.sqrt() / g.cell).ceil() as usize + 1).min(g.dims.iter().copied().max().unwrap_or(1));
+        // (Truncation + 2 ≥ ceiling + 1, and cheaper: the ring loop's own test ends it.)
+        let max_ring = ((best_d2.sqrt() / g.cell) as usize + 2).min(g.dims.iter().copied().max().unwrap_or(1));
         for ring in 1..=max_ring {
             let lb = (ring - 1) as f64 * g.cell;
             if lb * lb > best_d2 * (1.0 + TIE) {
@@ -481,6 +491,48 @@ impl BodyQuery {
         });
         (best_face != usize::MAX).then(|| self.on_face(p, best_face))
     }
+}
+
+/// Points searched under one borrow of a thread's stamps.
+const STAMP_CHUNK: usize = 256;
+
+/// A thread's deduplication stamps: `stamp[f] == tick` when the current search has tested face
+/// f. Kept per thread across calls and bodies (a fresh buffer per rayon job zeroed 120 KB each
+/// time: about 130 instructions per point for 10k points). Ticks only grow, so a stale stamp
+/// (another search's, another body's) never equals the current tick; at the wrap to 0 every
+/// stamp is cleared.
+#[derive(Default)]
+struct Stamps {
+    stamp: Vec<u32>,
+    tick: u32,
+}
+
+impl Stamps {
+    /// The tick of a new search over `n_faces` faces.
+    fn next(&mut self, n_faces: usize) -> u32 {
+        if self.stamp.len() < n_faces {
+            self.stamp.resize(n_faces, 0);
+        }
+        self.tick = self.tick.wrapping_add(1);
+        if self.tick == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.tick = 1;
+        }
+        self.tick
+    }
+}
+
+thread_local! {
+    static STAMPS: RefCell<Stamps> = RefCell::new(Stamps::default());
+}
+
+/// Runs `f` with this thread's stamps, or with fresh ones if they are in use further up this
+/// thread's stack (a search that waits on rayon, building the BVH say, may run another chunk).
+fn with_stamps<R>(f: impl FnOnce(&mut Stamps) -> R) -> R {
+    STAMPS.with(|s| match s.try_borrow_mut() {
+        Ok(mut s) => f(&mut s),
+        Err(_) => f(&mut Stamps::default()),
+    })
 }
 
 /// The f32 limit above which a face's lower bound rules it out against the best squared
@@ -782,8 +834,11 @@ impl Grid {
 
     fn cell_of(&self, p: &Vec3) -> [usize; 3] {
         std::array::from_fn(|k| {
-            let x = ((p[k] - self.origin[k]) / self.cell).floor();
-            if x.is_nan() { 0 } else { x.clamp(0.0, (self.dims[k] - 1) as f64) as usize }
+            // The saturating cast is floor and clamp at once: it truncates (floor for x ≥ 0) and
+            // maps negative values and NaN to 0 (and is cheaper than `floor`, a library call
+            // on the x86-64 baseline).
+            let x = (p[k] - self.origin[k]) / self.cell;
+            (x as usize).min(self.dims[k] - 1)
         })
     }
 
@@ -942,6 +997,47 @@ mod tests {
             }
         }
         assert!(checked > 40);
+    }
+
+    #[test]
+    fn stamps_are_cleared_when_the_tick_wraps() {
+        let mut s = Stamps { stamp: vec![u32::MAX, 5, 0], tick: u32::MAX - 1 };
+        assert_eq!(s.next(3), u32::MAX);
+        s.stamp[1] = u32::MAX;
+        // The wrap: tick 0 is skipped and every old stamp (u32::MAX included) is cleared, so
+        // none can equal a later tick.
+        assert_eq!(s.next(4), 1);
+        assert_eq!(s.stamp, [0, 0, 0, 0]);
+        // A body with more faces grows the buffer with cleared stamps.
+        assert_eq!(s.next(6), 2);
+        assert_eq!(s.stamp.len(), 6);
+        assert!(s.stamp.iter().all(|&t| t == 0));
+    }
+
+    #[test]
+    fn searches_on_one_thread_across_bodies_agree_with_fresh_ones() {
+        // The thread's stamps carry over from one body's searches to another's.
+        let (a, b) = (sphere(1.0, 3), sphere(0.5, 5));
+        let (qa, qb) = (BodyQuery::new(&a).unwrap(), BodyQuery::new(&b).unwrap());
+        let pts: Vec<Vec3> = (0..200)
+            .map(|i| Vec3::new((i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.3).sin()))
+            .collect();
+        let first: Vec<u32> = pts.iter().map(|p| qa.closest(p).face).collect();
+        for p in &pts {
+            qb.closest(p);
+        }
+        let again: Vec<u32> = pts.iter().map(|p| qa.closest(p).face).collect();
+        assert_eq!(first, again);
+        let brute: Vec<u32> = pts
+            .iter()
+            .map(|p| {
+                (0..a.n_faces()).fold(0, |best, f| {
+                    let d = triangle_distance2(p, &a.triangle(f));
+                    if closer(d, f, triangle_distance2(p, &a.triangle(best)), best) { f } else { best }
+                }) as u32
+            })
+            .collect();
+        assert_eq!(first, brute);
     }
 
     #[test]

@@ -75,6 +75,26 @@ impl FaceBounds {
         (f != PAD).then_some(f as usize)
     }
 
+    /// The face of `blocks` with the smallest lower bound of its squared distance to `q` (the
+    /// first of equals) if that bound is at most `limit`.
+    #[inline]
+    pub(crate) fn lowest(&self, q: [f32; 3], blocks: std::ops::Range<usize>, limit: f32) -> Option<usize> {
+        let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
+        let (mut best, mut face) = (limit.next_up(), PAD);
+        for b in &self.blocks[blocks] {
+            let lb = lower_bounds2(q, &b.comp);
+            if lb.simd_lt(f32x4::splat(best)).to_bitmask() == 0 {
+                continue;
+            }
+            for (lane, &l) in lb.to_array().iter().enumerate() {
+                if l < best && b.face[lane] != PAD {
+                    (best, face) = (l, b.face[lane]);
+                }
+            }
+        }
+        (face != PAD).then_some(face as usize)
+    }
+
     /// Calls `visit(face)` on each face of `blocks` whose lower bound of the squared distance to
     /// `q` is at most `limit`, in order; `visit` returns the limit as it then is.
     #[inline]
