@@ -1,8 +1,9 @@
-use std::cell::RefCell;
+use std::cell::Cell;
 use std::sync::OnceLock;
 
 use rayon::prelude::*;
 
+use crate::cell_order::cell_order;
 use crate::closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
 use crate::face_bounds::{FaceBounds, LANES, face_data};
 use crate::face_bvh::FaceBvh;
@@ -201,13 +202,7 @@ impl BodyQuery {
 
     /// Closest points for many points, in parallel. Errors on a non-finite point.
     pub fn closest_many(&self, points: &[Vec3]) -> Result<Vec<ClosestPoint>, MeshError> {
-        // Unbounded search always finds a face (the mesh is not empty).
-        Ok(self
-            .search_many(points, f64::INFINITY)?
-            .into_iter()
-            .zip(points)
-            .map(|(c, p)| c.unwrap_or_else(|| self.on_face(p, 0)))
-            .collect())
+        Ok(self.unwrap_found(self.search_many(points, f64::INFINITY)?, points))
     }
 
     /// [`BodyQuery::closest_many`] with a face per point that is probably near its answer (the
@@ -221,12 +216,17 @@ impl BodyQuery {
             return Err(MeshError::HintCount { points: points.len(), hints: hints.len() });
         }
         let hints = self.cull.is_none().then_some(hints);
-        Ok(self
-            .search_many_hinted(points, f64::INFINITY, hints)?
-            .into_iter()
+        Ok(self.unwrap_found(self.search_many_hinted(points, f64::INFINITY, hints)?, points))
+    }
+
+    /// The answers of an unbounded search, which always finds a face (the mesh is not empty).
+    fn unwrap_found(&self, found: Vec<Option<ClosestPoint>>, points: &[Vec3]) -> Vec<ClosestPoint> {
+        found
+            .into_par_iter()
             .zip(points)
+            .with_min_len(1024)
             .map(|(c, p)| c.unwrap_or_else(|| self.on_face(p, 0)))
-            .collect())
+            .collect()
     }
 
     fn search_many(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
@@ -243,25 +243,26 @@ impl BodyQuery {
         check_queries(points)?;
         // Visit the points in grid-cell order (z-slabs, then rows): neighbouring queries touch the
         // same cells and faces, so the cell lists stay in cache whatever order the caller uses.
-        let mut order: Vec<(u32, u32)> =
-            points.iter().enumerate().map(|(i, p)| (self.grid.index(self.grid.cell_of(p)) as u32, i as u32)).collect();
-        order.sort_unstable();
-        // Each chunk of points runs under its thread's stamps (see `Stamps`).
-        let mut answers: Vec<Option<ClosestPoint>> = vec![None; order.len()];
-        answers.par_chunks_mut(STAMP_CHUNK).zip(order.par_chunks(STAMP_CHUNK)).for_each(|(answers, order)| {
-            with_stamps(|s| {
-                for (a, (_, i)) in answers.iter_mut().zip(order) {
-                    let p = &points[*i as usize];
-                    let tick = s.next(self.faces.len());
-                    let hint = hints.map(|h| h[*i as usize] as usize).filter(|&f| f < self.faces.len());
-                    *a = self.grid_search(p, &mut s.stamp, tick, max_dist, hint);
-                }
+        let g = &self.grid;
+        let cells: Vec<u32> = points.par_iter().with_min_len(1024).map(|p| g.index(g.cell_of(p)) as u32).collect();
+        let order = cell_order(&cells, g.dims.iter().product());
+        // Each rayon job of points runs under its thread's stamps (see `Stamps`).
+        let answers: Vec<Option<ClosestPoint>> = order
+            .par_iter()
+            .with_min_len(STAMP_CHUNK)
+            .map_init(StampGuard::take, |s, &(_, i)| {
+                let tick = s.0.next(self.faces.len());
+                let hint = hints.map(|h| h[i as usize] as usize).filter(|&f| f < self.faces.len());
+                self.grid_search(&points[i as usize], &mut s.0.stamp, tick, max_dist, hint)
             })
-        });
-        let mut out = vec![None; points.len()];
-        for (&(_, i), a) in order.iter().zip(answers) {
-            out[i as usize] = a;
+            .collect();
+        // Back to the caller's order: each point's position in the visit order, then a gather.
+        let mut at = vec![0u32; points.len()];
+        for (k, &(_, i)) in order.iter().enumerate() {
+            at[i as usize] = k as u32;
         }
+        let mut out: Vec<Option<ClosestPoint>> =
+            at.par_iter().with_min_len(1024).map(|&k| answers[k as usize]).collect();
         if self.cull.is_some() {
             let redo: Vec<usize> = (0..points.len())
                 .filter(|&i| !self.vouched(&points[i], out[i].map(|c| c.signed_distance.abs()), max_dist))
@@ -493,7 +494,7 @@ impl BodyQuery {
     }
 }
 
-/// Points searched under one borrow of a thread's stamps.
+/// Points searched at least per rayon job (under one take of a thread's stamps).
 const STAMP_CHUNK: usize = 256;
 
 /// A thread's deduplication stamps: `stamp[f] == tick` when the current search has tested face
@@ -523,16 +524,32 @@ impl Stamps {
 }
 
 thread_local! {
-    static STAMPS: RefCell<Stamps> = RefCell::new(Stamps::default());
+    static STAMPS: Cell<Stamps> = Cell::new(Stamps::default());
 }
 
-/// Runs `f` with this thread's stamps, or with fresh ones if they are in use further up this
-/// thread's stack (a search that waits on rayon, building the BVH say, may run another chunk).
+/// This thread's stamps, taken out of their slot while a job uses them and put back when it is
+/// done. A job that starts on the same thread meanwhile (a search that waits on rayon, building
+/// the BVH say, may run another) finds the slot empty and grows fresh ones; each buffer keeps
+/// its own tick, so either may go back.
+struct StampGuard(Stamps);
+
+impl StampGuard {
+    fn take() -> Self {
+        Self(STAMPS.try_with(Cell::take).unwrap_or_default())
+    }
+}
+
+impl Drop for StampGuard {
+    fn drop(&mut self) {
+        let s = std::mem::take(&mut self.0);
+        // At thread exit the slot may be gone already; the buffer is then dropped.
+        let _ = STAMPS.try_with(|slot| slot.set(s));
+    }
+}
+
+/// Runs `f` with this thread's stamps (see [`StampGuard`]).
 fn with_stamps<R>(f: impl FnOnce(&mut Stamps) -> R) -> R {
-    STAMPS.with(|s| match s.try_borrow_mut() {
-        Ok(mut s) => f(&mut s),
-        Err(_) => f(&mut Stamps::default()),
-    })
+    f(&mut StampGuard::take().0)
 }
 
 /// The f32 limit above which a face's lower bound rules it out against the best squared

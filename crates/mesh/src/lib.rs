@@ -5,6 +5,7 @@
 
 mod body_query;
 mod boundary_loops;
+mod cell_order;
 mod closest_point_on_triangle;
 mod connected_components;
 mod cotan_laplacian;
