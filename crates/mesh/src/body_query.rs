@@ -233,7 +233,7 @@ impl BodyQuery {
         self.search_many_hinted(points, max_dist, None)
     }
 
-    /// Parallel grid searches, chunks of points under their thread's stamps.
+    /// Parallel grid searches in grid-cell order, each rayon job under its thread's stamps.
     fn search_many_hinted(
         &self,
         points: &[Vec3],
