@@ -187,10 +187,7 @@ impl BodyQuery {
 
     /// Closest point to `p` (which must be finite).
     pub fn closest(&self, p: &Vec3) -> ClosestPoint {
-        let c = with_stamps(|s| {
-            let tick = s.next(self.faces.len());
-            self.closest_with(p, &mut s.stamp, tick)
-        });
+        let c = self.closest_one(p);
         if self.vouched(p, Some(c.signed_distance.abs()), f64::INFINITY) {
             return c;
         }
@@ -315,10 +312,7 @@ impl BodyQuery {
     fn closest_parry(&self, p: &Vec3) -> ClosestPoint {
         use parry3d::query::PointQueryWithLocation;
         let Some(mesh) = self.parry_mesh() else {
-            return with_stamps(|s| {
-                let tick = s.next(self.faces.len());
-                self.closest_with(p, &mut s.stamp, tick)
-            });
+            return self.closest_one(p);
         };
         let q = parry3d::math::Vector::new(p.x as f32, p.y as f32, p.z as f32);
         let (proj, (face, _)) = mesh.project_local_point_and_get_location(q, false);
@@ -329,9 +323,13 @@ impl BodyQuery {
         cp
     }
 
-    fn closest_with(&self, p: &Vec3, stamp: &mut [u32], tick: u32) -> ClosestPoint {
-        // Unbounded search always finds a face (the mesh is not empty).
-        self.grid_search(p, stamp, tick, f64::INFINITY, None).unwrap_or_else(|| self.on_face(p, 0))
+    /// The grid search's answer for one point, under this thread's stamps.
+    fn closest_one(&self, p: &Vec3) -> ClosestPoint {
+        with_stamps(|s| {
+            let tick = s.next(self.faces.len());
+            // Unbounded search always finds a face (the mesh is not empty).
+            self.grid_search(p, &mut s.stamp, tick, f64::INFINITY, None).unwrap_or_else(|| self.on_face(p, 0))
+        })
     }
 
     /// Exact closest point on face f with the feature's pseudo-normal sign.
@@ -676,11 +674,11 @@ impl Grid {
     /// relative to `origin`.
     fn new(body: &TriMesh, face_normal: &[Vec3], origin: &Vec3) -> Self {
         let (lo, hi) = bounding_box(&body.positions);
-        let mut edge_sum = 0.0;
-        for f in 0..body.n_faces() {
-            let p = body.triangle(f);
-            edge_sum += (p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm();
-        }
+        // Each face's corners, gathered once (the cell lists, the bounds and the exact tests read
+        // these).
+        let tris: Vec<[Vec3; 3]> = (0..body.n_faces()).map(|f| body.triangle(f)).collect();
+        let edge_sum: f64 =
+            tris.iter().map(|p| (p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm()).sum();
         let mean_edge = edge_sum / (3.0 * body.n_faces() as f64);
         let extent = hi - lo;
         // About one mean edge per cell, but never more than ~2M cells.
@@ -694,14 +692,13 @@ impl Grid {
             dims,
             start: vec![0; n_cells + 1],
             bounds: FaceBounds::new(std::iter::empty::<Vec<_>>(), &[]).0,
-            tris: (0..body.n_faces()).map(|f| body.triangle(f)).collect(),
+            tris,
             hint: Vec::new(),
             level: Vec::new(),
         };
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(body.n_faces() * 4);
-        for f in 0..body.n_faces() {
-            let tri = body.triangle(f);
-            let (a, b) = bounding_box(&tri);
+        for (f, tri) in grid.tris.iter().enumerate() {
+            let (a, b) = bounding_box(tri);
             let (ca, cb) = (grid.cell_of(&a), grid.cell_of(&b));
             for z in ca[2]..=cb[2] {
                 for y in ca[1]..=cb[1] {
@@ -726,7 +723,7 @@ impl Grid {
         }
         // Each face's bounding data once (a face lies in about two cells).
         let data: Vec<_> =
-            (0..body.n_faces()).map(|f| face_data(&body.triangle(f).map(|c| c - origin), &face_normal[f])).collect();
+            grid.tris.iter().zip(face_normal).map(|(t, n)| face_data(&t.map(|c| c - origin), n)).collect();
         let entry_start = &grid.start;
         let sizes: Vec<usize> = entry_start.windows(2).map(|w| (w[1] - w[0]) as usize).collect();
         let groups = (0..n_cells).map(|c| {
