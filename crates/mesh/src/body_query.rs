@@ -5,9 +5,11 @@ use rayon::prelude::*;
 
 use crate::cell_order::cell_order;
 use crate::closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
-use crate::face_bounds::{FaceBounds, LANES, face_data};
+use crate::disc_bound::DiscBound;
+use crate::face_bounds::{Bound, FaceBounds, LANES};
 use crate::face_bvh::FaceBvh;
 use crate::face_geometry::safe_normalize;
+use crate::prism_bound::PrismBound;
 use crate::tri_mesh::bounding_box;
 use crate::{MeshError, TriMesh, Vec3, face_normals};
 
@@ -31,7 +33,8 @@ pub struct ClosestPoint {
 /// The fast path is an exact search over a uniform grid of triangle references for points whose
 /// grid cell holds faces, and over a bounding-volume hierarchy of the faces for the others
 /// (where rings of grid cells would visit many empty ones); both reject faces by an f32 lower
-/// bound (plane and disc, four faces at a time: [`FaceBounds`]) before the exact test, and take
+/// bound (four faces at a time, [`FaceBounds`]: a prism of slab and edge half-spaces on the
+/// grid, a disc around the centroid in the BVH's leaves) before the exact test, and take
 /// the sign from angle-weighted pseudo-normals.
 /// [`BodyQuery::closest_many_parry`] answers through parry3d's BVH (built lazily), as the
 /// reference and the benchmark baseline. [`BodyQuery::near`] builds the structures over only
@@ -75,7 +78,7 @@ struct Grid {
     tris: Vec<[Vec3; 3]>,
     /// CSR over cells (x fastest): cell c holds blocks start[c]..start[c+1] of `bounds`.
     start: Vec<u32>,
-    bounds: FaceBounds,
+    bounds: FaceBounds<PrismBound>,
     /// Per cell, a face of the nearest non-empty cell (6-neighbour BFS): a first upper bound.
     hint: Vec<u32>,
     /// Per cell, its BFS step count from the nearest non-empty cell (saturating).
@@ -617,7 +620,7 @@ fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3
 /// blocks), and each leaf's first block by its first slot.
 struct FarIndex {
     bvh: FaceBvh,
-    bounds: FaceBounds,
+    bounds: FaceBounds<DiscBound>,
     leaf_block: Vec<u32>,
 }
 
@@ -631,7 +634,7 @@ impl FarIndex {
         let order = bvh.order();
         let sizes: Vec<usize> = leaves.iter().map(|&(_, count)| count).collect();
         let groups = leaves.iter().map(|&(start, count)| {
-            order[start..start + count].iter().map(|&f| (f, face_data(&relative(f), &face_normal[f as usize])))
+            order[start..start + count].iter().map(|&f| (f, DiscBound::data(&relative(f), &face_normal[f as usize])))
         });
         let (bounds, first) = FaceBounds::new(groups, &sizes);
         let mut leaf_block = vec![0u32; order.len()];
@@ -723,7 +726,7 @@ impl Grid {
         }
         // Each face's bounding data once (a face lies in about two cells).
         let data: Vec<_> =
-            grid.tris.iter().zip(face_normal).map(|(t, n)| face_data(&t.map(|c| c - origin), n)).collect();
+            grid.tris.iter().zip(face_normal).map(|(t, n)| PrismBound::data(&t.map(|c| c - origin), n)).collect();
         let entry_start = &grid.start;
         let sizes: Vec<usize> = entry_start.windows(2).map(|w| (w[1] - w[0]) as usize).collect();
         let groups = (0..n_cells).map(|c| {
