@@ -8,28 +8,47 @@ use crate::Vec3;
 /// lower bound is cheap), 2026-12-15.
 const LEAF_SIZE: usize = 8;
 
-/// A binary tree of axis-aligned f32 boxes (padded outward so f32 rounding never makes a lower
-/// bound too large). Each internal node holds the boxes of both its children, so a step of the
-/// search reads one 64-byte node and tests both children without touching them.
+/// Children per node: a node's four boxes are tested as one SSE vector.
+const WIDTH: usize = 4;
+
+/// A 4-ary tree of axis-aligned f32 boxes (padded outward so f32 rounding never makes a lower
+/// bound too large). Each internal node holds the boxes of its children, so a step of the
+/// search reads one 128-byte node and tests its four children without touching them.
 pub(crate) struct FaceBvh {
-    /// Internal nodes; node 0 holds the root (as child 0; child 1 is empty).
+    /// Internal nodes; node 0 holds the root (as child 0; the others are empty).
     nodes: Vec<Node>,
     /// Face indices; a leaf holds `order[first..first + count]` (its slots).
     order: Vec<u32>,
 }
 
-/// A child reference: an internal node index, or a leaf (`LEAF | first slot`, with its count).
+/// A child reference: an internal node index, or a leaf (`LEAF | first slot`, with its count;
+/// an empty child is an empty leaf).
 const LEAF: u32 = 1 << 31;
 
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
 struct Node {
-    /// Per axis, both children's box bounds as one vector: (lo₀, lo₁, −hi₀, −hi₁).
-    bounds: [[f32; 4]; 3],
-    child: [u32; 2],
+    /// The children's box bounds, per axis the four side by side: lo x, y, z, then hi x, y, z
+    /// (an empty child: lo = +∞, hi = −∞).
+    bounds: [[f32; WIDTH]; 6],
+    child: [u32; WIDTH],
     /// Faces of each child when it is a leaf (0 for an internal node or an empty child).
-    count: [u32; 2],
+    count: [u32; WIDTH],
 }
+
+const EMPTY: Node = Node {
+    bounds: [
+        [f32::INFINITY; WIDTH],
+        [f32::INFINITY; WIDTH],
+        [f32::INFINITY; WIDTH],
+        [f32::NEG_INFINITY; WIDTH],
+        [f32::NEG_INFINITY; WIDTH],
+        [f32::NEG_INFINITY; WIDTH],
+    ],
+    // Empty leaves: visiting one tests nothing.
+    child: [LEAF; WIDTH],
+    count: [0; WIDTH],
+};
 
 /// One child while building: its box and reference.
 struct Built {
@@ -41,34 +60,29 @@ struct Built {
 
 impl FaceBvh {
     /// Builds the tree over `boxes` (one (lo, hi) per face) by median splits on the longest
-    /// axis of the box centres. O(n log n).
+    /// axis of the box centres, two levels of them per node. O(n log n).
     pub(crate) fn new(boxes: &[(Vec3, Vec3)]) -> Self {
         let centre: Vec<[f64; 3]> = boxes.iter().map(|(a, b)| std::array::from_fn(|k| 0.5 * (a[k] + b[k]))).collect();
-        let mut tree =
-            Self { nodes: Vec::with_capacity(boxes.len() / LEAF_SIZE + 2), order: (0..boxes.len() as u32).collect() };
-        let empty = Node { bounds: [[f32::INFINITY; 4]; 3], child: [0; 2], count: [0; 2] };
-        tree.nodes.push(empty);
+        let mut tree = Self {
+            nodes: Vec::with_capacity(boxes.len() / LEAF_SIZE / 2 + 2),
+            order: (0..boxes.len() as u32).collect(),
+        };
+        tree.nodes.push(EMPTY);
         if !boxes.is_empty() {
             let root = tree.build(boxes, &centre, 0, boxes.len());
-            tree.nodes[0].set_box(0, root.lo, root.hi);
-            tree.nodes[0].child[0] = root.child;
-            tree.nodes[0].count[0] = root.count;
+            tree.nodes[0].set_child(0, &root);
         }
         tree
     }
 
     /// The subtree over `order[start..end]` (non-empty).
     fn build(&mut self, boxes: &[(Vec3, Vec3)], centre: &[[f64; 3]], start: usize, end: usize) -> Built {
-        // Box of the faces and box of their centres, in one pass.
-        let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+        let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
         for &f in &self.order[start..end] {
             let (lo, hi) = &boxes[f as usize];
-            let c = &centre[f as usize];
             for k in 0..3 {
                 b[0][k] = b[0][k].min(lo[k]);
                 b[1][k] = b[1][k].max(hi[k]);
-                b[2][k] = b[2][k].min(c[k]);
-                b[3][k] = b[3][k].max(c[k]);
             }
         }
         let (lo, hi) = (Vec3::from(b[0]), Vec3::from(b[1]));
@@ -76,21 +90,43 @@ impl FaceBvh {
         if end - start <= LEAF_SIZE {
             return Built { lo, hi, child: LEAF | start as u32, count: (end - start) as u32 };
         }
-        let axis = (0..3).max_by(|&i, &j| (b[3][i] - b[2][i]).total_cmp(&(b[3][j] - b[2][j]))).unwrap_or(0);
+        // Two levels of median splits: up to four children.
+        let mid = self.split(centre, start, end);
+        let mut ranges = Vec::with_capacity(WIDTH);
+        for (s, e) in [(start, mid), (mid, end)] {
+            if e - s > LEAF_SIZE {
+                let m = self.split(centre, s, e);
+                ranges.extend([(s, m), (m, e)]);
+            } else {
+                ranges.push((s, e));
+            }
+        }
+        let node = self.nodes.len();
+        self.nodes.push(EMPTY);
+        for (k, (s, e)) in ranges.into_iter().enumerate() {
+            let c = self.build(boxes, centre, s, e);
+            self.nodes[node].set_child(k, &c);
+        }
+        Built { lo, hi, child: node as u32, count: 0 }
+    }
+
+    /// Orders `order[start..end]` (more than one face) about its median along the longest axis
+    /// of the box centres; returns the median's slot.
+    fn split(&mut self, centre: &[[f64; 3]], start: usize, end: usize) -> usize {
+        let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+        for &f in &self.order[start..end] {
+            let c = &centre[f as usize];
+            for k in 0..3 {
+                b[0][k] = b[0][k].min(c[k]);
+                b[1][k] = b[1][k].max(c[k]);
+            }
+        }
+        let axis = (0..3).max_by(|&i, &j| (b[1][i] - b[0][i]).total_cmp(&(b[1][j] - b[0][j]))).unwrap_or(0);
         let mid = start + (end - start) / 2;
         self.order[start..end].select_nth_unstable_by(mid - start, |&x, &y| {
             centre[x as usize][axis].total_cmp(&centre[y as usize][axis])
         });
-        let node = self.nodes.len();
-        self.nodes.push(Node { bounds: [[0.0; 4]; 3], child: [0; 2], count: [0; 2] });
-        let halves = [self.build(boxes, centre, start, mid), self.build(boxes, centre, mid, end)];
-        for (k, h) in halves.into_iter().enumerate() {
-            let n = &mut self.nodes[node];
-            n.set_box(k, h.lo, h.hi);
-            n.child[k] = h.child;
-            n.count[k] = h.count;
-        }
-        Built { lo, hi, child: node as u32, count: 0 }
+        mid
     }
 
     /// Visits, nearest box first, every leaf whose box is nearer to `p` than the bound
@@ -98,10 +134,11 @@ impl FaceBvh {
     /// (slots `slots` of [`FaceBvh::order`]) and returns the bound as it then is (the best
     /// squared distance so far, say).
     pub(crate) fn nearest(&self, p: &Vec3, mut bound2: f64, mut leaf: impl FnMut(std::ops::Range<usize>) -> f64) {
-        let q = [p.x as f32, p.y as f32, p.z as f32].map(|x| f32x4::new([x, x, -x, -x]));
-        // (child reference, count, squared box distance); the depth is ~log2(n / LEAF_SIZE).
+        let q = [p.x as f32, p.y as f32, p.z as f32].map(f32x4::splat);
+        // (child reference, count, squared box distance); the depth is ~log4(n / LEAF_SIZE),
+        // and each level leaves at most three siblings on the stack.
         let mut stack: [(u32, u32, f32); 64] = [(0, 0, 0.0); 64];
-        stack[0] = (self.nodes[0].child[0], self.nodes[0].count[0], box_distances2(&q, &self.nodes[0]).0);
+        stack[0] = (self.nodes[0].child[0], self.nodes[0].count[0], box_distances2(&q, &self.nodes[0])[0]);
         let mut top = 1usize;
         let keep = |bound2: f64| (bound2 * (1.0 + crate::body_query::TIE)) as f32 * (1.0 + 1e-6);
         while top > 0 {
@@ -116,17 +153,15 @@ impl FaceBvh {
                 continue;
             }
             let n = &self.nodes[child as usize];
-            let (dl, dr) = box_distances2(&q, n);
-            let (near, far, dnear, dfar) = if dl <= dr { (0, 1, dl, dr) } else { (1, 0, dr, dl) };
+            let d = box_distances2(&q, n);
             let keep = keep(bound2);
-            // Nearer child on top of the stack.
-            if dfar <= keep && top < stack.len() {
-                stack[top] = (n.child[far], n.count[far], dfar);
-                top += 1;
-            }
-            if dnear <= keep && top < stack.len() {
-                stack[top] = (n.child[near], n.count[near], dnear);
-                top += 1;
+            // The children within the bound, farthest first, so the nearest is popped next.
+            for k in sort4_descending(d) {
+                let k = k as usize;
+                if d[k] <= keep && top < stack.len() {
+                    stack[top] = (n.child[k], n.count[k], d[k]);
+                    top += 1;
+                }
             }
         }
     }
@@ -136,7 +171,7 @@ impl FaceBvh {
         let mut leaves: Vec<(usize, usize)> = self
             .nodes
             .iter()
-            .flat_map(|n| (0..2).map(move |k| (n.child[k], n.count[k])))
+            .flat_map(|n| (0..WIDTH).map(move |k| (n.child[k], n.count[k])))
             .filter(|&(child, count)| child & LEAF != 0 && count > 0)
             .map(|(child, count)| ((child & !LEAF) as usize, count as usize))
             .collect();
@@ -157,30 +192,48 @@ fn pad(lo: Vec3, hi: Vec3, side: f64) -> [f32; 3] {
 }
 
 impl Node {
-    /// Sets child k's box.
-    fn set_box(&mut self, k: usize, lo: [f32; 3], hi: [f32; 3]) {
+    /// Sets child k.
+    fn set_child(&mut self, k: usize, c: &Built) {
         for a in 0..3 {
-            self.bounds[a][k] = lo[a];
-            self.bounds[a][2 + k] = -hi[a];
+            self.bounds[a][k] = c.lo[a];
+            self.bounds[3 + a][k] = c.hi[a];
         }
+        self.child[k] = c.child;
+        self.count[k] = c.count;
     }
 }
 
-/// Squared distances from q (per axis (x, x, −x, −x)) to both children's boxes of node n (0
-/// inside, infinite for an empty child): per axis max(lo − x, x − hi, 0)², summed over the axes,
-/// for both children in one vector.
+/// Squared distances from q (each coordinate in all four lanes) to the four children's boxes
+/// of node n (0 inside, infinite for an empty child): per axis max(lo − x, x − hi, 0)², summed.
 #[inline]
-fn box_distances2(q: &[f32x4; 3], n: &Node) -> (f32, f32) {
+fn box_distances2(q: &[f32x4; 3], n: &Node) -> [f32; WIDTH] {
     let mut d2 = f32x4::ZERO;
-    for (b, x) in n.bounds.iter().zip(q) {
-        // (lo₀ − x, lo₁ − x, x − hi₀, x − hi₁), clamped at 0 and squared.
-        let e = (f32x4::new(*b) - *x).fast_max(f32x4::ZERO);
-        let e = e * e;
-        // Each child's larger side, in lanes 0 (child 0) and 2 (child 1).
-        d2 += e.unpack_lo(e).fast_max(e.unpack_hi(e));
+    for a in 0..3 {
+        let lo = f32x4::new(n.bounds[a]) - q[a];
+        let hi = q[a] - f32x4::new(n.bounds[3 + a]);
+        let e = lo.fast_max(hi).fast_max(f32x4::ZERO);
+        d2 += e * e;
     }
-    let d2 = d2.to_array();
-    (d2[0], d2[2])
+    d2.to_array()
+}
+
+/// The lanes 0..4 ordered by decreasing `d` (ties: the higher lane first), by a five-step
+/// sorting network without branches.
+#[inline]
+fn sort4_descending(d: [f32; WIDTH]) -> [u8; WIDTH] {
+    // Distances are ≥ 0 (or +∞), so their bits order as they do; the lane rides in the low bits
+    // of a u64 key.
+    let mut k = std::array::from_fn::<u64, WIDTH, _>(|i| (u64::from(d[i].to_bits()) << 2) | i as u64);
+    let mut swap = |i: usize, j: usize| {
+        let (a, b) = (k[i], k[j]);
+        (k[i], k[j]) = (a.max(b), a.min(b));
+    };
+    swap(0, 1);
+    swap(2, 3);
+    swap(0, 2);
+    swap(1, 3);
+    swap(1, 2);
+    k.map(|x| (x & 3) as u8)
 }
 
 #[cfg(test)]
