@@ -5,11 +5,9 @@ use rayon::prelude::*;
 
 use crate::cell_order::cell_order;
 use crate::closest_point_on_triangle::{TriangleFeature, closest_point_on_triangle};
-use crate::disc_bound::DiscBound;
-use crate::face_bounds::{Bound, FaceBounds, LANES};
+use crate::face_bounds::{FaceBounds, LANES, face_data};
 use crate::face_bvh::FaceBvh;
 use crate::face_geometry::safe_normalize;
-use crate::prism_bound::PrismBound;
 use crate::tri_mesh::bounding_box;
 use crate::{MeshError, TriMesh, Vec3, face_normals};
 
@@ -33,8 +31,7 @@ pub struct ClosestPoint {
 /// The fast path is an exact search over a uniform grid of triangle references for points whose
 /// grid cell holds faces, and over a bounding-volume hierarchy of the faces for the others
 /// (where rings of grid cells would visit many empty ones); both reject faces by an f32 lower
-/// bound (four faces at a time, [`FaceBounds`]: a prism of slab and edge half-spaces on the
-/// grid, a disc around the centroid in the BVH's leaves) before the exact test, and take
+/// bound (plane and disc, four faces at a time: [`FaceBounds`]) before the exact test, and take
 /// the sign from angle-weighted pseudo-normals.
 /// [`BodyQuery::closest_many_parry`] answers through parry3d's BVH (built lazily), as the
 /// reference and the benchmark baseline. [`BodyQuery::near`] builds the structures over only
@@ -43,9 +40,13 @@ pub struct BodyQuery {
     positions: Vec<Vec3>,
     faces: Vec<[u32; 3]>,
     face_normal: Vec<Vec3>,
-    /// Per face and edge k (opposite corner k): normalised sum of the normals of its faces.
-    edge_normal: Vec<[Vec3; 3]>,
+    /// Angle-weighted vertex pseudo-normals.
     vertex_normal: Vec<Vec3>,
+    /// The faces around each vertex, in face order (CSR: vertex v's are
+    /// `around[around_start[v]..around_start[v + 1]]`), for the edge pseudo-normals, found
+    /// only for the answers that lie on an edge (see [`BodyQuery::edge_normal`]).
+    around_start: Vec<u32>,
+    around: Vec<u32>,
     grid: Grid,
     /// The f32 copies (face bounds, BVH boxes) hold coordinates relative to this point, the
     /// body's box centre, so that they keep f32's precision wherever the body stands.
@@ -78,7 +79,7 @@ struct Grid {
     tris: Vec<[Vec3; 3]>,
     /// CSR over cells (x fastest): cell c holds blocks start[c]..start[c+1] of `bounds`.
     start: Vec<u32>,
-    bounds: FaceBounds<PrismBound>,
+    bounds: FaceBounds,
     /// Per cell, a face of the nearest non-empty cell (6-neighbour BFS): a first upper bound.
     hint: Vec<u32>,
     /// Per cell, its BFS step count from the nearest non-empty cell (saturating).
@@ -106,14 +107,15 @@ impl BodyQuery {
         let (lo, hi) = bounding_box(&body.positions);
         let origin = (lo + hi) * 0.5;
         // The pseudo-normals on one core, the face data and the grid on the other.
-        let ((vertex_normal, edge_normal), grid) =
+        let ((vertex_normal, (around_start, around)), grid) =
             rayon::join(|| pseudo_normals(body, &face_normal), || Grid::new(body, &face_normal, &origin));
         Ok(Self {
             positions: body.positions.clone(),
             faces: body.faces.clone(),
             face_normal,
-            edge_normal,
             vertex_normal,
+            around_start,
+            around,
             grid,
             origin,
             bvh: OnceLock::new(),
@@ -250,11 +252,20 @@ impl BodyQuery {
         let answers: Vec<Option<ClosestPoint>> = order
             .par_iter()
             .with_min_len(STAMP_CHUNK)
-            .map_init(StampGuard::take, |s, &(_, i)| {
-                let tick = s.0.next(self.faces.len());
-                let hint = hints.map(|h| h[i as usize] as usize).filter(|&f| f < self.faces.len());
-                self.grid_search(&points[i as usize], &mut s.0.stamp, tick, max_dist, hint)
-            })
+            .map_init(
+                || (StampGuard::take(), u32::MAX, usize::MAX),
+                |(s, last_cell, last_face), &(cell, i)| {
+                    let tick = s.0.next(self.faces.len());
+                    let p = &points[i as usize];
+                    let hint = hints.map(|h| h[i as usize] as usize).filter(|&f| f < self.faces.len());
+                    // The previous point's answer when it was in the same cell: nearby, so
+                    // probably near this point's answer too.
+                    let previous = (cell == *last_cell && *last_face != usize::MAX).then_some(*last_face);
+                    let face = self.grid_search(p, &mut s.0.stamp, tick, max_dist, hint, previous);
+                    (*last_cell, *last_face) = (cell, face.unwrap_or(usize::MAX));
+                    face.map(|f| self.on_face(p, f))
+                },
+            )
             .collect();
         // Back to the caller's order: each point's position in the visit order, then a gather.
         let mut at = vec![0u32; points.len()];
@@ -331,7 +342,7 @@ impl BodyQuery {
         with_stamps(|s| {
             let tick = s.next(self.faces.len());
             // Unbounded search always finds a face (the mesh is not empty).
-            self.grid_search(p, &mut s.stamp, tick, f64::INFINITY, None).unwrap_or_else(|| self.on_face(p, 0))
+            self.on_face(p, self.grid_search(p, &mut s.stamp, tick, f64::INFINITY, None, None).unwrap_or(0))
         })
     }
 
@@ -344,7 +355,7 @@ impl BodyQuery {
         let point = a * bary[0] + b * bary[1] + c * bary[2];
         let normal = match feature {
             TriangleFeature::Face => self.face_normal[f],
-            TriangleFeature::Edge(k) => self.edge_normal[f][k as usize],
+            TriangleFeature::Edge(k) => self.edge_normal(f, k as usize),
             TriangleFeature::Vertex(k) => self.vertex_normal[self.faces[f][k as usize] as usize],
         };
         let d = p - point;
@@ -354,8 +365,25 @@ impl BodyQuery {
         ClosestPoint { point, face, bary, normal, signed_distance }
     }
 
-    /// Exact closest point within `max_dist` (unbounded when infinite); `None` if there is none.
-    /// `hint`: a face that gives a first upper bound (see [`BodyQuery::closest_many_hinted`]).
+    /// Pseudo-normal of face f's edge k (opposite corner k): the normalised sum of the normals
+    /// of the faces that hold the edge (those around one end that hold the other: a validated
+    /// face repeats no vertex, so it holds the edge once). Found when an answer needs it: the
+    /// edge normals of every face cost a build more than the answers that lie on edges do
+    /// (about 4 ms a build for 30k faces, 2026-12-15).
+    fn edge_normal(&self, f: usize, k: usize) -> Vec3 {
+        let t = self.faces[f];
+        let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+        let around = &self.around[self.around_start[a as usize] as usize..self.around_start[a as usize + 1] as usize];
+        let sum = around
+            .iter()
+            .filter(|&&g| self.faces[g as usize].contains(&b))
+            .fold(Vec3::zeros(), |sum, &g| sum + self.face_normal[g as usize]);
+        safe_normalize(sum)
+    }
+
+    /// Exact closest face within `max_dist` (unbounded when infinite); `None` if there is none.
+    /// `hint`: a face that gives a first upper bound (see [`BodyQuery::closest_many_hinted`]);
+    /// `previous`: another (the answer of a point nearby), for the BVH's search.
     fn grid_search(
         &self,
         p: &Vec3,
@@ -363,7 +391,8 @@ impl BodyQuery {
         tick: u32,
         max_dist: f64,
         hint: Option<usize>,
-    ) -> Option<ClosestPoint> {
+        previous: Option<usize>,
+    ) -> Option<usize> {
         let g = &self.grid;
         let home = g.cell_of(p);
         let home_index = g.index(home);
@@ -375,7 +404,7 @@ impl BodyQuery {
         {
             let cell_hint = g.hint[home_index] as usize;
             let (mut face, mut d2) = (cell_hint, self.face_distance2(p, cell_hint));
-            if let Some(h) = hint {
+            for h in [hint, previous].into_iter().flatten() {
                 let hd2 = self.face_distance2(p, h);
                 if closer(hd2, h, d2, face) {
                     (face, d2) = (h, hd2);
@@ -445,7 +474,7 @@ impl BodyQuery {
                 best_d2 * (1.0 + TIE)
             });
         }
-        (best_face != usize::MAX).then(|| self.on_face(p, best_face))
+        (best_face != usize::MAX).then_some(best_face)
     }
 
     /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with its leaves'
@@ -473,7 +502,7 @@ impl BodyQuery {
 
     /// Exact closest point within `max_dist` through the BVH, starting from face `hint` (at
     /// squared distance `hint_d2`) when that is within `max_dist`.
-    fn bvh_search(&self, p: &Vec3, max_dist: f64, hint: usize, hint_d2: f64) -> Option<ClosestPoint> {
+    fn bvh_search(&self, p: &Vec3, max_dist: f64, hint: usize, hint_d2: f64) -> Option<usize> {
         let max_d2 = max_dist * max_dist;
         let (mut best_d2, mut best_face) = if hint_d2 <= max_d2 { (hint_d2, hint) } else { (max_d2, usize::MAX) };
         let far = self.far_index();
@@ -491,7 +520,7 @@ impl BodyQuery {
             });
             best_d2
         });
-        (best_face != usize::MAX).then(|| self.on_face(p, best_face))
+        (best_face != usize::MAX).then_some(best_face)
     }
 }
 
@@ -559,9 +588,8 @@ fn rejection_limit(best_d2: f64) -> f32 {
     if best_d2.is_finite() { best_d2 as f32 * (1.0 + 1e-5) } else { f32::INFINITY }
 }
 
-/// Angle-weighted vertex pseudo-normals and, per face and edge, the normalised sum of the
-/// normals of the edge's faces.
-fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3; 3]>) {
+/// Angle-weighted vertex pseudo-normals, and the faces around each vertex (CSR: start, faces).
+fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, (Vec<u32>, Vec<u32>)) {
     let n = body.n_vertices();
     let mut vertex_normal = vec![Vec3::zeros(); n];
     // Faces around each vertex, in face order (CSR by counting): an edge's faces are the faces
@@ -591,36 +619,14 @@ fn pseudo_normals(body: &TriMesh, face_normal: &[Vec3]) -> (Vec<Vec3>, Vec<[Vec3
         }
     }
     let vertex_normal: Vec<Vec3> = vertex_normal.into_iter().map(safe_normalize).collect();
-    let edge_normal = body
-        .faces
-        .iter()
-        .map(|t| {
-            std::array::from_fn(|k| {
-                let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-                let (a, b) = (a.min(b), a.max(b));
-                let mut sum = Vec3::zeros();
-                for &g in &around[start[a as usize] as usize..start[a as usize + 1] as usize] {
-                    // Once per occurrence of the edge in g (as the former hash map summed).
-                    let h = body.faces[g as usize];
-                    for j in 0..3 {
-                        let (c, d) = (h[(j + 1) % 3], h[(j + 2) % 3]);
-                        if c.min(d) == a && c.max(d) == b {
-                            sum += face_normal[g as usize];
-                        }
-                    }
-                }
-                safe_normalize(sum)
-            })
-        })
-        .collect();
-    (vertex_normal, edge_normal)
+    (vertex_normal, (start, around))
 }
 
 /// The far-query BVH over a body's faces, its leaves' rejection data (each leaf a group of
 /// blocks), and each leaf's first block by its first slot.
 struct FarIndex {
     bvh: FaceBvh,
-    bounds: FaceBounds<DiscBound>,
+    bounds: FaceBounds,
     leaf_block: Vec<u32>,
 }
 
@@ -633,10 +639,10 @@ impl FarIndex {
         let leaves = bvh.leaves();
         let order = bvh.order();
         let sizes: Vec<usize> = leaves.iter().map(|&(_, count)| count).collect();
-        let groups = leaves.iter().map(|&(start, count)| {
-            order[start..start + count].iter().map(|&f| (f, DiscBound::data(&relative(f), &face_normal[f as usize])))
+        let (bounds, first) = FaceBounds::new(&sizes, |leaf| {
+            let (start, count) = leaves[leaf];
+            order[start..start + count].iter().map(|&f| (f, face_data(&relative(f), &face_normal[f as usize])))
         });
-        let (bounds, first) = FaceBounds::new(groups, &sizes);
         let mut leaf_block = vec![0u32; order.len()];
         for (&(start, _), &b) in leaves.iter().zip(&first) {
             leaf_block[start] = b;
@@ -679,7 +685,8 @@ impl Grid {
         let (lo, hi) = bounding_box(&body.positions);
         // Each face's corners, gathered once (the cell lists, the bounds and the exact tests read
         // these).
-        let tris: Vec<[Vec3; 3]> = (0..body.n_faces()).map(|f| body.triangle(f)).collect();
+        let tris: Vec<[Vec3; 3]> =
+            (0..body.n_faces()).into_par_iter().with_min_len(4096).map(|f| body.triangle(f)).collect();
         let edge_sum: f64 =
             tris.iter().map(|p| (p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm()).sum();
         let mean_edge = edge_sum / (3.0 * body.n_faces() as f64);
@@ -694,23 +701,27 @@ impl Grid {
             cell,
             dims,
             start: vec![0; n_cells + 1],
-            bounds: FaceBounds::new(std::iter::empty::<Vec<_>>(), &[]).0,
+            bounds: FaceBounds::new(&[], |_| std::iter::empty()).0,
             tris,
             hint: Vec::new(),
             level: Vec::new(),
         };
-        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(body.n_faces() * 4);
-        for (f, tri) in grid.tris.iter().enumerate() {
-            let (a, b) = bounding_box(tri);
-            let (ca, cb) = (grid.cell_of(&a), grid.cell_of(&b));
-            for z in ca[2]..=cb[2] {
-                for y in ca[1]..=cb[1] {
-                    for x in ca[0]..=cb[0] {
-                        pairs.push((grid.index([x, y, z]) as u32, f as u32));
-                    }
-                }
-            }
-        }
+        // (cell, face) for each cell that a face's box overlaps, in face order.
+        let g = &grid;
+        let pairs: Vec<(u32, u32)> = g
+            .tris
+            .par_iter()
+            .enumerate()
+            .with_min_len(4096)
+            .flat_map_iter(|(f, tri)| {
+                let (a, b) = bounding_box(tri);
+                let (ca, cb) = (g.cell_of(&a), g.cell_of(&b));
+                (ca[2]..=cb[2]).flat_map(move |z| {
+                    (ca[1]..=cb[1])
+                        .flat_map(move |y| (ca[0]..=cb[0]).map(move |x| (g.index([x, y, z]) as u32, f as u32)))
+                })
+            })
+            .collect();
         for &(c, _) in &pairs {
             grid.start[c as usize + 1] += 1;
         }
@@ -725,14 +736,19 @@ impl Grid {
             fill[c as usize] += 1;
         }
         // Each face's bounding data once (a face lies in about two cells).
-        let data: Vec<_> =
-            grid.tris.iter().zip(face_normal).map(|(t, n)| PrismBound::data(&t.map(|c| c - origin), n)).collect();
+        // In parallel: rayon gives the other core a share when the pseudo-normals are done.
+        let data: Vec<_> = grid
+            .tris
+            .par_iter()
+            .zip(face_normal)
+            .with_min_len(1024)
+            .map(|(t, n)| face_data(&t.map(|c| c - origin), n))
+            .collect();
         let entry_start = &grid.start;
         let sizes: Vec<usize> = entry_start.windows(2).map(|w| (w[1] - w[0]) as usize).collect();
-        let groups = (0..n_cells).map(|c| {
+        let (bounds, block_start) = FaceBounds::new(&sizes, |c| {
             order[entry_start[c] as usize..entry_start[c + 1] as usize].iter().map(|&f| (f, data[f as usize]))
         });
-        let (bounds, block_start) = FaceBounds::new(groups, &sizes);
         (grid.bounds, grid.start) = (bounds, block_start);
         (grid.hint, grid.level) = grid.nearest_face_hints();
         grid
@@ -952,17 +968,21 @@ mod tests {
     #[test]
     fn bounded_search_agrees_with_unbounded() {
         let q = BodyQuery::new(&sphere(0.5, 3)).expect("body");
+        // Along a ray from inside the sphere to well outside it: neighbours share cells, some
+        // within the bound and some not, on the grid (5 cm) and through the BVH (60 cm, about three cells).
         let pts: Vec<Vec3> =
-            (0..200).map(|i| Vec3::new(0.0, 0.1, 1.0).normalize() * (0.3 + 0.003 * i as f64)).collect();
+            (0..300).map(|i| Vec3::new(0.0, 0.1, 1.0).normalize() * (0.3 + 0.003 * i as f64)).collect();
         let all = q.closest_many(&pts).expect("finite");
-        let near = q.closest_many_within(&pts, 0.05).expect("finite");
-        for (a, b) in all.iter().zip(&near) {
-            match b {
-                Some(b) => assert!((a.signed_distance - b.signed_distance).abs() < 1e-12),
-                None => assert!(a.signed_distance.abs() > 0.05 - 1e-12),
+        for bound in [0.05, 0.6] {
+            let near = q.closest_many_within(&pts, bound).expect("finite");
+            for (a, b) in all.iter().zip(&near) {
+                match b {
+                    Some(b) => assert!((a.signed_distance - b.signed_distance).abs() < 1e-12 && a.face == b.face),
+                    None => assert!(a.signed_distance.abs() > bound - 1e-12),
+                }
             }
+            assert!(near.iter().any(|b| b.is_none()) && near.iter().any(|b| b.is_some()));
         }
-        assert!(near.iter().any(|b| b.is_none()) && near.iter().any(|b| b.is_some()));
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! f32 lower bounds of the distance from a point to faces, four faces at a time: what decides
 //! which faces a body query tests exactly.
 
+use rayon::prelude::*;
 use wide::f32x4;
 
 use crate::Vec3;
@@ -11,71 +12,73 @@ pub(crate) const LANES: usize = 4;
 /// Face index of a padding lane.
 const PAD: u32 = u32::MAX;
 
-/// A kind of lower bound of the distance from a point to a face, from some f32 values per face
-/// (relative to the origin of the query's f32 copies).
-pub(crate) trait Bound {
-    /// One face's values.
-    type Data: AsRef<[f32]> + Copy;
-    /// Four faces' values, each value for the four side by side: `[[f32; LANES]; N]`.
-    type Comp: Copy + AsMut<[[f32; LANES]]>;
-    /// The values of a padding lane: a huge but finite bound.
-    const PAD: Self::Comp;
-    /// The values for a face with corners `p` and unit normal `n` (zero for a degenerate face).
-    fn data(p: &[Vec3; 3], n: &Vec3) -> Self::Data;
-    /// Lower bounds of the squared distances from `q` to four faces.
-    fn lower2(q: [f32x4; 3], comp: &Self::Comp) -> f32x4;
-}
-
-/// Four faces' bounding values and their indices (`PAD` for padding).
+/// Four faces: centroid, radius and unit normal, each component for the four side by side
+/// (cx ×4, cy ×4, cz ×4, r ×4, nx ×4, ny ×4, nz ×4), and their indices (`PAD` for padding).
+#[derive(Clone, Copy)]
 #[repr(C, align(16))]
-struct Block<B: Bound> {
-    comp: B::Comp,
+struct Block {
+    comp: [[f32; LANES]; 7],
     face: [u32; LANES],
 }
 
-impl<B: Bound> Clone for Block<B> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-
-impl<B: Bound> Copy for Block<B> {}
-
 /// The faces' bounding data in groups (a grid cell's faces, a BVH leaf's), each starting a new
 /// block of four.
-pub(crate) struct FaceBounds<B: Bound> {
-    blocks: Vec<Block<B>>,
+pub(crate) struct FaceBounds {
+    blocks: Vec<Block>,
 }
 
-impl<B: Bound> FaceBounds<B> {
-    /// The groups of faces `(index, [`Bound::data`])`, each padded to whole blocks; with the
-    /// first block of each group and one past the last (n_groups + 1 entries). `sizes`: the
-    /// groups' face counts (to allocate once).
-    pub(crate) fn new<G>(groups: impl ExactSizeIterator<Item = G>, sizes: &[usize]) -> (Self, Vec<u32>)
+/// Padding: far away (a huge but finite bound), never tested (see [`FaceBounds::scan`]).
+const PAD_BLOCK: Block = Block { comp: [[1e17; LANES]; 7], face: [PAD; LANES] };
+
+/// One face's bounding data (see [`Block`]) from its corners `p` and unit normal `n`.
+pub(crate) fn face_data(p: &[Vec3; 3], n: &Vec3) -> FaceData {
+    let c = (p[0] + p[1] + p[2]) / 3.0;
+    // The radius is padded by 10 µm so the f32 bound stays conservative.
+    let r = p.iter().map(|q| (q - c).norm()).fold(0.0, f64::max) + 1e-5;
+    [c.x, c.y, c.z, r, n.x, n.y, n.z].map(|v| v as f32)
+}
+
+/// A face's centroid, radius and unit normal in f32 (see [`Block`]).
+pub(crate) type FaceData = [f32; 7];
+
+impl FaceBounds {
+    /// The groups of faces, group g's faces `(index, [`face_data`])` from `group(g)` (exactly
+    /// `sizes[g]` of them), each group padded to whole blocks; with the first block of each group
+    /// and one past the last (n_groups + 1 entries). Filled in parallel, a chunk of groups at a
+    /// time.
+    pub(crate) fn new<I>(sizes: &[usize], group: impl Fn(usize) -> I + Sync) -> (Self, Vec<u32>)
     where
-        G: IntoIterator<Item = (u32, B::Data)>,
+        I: IntoIterator<Item = (u32, FaceData)>,
     {
-        // Padding: far away (a huge but finite bound), never tested (see `scan`).
-        let pad = Block::<B> { comp: B::PAD, face: [PAD; LANES] };
-        let mut blocks = Vec::with_capacity(sizes.iter().map(|n| n.div_ceil(LANES)).sum());
-        let mut first = Vec::with_capacity(groups.len() + 1);
+        let mut first = Vec::with_capacity(sizes.len() + 1);
         first.push(0u32);
-        for group in groups {
-            let mut lane = LANES;
-            for (f, values) in group {
-                if lane == LANES {
-                    blocks.push(pad);
-                    lane = 0;
-                }
-                let b = blocks.last_mut().expect("a block was pushed");
-                for (k, v) in values.as_ref().iter().enumerate() {
-                    b.comp.as_mut()[k][lane] = *v;
-                }
-                b.face[lane] = f;
-                lane += 1;
-            }
-            first.push(blocks.len() as u32);
+        for n in sizes {
+            first.push(first[first.len() - 1] + n.div_ceil(LANES) as u32);
         }
+        let mut blocks = vec![PAD_BLOCK; first[sizes.len()] as usize];
+        // Disjoint slices of the blocks, one per chunk of groups.
+        const CHUNK: usize = 512;
+        let mut pieces = Vec::with_capacity(sizes.len().div_ceil(CHUNK));
+        let mut rest = &mut blocks[..];
+        for g0 in (0..sizes.len()).step_by(CHUNK) {
+            let g1 = (g0 + CHUNK).min(sizes.len());
+            let (piece, tail) = rest.split_at_mut((first[g1] - first[g0]) as usize);
+            pieces.push((g0..g1, piece));
+            rest = tail;
+        }
+        pieces.into_par_iter().for_each(|(groups, piece)| {
+            let base = first[groups.start] as usize * LANES;
+            for g in groups {
+                let end = first[g + 1] as usize * LANES - base;
+                for (slot, (f, values)) in (first[g] as usize * LANES - base..end).zip(group(g)) {
+                    let b = &mut piece[slot / LANES];
+                    for (k, v) in values.iter().enumerate() {
+                        b.comp[k][slot % LANES] = *v;
+                    }
+                    b.face[slot % LANES] = f;
+                }
+            }
+        });
         (Self { blocks }, first)
     }
 
@@ -92,7 +95,7 @@ impl<B: Bound> FaceBounds<B> {
         let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
         let (mut best, mut face) = (limit.next_up(), PAD);
         for b in &self.blocks[blocks] {
-            let lb = B::lower2(q, &b.comp);
+            let lb = lower_bounds2(q, &b.comp);
             if lb.simd_lt(f32x4::splat(best)).to_bitmask() == 0 {
                 continue;
             }
@@ -117,7 +120,7 @@ impl<B: Bound> FaceBounds<B> {
     ) {
         let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
         for b in &self.blocks[blocks] {
-            let lb = B::lower2(q, &b.comp);
+            let lb = lower_bounds2(q, &b.comp);
             let mut mask = lb.simd_le(f32x4::splat(limit)).to_bitmask();
             if mask == 0 {
                 continue;
@@ -135,41 +138,50 @@ impl<B: Bound> FaceBounds<B> {
     }
 }
 
+/// Lower bounds of the squared distances from q to four faces: each face lies in its plane
+/// within the disc of radius r around its centroid, so the distance is at least √(h² + (ℓ − r)₊²)
+/// with h the distance to the plane and ℓ the in-plane distance to the centroid. The plane
+/// distance is shrunk by 10 µm (and r is padded) against f32 rounding; a degenerate face (zero
+/// normal) gets the bounding-sphere bound.
+#[inline(always)]
+fn lower_bounds2(q: [f32x4; 3], comp: &[[f32; LANES]; 7]) -> f32x4 {
+    let ld = |k: usize| f32x4::new(comp[k]);
+    let (dx, dy, dz) = (q[0] - ld(0), q[1] - ld(1), q[2] - ld(2));
+    let plane = (dx * ld(4) + dy * ld(5) + dz * ld(6)).abs();
+    let lateral = (dx * dx + dy * dy + dz * dz - plane * plane).fast_max(f32x4::ZERO).sqrt();
+    let h = (plane - f32x4::splat(1e-5)).fast_max(f32x4::ZERO);
+    let l = (lateral - ld(3)).fast_max(f32x4::ZERO);
+    h * h + l * l
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::disc_bound::DiscBound;
-    use crate::prism_bound::PrismBound;
 
-    /// Checks that bound `B` never exceeds the distance (ordinary, sliver and degenerate faces,
-    /// points all around them, up to 5 times the ordinary face's size away); returns how many
-    /// of 1000 points above the ordinary face and beside it (up to a third of its size out, up
-    /// to half its size off its plane) have a bound above `tight` times their squared distance.
-    fn check<B: Bound>(tight: f64) -> usize {
+    #[test]
+    fn lower_bounds_never_exceed_the_distance() {
+        // Ordinary, sliver and degenerate (zero-area) triangles, points all around them.
         let tris = [
             [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.02, 0.0, 0.0), Vec3::new(0.0, 0.02, 0.0)],
             [Vec3::new(0.3, 1.2, -0.1), Vec3::new(0.31, 1.2, -0.1), Vec3::new(0.6, 1.2001, -0.1)],
             [Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.12, 0.1, 0.1)],
-            [Vec3::new(-0.2, 0.4, 0.3); 3],
         ];
-        let faces: Vec<(u32, B::Data)> = tris
+        let faces: Vec<(u32, FaceData)> = tris
             .iter()
             .enumerate()
             .map(|(f, t)| {
-                (f as u32, B::data(t, &crate::face_geometry::safe_normalize((t[1] - t[0]).cross(&(t[2] - t[0])))))
+                (f as u32, face_data(t, &crate::face_geometry::safe_normalize((t[1] - t[0]).cross(&(t[2] - t[0])))))
             })
             .collect();
-        // Two groups: faces 0, 1 and faces 2, 3, so face 2 starts the second block.
-        let (bounds, first) = FaceBounds::<B>::new(
-            [&faces[..2], &faces[2..]].into_iter().map(|g| g.iter().map(|(f, d)| (*f, *d))),
-            &[2, 2],
-        );
+        // Two groups: faces 0, 1 and face 2, so face 2 starts the second block.
+        let groups = [&faces[..2], &faces[2..]];
+        let (bounds, first) = FaceBounds::new(&[2, 1], |g| groups[g].iter().copied());
         assert_eq!(first, [0, 1, 2]);
-        assert_eq!((bounds.face(1), bounds.face(2), bounds.face(4), bounds.face(5)), (Some(1), None, Some(2), Some(3)));
-        let f32s = |p: &Vec3| [p.x as f32, p.y as f32, p.z as f32];
-        for i in 0..4000 {
+        assert_eq!((bounds.face(1), bounds.face(2), bounds.face(4)), (Some(1), None, Some(2)));
+        let mut useful = 0;
+        for i in 0..3000 {
             let u = i as f64;
-            let f = i % 4;
+            let f = i % 3;
             let t = &tris[f];
             let p = t[0]
                 + Vec3::new((u * 0.37).sin(), (u * 0.71).cos(), (u * 1.13).sin())
@@ -179,40 +191,24 @@ mod tests {
             // within it is visited: the bound never exceeds the distance.
             let limit = (d2 * (1.0 + 1e-5) + 1e-12) as f32;
             let mut seen = Vec::new();
-            bounds.scan(f32s(&p), 0..2, limit, |face| {
+            bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..2, limit, |face| {
                 seen.push(face);
                 limit
             });
             assert!(seen.contains(&f), "face {f} point {i}: not visited within its distance");
             // Never a padding lane.
             assert!(seen.iter().all(|&g| g < tris.len()));
-        }
-        let t = &tris[0];
-        (0..1000)
-            .filter(|&i| {
-                let u = i as f64;
-                let (a, b, h) =
-                    ((u * 0.37).sin() * 0.65 + 0.35, (u * 0.71).cos() * 0.65 + 0.35, (u * 1.13).sin() * 0.01);
-                let p = t[0] + (t[1] - t[0]) * a + (t[2] - t[0]) * b + Vec3::z() * h;
-                let d2 = crate::body_query::triangle_distance2(&p, t);
+            // And on the ordinary triangle it is a useful bound: at half the squared distance
+            // most points do not visit it.
+            if f == 0 {
                 let mut hit = false;
-                bounds.scan(f32s(&p), 0..1, (tight * d2) as f32, |g| {
+                bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..1, (0.5 * d2) as f32, |g| {
                     hit |= g == 0;
-                    (tight * d2) as f32
+                    0.5 * d2 as f32
                 });
-                !hit
-            })
-            .count()
-    }
-
-    #[test]
-    fn lower_bounds_never_exceed_the_distance() {
-        // And they are useful near the ordinary face: the disc's bound is above half the squared
-        // distance for most points (700 of 1000 when written), the prism's above 90 % of it for
-        // nearly all (946), where the disc's is for 292.
-        let disc = check::<DiscBound>(0.5);
-        assert!(disc > 600, "disc: only {disc} of 1000 points bounded usefully");
-        let prism = check::<PrismBound>(0.9);
-        assert!(prism > 900, "prism: only {prism} of 1000 points bounded tightly");
+                useful += usize::from(!hit);
+            }
+        }
+        assert!(useful > 750, "only {useful} of 1000 points bounded usefully");
     }
 }

@@ -8,7 +8,7 @@
 //! MODE: `near` (within 1 cm along vertex normals), `surf` (within 1 cm above random points of
 //! faces), `band` (2 cm inside to 5 cm outside along vertex normals), `scene:DIR` (a scene's
 //! garment vertices against its template body), `build` (builds the query and its BVH REPS
-//! times), `dump` (prints a hash of the answers for band points, their copies scaled out and in,
+//! times), `new` (times `BodyQuery::new` alone), `dump` (prints a hash of the answers for band points, their copies scaled out and in,
 //! and a search bounded to 2 cm: equal hashes mean bit-identical answers). Instructions per
 //! point, free of the machine's noise: the difference of two cachegrind runs with REPS 1 and 3,
 //! divided by 20,000 (with `RAYON_NUM_THREADS=1`).
@@ -47,6 +47,18 @@ fn main() {
         }
         None => (body, pts),
     };
+    if mode == "new" {
+        let mut times: Vec<f64> = (0..reps)
+            .map(|_| {
+                let t = Instant::now();
+                std::hint::black_box(gensim_mesh::BodyQuery::new(&body).expect("profiling setup"));
+                t.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        times.sort_by(|a, b| a.total_cmp(b));
+        eprintln!("new: median {:.2} ms, min {:.2} ms over {reps} runs", times[times.len() / 2], times[0]);
+        return;
+    }
     if mode == "build" {
         for _ in 0..reps {
             let q = gensim_mesh::BodyQuery::new(&body).expect("profiling setup");
