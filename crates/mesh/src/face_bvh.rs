@@ -4,8 +4,8 @@ use wide::f32x4;
 
 use crate::Vec3;
 
-/// Faces per leaf at most: 8 and 16 measured faster than 2 and 4 (fewer nodes; the per-face
-/// lower bound is cheap), 2026-12-15.
+/// Faces per leaf at most: with four children a node, 8 measured best (band points 5,368
+/// instructions a point, against 5,700 with 4 and 5,511 with 16; cachegrind, 2026-12-15).
 const LEAF_SIZE: usize = 8;
 
 /// Children per node: a node's four boxes are tested as one SSE vector.
