@@ -106,7 +106,8 @@ impl BodyQuery {
         let face_normal = face_normals(body);
         let (lo, hi) = bounding_box(&body.positions);
         let origin = (lo + hi) * 0.5;
-        // The pseudo-normals on one core, the face data and the grid on the other.
+        // The vertex pseudo-normals on one core, the grid on the other (its parallel parts take
+        // both once the normals are done).
         let ((vertex_normal, (around_start, around)), grid) =
             rayon::join(|| pseudo_normals(body, &face_normal), || Grid::new(body, &face_normal, &origin));
         Ok(Self {
@@ -969,7 +970,8 @@ mod tests {
     fn bounded_search_agrees_with_unbounded() {
         let q = BodyQuery::new(&sphere(0.5, 3)).expect("body");
         // Along a ray from inside the sphere to well outside it: neighbours share cells, some
-        // within the bound and some not, on the grid (5 cm) and through the BVH (60 cm, about three cells).
+        // within the bound and some not, on the grid (5 cm) and through the BVH (60 cm, about
+        // three cells).
         let pts: Vec<Vec3> =
             (0..300).map(|i| Vec3::new(0.0, 0.1, 1.0).normalize() * (0.3 + 0.003 * i as f64)).collect();
         let all = q.closest_many(&pts).expect("finite");

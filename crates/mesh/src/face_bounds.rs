@@ -69,14 +69,17 @@ impl FaceBounds {
         pieces.into_par_iter().for_each(|(groups, piece)| {
             let base = first[groups.start] as usize * LANES;
             for g in groups {
-                let end = first[g + 1] as usize * LANES - base;
-                for (slot, (f, values)) in (first[g] as usize * LANES - base..end).zip(group(g)) {
+                let slots = first[g] as usize * LANES - base..first[g + 1] as usize * LANES - base;
+                let mut n = 0;
+                for (slot, (f, values)) in slots.zip(group(g)) {
                     let b = &mut piece[slot / LANES];
                     for (k, v) in values.iter().enumerate() {
                         b.comp[k][slot % LANES] = *v;
                     }
                     b.face[slot % LANES] = f;
+                    n += 1;
                 }
+                debug_assert_eq!(n, sizes[g], "group {g} yields its size");
             }
         });
         (Self { blocks }, first)

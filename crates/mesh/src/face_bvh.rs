@@ -208,9 +208,9 @@ impl Node {
 #[inline]
 fn box_distances2(q: &[f32x4; 3], n: &Node) -> [f32; WIDTH] {
     let mut d2 = f32x4::ZERO;
-    for a in 0..3 {
-        let lo = f32x4::new(n.bounds[a]) - q[a];
-        let hi = q[a] - f32x4::new(n.bounds[3 + a]);
+    for (a, &x) in q.iter().enumerate() {
+        let lo = f32x4::new(n.bounds[a]) - x;
+        let hi = x - f32x4::new(n.bounds[3 + a]);
         let e = lo.fast_max(hi).fast_max(f32x4::ZERO);
         d2 += e * e;
     }
