@@ -8,10 +8,10 @@
 //! MODE: `near` (within 1 cm along vertex normals), `surf` (within 1 cm above random points of
 //! faces), `band` (2 cm inside to 5 cm outside along vertex normals), `scene:DIR` (a scene's
 //! garment vertices against its template body), `build` (builds the query and its BVH REPS
-//! times), `new` (times `BodyQuery::new` alone), `dump` (prints a hash of the answers for band points, their copies scaled out and in,
-//! and a search bounded to 2 cm: equal hashes mean bit-identical answers). Instructions per
-//! point, free of the machine's noise: the difference of two cachegrind runs with REPS 1 and 3,
-//! divided by 20,000 (with `RAYON_NUM_THREADS=1`).
+//! times), `new` (times `BodyQuery::new` alone), `dump` (prints a hash of the answers for band
+//! points, their copies scaled out and in, and a search bounded to 2 cm: equal hashes mean
+//! bit-identical answers). Instructions per point, free of the machine's noise: the difference
+//! of two cachegrind runs with REPS 1 and 3, divided by 20,000 (with `RAYON_NUM_THREADS=1`).
 
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
@@ -48,15 +48,9 @@ fn main() {
         None => (body, pts),
     };
     if mode == "new" {
-        let mut times: Vec<f64> = (0..reps)
-            .map(|_| {
-                let t = Instant::now();
-                std::hint::black_box(gensim_mesh::BodyQuery::new(&body).expect("profiling setup"));
-                t.elapsed().as_secs_f64() * 1e3
-            })
-            .collect();
-        times.sort_by(|a, b| a.total_cmp(b));
-        eprintln!("new: median {:.2} ms, min {:.2} ms over {reps} runs", times[times.len() / 2], times[0]);
+        time_runs(&mode, reps, || {
+            std::hint::black_box(gensim_mesh::BodyQuery::new(&body).expect("profiling setup"));
+        });
         return;
     }
     if mode == "build" {
@@ -84,12 +78,20 @@ fn main() {
         return;
     }
     q.prepare_far_queries();
-    let mut times = vec![];
-    for _ in 0..reps {
-        let t = Instant::now();
+    time_runs(&mode, reps, || {
         std::hint::black_box(q.closest_many(&pts).expect("profiling setup"));
-        times.push(t.elapsed().as_secs_f64() * 1e3);
-    }
+    });
+}
+
+/// Runs `run` `reps` times and prints the median and the minimum wall time.
+fn time_runs(mode: &str, reps: usize, mut run: impl FnMut()) {
+    let mut times: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            run();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
     times.sort_by(|a, b| a.total_cmp(b));
-    eprintln!("{mode}: median {:.2} ms, min {:.2} ms over {reps} runs", times[times.len() / 2], times[0]);
+    eprintln!("{mode}: median {:.2} ms, min {:.2} ms over {} runs", times[times.len() / 2], times[0], times.len());
 }
