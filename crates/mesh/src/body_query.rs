@@ -437,24 +437,18 @@ impl BodyQuery {
             exact(g.hint[home_index] as usize, &mut best_d2, &mut best_face);
         }
         let q = self.relative(p);
-        if !home_empty {
-            // The home cell's face of lowest bound first: usually the answer or close to it, so
-            // that the bounds rule out most of the others.
-            let blocks = g.start[home_index] as usize..g.start[home_index + 1] as usize;
-            if let Some(f) = g.bounds.lowest(q, blocks, rejection_limit(best_d2)) {
-                exact(f, &mut best_d2, &mut best_face);
-            }
-        }
-        // A cell's faces are tested exactly unless their f32 lower bound rules them out.
-        let mut scan = |cell: usize, best_d2: &mut f64, best_face: &mut usize| {
+        // A cell's faces are tested exactly unless their f32 lower bound rules them out; the home
+        // cell's face of lowest bound first: usually the answer or close to it, so that the
+        // bounds rule out most of the others.
+        let mut scan = |cell: usize, lowest_first: bool, best_d2: &mut f64, best_face: &mut usize| {
             let blocks = g.start[cell] as usize..g.start[cell + 1] as usize;
-            g.bounds.scan(q, blocks, rejection_limit(*best_d2), |f| {
+            g.bounds.scan(q, blocks, rejection_limit(*best_d2), lowest_first, |f| {
                 exact(f, best_d2, best_face);
                 rejection_limit(*best_d2)
             });
         };
         if !home_empty {
-            scan(home_index, &mut best_d2, &mut best_face);
+            scan(home_index, true, &mut best_d2, &mut best_face);
         }
         if !best_d2.is_finite() {
             return None;
@@ -471,7 +465,7 @@ impl BodyQuery {
                 break;
             }
             g.for_ring_within(p, home, ring, best_d2 * (1.0 + TIE), |cell| {
-                scan(g.index(cell), &mut best_d2, &mut best_face);
+                scan(g.index(cell), false, &mut best_d2, &mut best_face);
                 best_d2 * (1.0 + TIE)
             });
         }
@@ -511,7 +505,7 @@ impl BodyQuery {
         far.bvh.nearest(&(p - self.origin), best_d2, |slots| {
             let first = far.leaf_block[slots.start] as usize;
             let blocks = first..first + slots.len().div_ceil(LANES);
-            far.bounds.scan(q, blocks, rejection_limit(best_d2), |f| {
+            far.bounds.scan(q, blocks, rejection_limit(best_d2), false, |f| {
                 let d2 = self.face_distance2(p, f);
                 if closer(d2, f, best_d2, best_face) {
                     best_d2 = best_d2.min(d2);

@@ -91,55 +91,65 @@ impl FaceBounds {
         (f != PAD).then_some(f as usize)
     }
 
-    /// The face of `blocks` with the smallest lower bound of its squared distance to `q` (the
-    /// first of equals) if that bound is at most `limit`.
-    #[inline]
-    pub(crate) fn lowest(&self, q: [f32; 3], blocks: std::ops::Range<usize>, limit: f32) -> Option<usize> {
-        let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
-        let (mut best, mut face) = (limit.next_up(), PAD);
-        for b in &self.blocks[blocks] {
-            let lb = lower_bounds2(q, &b.comp);
-            if lb.simd_lt(f32x4::splat(best)).to_bitmask() == 0 {
-                continue;
-            }
-            for (lane, &l) in lb.to_array().iter().enumerate() {
-                if l < best && b.face[lane] != PAD {
-                    (best, face) = (l, b.face[lane]);
-                }
-            }
-        }
-        (face != PAD).then_some(face as usize)
-    }
-
     /// Calls `visit(face)` on each face of `blocks` whose lower bound of the squared distance to
-    /// `q` is at most `limit`, in order; `visit` returns the limit as it then is.
+    /// `q` is at most `limit`, in order; `visit` returns the limit as it then is. With
+    /// `lowest_first`, each chunk of [`CHUNK_BLOCKS`] blocks visits its face of smallest bound
+    /// first (the first of equals; a grid cell's faces are one chunk but in the largest cells).
+    ///
+    /// A chunk's bounds are all computed before any of its faces is visited: free of branches,
+    /// so they overlap in the pipeline, and one loop over the chunk's candidates replaces a
+    /// branch per block (10k points near a body 4.2 → 3.7 ms, see README's body-query section).
     #[inline]
     pub(crate) fn scan(
         &self,
         q: [f32; 3],
         blocks: std::ops::Range<usize>,
         mut limit: f32,
+        lowest_first: bool,
         mut visit: impl FnMut(usize) -> f32,
     ) {
         let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
-        for b in &self.blocks[blocks] {
-            let lb = lower_bounds2(q, &b.comp);
-            let mut mask = lb.simd_le(f32x4::splat(limit)).to_bitmask();
-            if mask == 0 {
-                continue;
+        for chunk in self.blocks[blocks].chunks(CHUNK_BLOCKS) {
+            let mut lb = [0.0f32; CHUNK_BLOCKS * LANES];
+            let mut mask = 0u32;
+            let within = f32x4::splat(limit);
+            for (i, b) in chunk.iter().enumerate() {
+                let l = lower_bounds2(q, &b.comp);
+                mask |= l.simd_le(within).to_bitmask() << (i * LANES);
+                lb[i * LANES..(i + 1) * LANES].copy_from_slice(&l.to_array());
             }
-            let lb = lb.to_array();
+            let face = |k: usize| chunk[k / LANES].face[k % LANES];
+            if lowest_first && mask != 0 {
+                let mut rest = mask;
+                let mut low = mask.trailing_zeros() as usize;
+                while rest != 0 {
+                    let k = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    if lb[k] < lb[low] {
+                        low = k;
+                    }
+                }
+                mask &= !(1u32 << low);
+                if face(low) != PAD {
+                    limit = visit(face(low) as usize);
+                }
+            }
             while mask != 0 {
-                let lane = mask.trailing_zeros() as usize;
+                let k = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                // The limit may have shrunk since the block was bounded.
-                if b.face[lane] != PAD && lb[lane] <= limit {
-                    limit = visit(b.face[lane] as usize);
+                // The limit may have shrunk since the chunk was bounded.
+                if lb[k] <= limit && face(k) != PAD {
+                    limit = visit(face(k) as usize);
                 }
             }
         }
     }
 }
+
+/// Blocks bounded together by [`FaceBounds::scan`]: a grid cell holds three or four. 8 measured
+/// fewer instructions than 16 (whose larger buffer of bounds is zeroed at every scan) and
+/// fewer mispredicted branches than 4.
+const CHUNK_BLOCKS: usize = 8;
 
 /// Lower bounds of the squared distances from q to four faces: each face lies in its plane
 /// within the disc of radius r around its centroid, so the distance is at least √(h² + (ℓ − r)₊²)
@@ -194,7 +204,7 @@ mod tests {
             // within it is visited: the bound never exceeds the distance.
             let limit = (d2 * (1.0 + 1e-5) + 1e-12) as f32;
             let mut seen = Vec::new();
-            bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..2, limit, |face| {
+            bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..2, limit, false, |face| {
                 seen.push(face);
                 limit
             });
@@ -205,7 +215,7 @@ mod tests {
             // most points do not visit it.
             if f == 0 {
                 let mut hit = false;
-                bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..1, (0.5 * d2) as f32, |g| {
+                bounds.scan([p.x as f32, p.y as f32, p.z as f32], 0..1, (0.5 * d2) as f32, false, |g| {
                     hit |= g == 0;
                     0.5 * d2 as f32
                 });
@@ -213,5 +223,49 @@ mod tests {
             }
         }
         assert!(useful > 750, "only {useful} of 1000 points bounded usefully");
+    }
+
+    #[test]
+    fn scan_visits_every_face_within_the_limit_across_chunks() {
+        // 70 small faces in one group: 18 blocks, so three chunks, the last one padded.
+        let faces: Vec<(u32, FaceData)> = (0..70u32)
+            .map(|f| {
+                let t = f as f64;
+                let c = Vec3::new((t * 0.61).sin(), (t * 0.37).cos(), (t * 0.23).sin()) * 0.2;
+                let n = crate::face_geometry::safe_normalize(Vec3::new((t * 1.7).cos(), 1.0, (t * 0.9).sin()));
+                let tri = [c, c + Vec3::new(0.01, 0.0, 0.0), c + Vec3::new(0.0, 0.0, 0.01)];
+                (f, face_data(&tri, &n))
+            })
+            .collect();
+        let (bounds, first) = FaceBounds::new(&[faces.len()], |_| faces.iter().copied());
+        assert_eq!(first, [0, 18]);
+        // Each face's bound alone (a group of its own).
+        let alone = |f: usize, q: [f32; 3]| {
+            let (one, _) = FaceBounds::new(&[1], |_| std::iter::once(faces[f]));
+            lower_bounds2(q.map(f32x4::splat), &one.blocks[0].comp).to_array()[0]
+        };
+        for i in 0..40 {
+            let t = i as f32;
+            let q = [(t * 0.3).sin() * 0.25, (t * 0.7).cos() * 0.25, (t * 0.11).sin() * 0.25];
+            let lbs: Vec<f32> = (0..faces.len()).map(|f| alone(f, q)).collect();
+            let mut sorted = lbs.clone();
+            sorted.sort_by(f32::total_cmp);
+            let limit = sorted[sorted.len() / 3];
+            let expected: Vec<usize> = (0..faces.len()).filter(|&f| lbs[f] <= limit).collect();
+            for lowest_first in [false, true] {
+                let mut seen = Vec::new();
+                bounds.scan(q, 0..18, limit, lowest_first, |f| {
+                    seen.push(f);
+                    limit
+                });
+                if lowest_first {
+                    // The first chunk's (faces 0..32) lowest bound comes first.
+                    let low = (0..32).filter(|&f| lbs[f] <= limit).min_by(|&a, &b| lbs[a].total_cmp(&lbs[b]));
+                    assert_eq!(seen.first().copied(), low, "point {i}");
+                }
+                seen.sort_unstable();
+                assert_eq!(seen, expected, "point {i}, lowest first {lowest_first}");
+            }
+        }
     }
 }
