@@ -262,9 +262,9 @@ impl BodyQuery {
                     // The previous point's answer when it was in the same cell: nearby, so
                     // probably near this point's answer too.
                     let previous = (cell == *last_cell && *last_face != usize::MAX).then_some(*last_face);
-                    let face = self.grid_search(p, &mut s.0.stamp, tick, max_dist, hint, previous);
-                    (*last_cell, *last_face) = (cell, face.unwrap_or(usize::MAX));
-                    face.map(|f| self.on_face(p, f))
+                    let hit = self.grid_search(p, &mut s.0.stamp, tick, max_dist, hint, previous);
+                    (*last_cell, *last_face) = (cell, hit.map_or(usize::MAX, |h| h.face));
+                    hit.map(|h| self.answer(p, &h))
                 },
             )
             .collect();
@@ -343,16 +343,23 @@ impl BodyQuery {
         with_stamps(|s| {
             let tick = s.next(self.faces.len());
             // Unbounded search always finds a face (the mesh is not empty).
-            self.on_face(p, self.grid_search(p, &mut s.stamp, tick, f64::INFINITY, None, None).unwrap_or(0))
+            match self.grid_search(p, &mut s.stamp, tick, f64::INFINITY, None, None) {
+                Some(hit) => self.answer(p, &hit),
+                None => self.on_face(p, 0),
+            }
         })
     }
 
     /// Exact closest point on face f with the feature's pseudo-normal sign.
     fn on_face(&self, p: &Vec3, f: usize) -> ClosestPoint {
-        // The corners from the per-face copy the search has just read (same values as through
-        // `faces` and `positions`, one cache line instead of four).
+        self.answer(p, &self.hit(p, f).1)
+    }
+
+    /// The answer for `p` from its closest point on a face (as a search found it: the weights
+    /// and the feature are not computed again), with the feature's pseudo-normal sign.
+    fn answer(&self, p: &Vec3, hit: &Hit) -> ClosestPoint {
+        let Hit { face: f, bary, feature } = *hit;
         let [a, b, c] = self.grid.tris[f];
-        let (bary, feature) = closest_point_on_triangle(p, &a, &b, &c);
         let point = a * bary[0] + b * bary[1] + c * bary[2];
         let normal = match feature {
             TriangleFeature::Face => self.face_normal[f],
@@ -382,7 +389,8 @@ impl BodyQuery {
         safe_normalize(sum)
     }
 
-    /// Exact closest face within `max_dist` (unbounded when infinite); `None` if there is none.
+    /// Exact closest face within `max_dist` (unbounded when infinite), with the closest point
+    /// there; `None` if there is none.
     /// `hint`: a face that gives a first upper bound (see [`BodyQuery::closest_many_hinted`]);
     /// `previous`: another (the answer of a point nearby), for the BVH's search.
     fn grid_search(
@@ -393,7 +401,7 @@ impl BodyQuery {
         max_dist: f64,
         hint: Option<usize>,
         previous: Option<usize>,
-    ) -> Option<usize> {
+    ) -> Option<Hit> {
         let g = &self.grid;
         let home = g.cell_of(p);
         let home_index = g.index(home);
@@ -403,52 +411,51 @@ impl BodyQuery {
         if (g.level[home_index] > GRID_LEVELS || g.outside_distance2(p) > far * far)
             && max_dist > far.max(BOUNDED_GRID_CELLS * g.cell)
         {
-            let cell_hint = g.hint[home_index] as usize;
-            let (mut face, mut d2) = (cell_hint, self.face_distance2(p, cell_hint));
+            let (mut d2, mut start) = self.hit(p, g.hint[home_index] as usize);
             for h in [hint, previous].into_iter().flatten() {
-                let hd2 = self.face_distance2(p, h);
-                if closer(hd2, h, d2, face) {
-                    (face, d2) = (h, hd2);
+                let (hd2, hit) = self.hit(p, h);
+                if closer(hd2, h, d2, start.face) {
+                    (d2, start) = (hd2, hit);
                 }
             }
-            return self.bvh_search(p, max_dist, face, d2);
+            return self.bvh_search(p, max_dist, start, d2);
         }
         let mut best_d2 = max_dist * max_dist;
-        let mut best_face = usize::MAX;
+        let mut best = Hit::NONE;
         // Exact test of one face (deduplicated across cells by `stamp`).
-        let mut exact = |f: usize, best_d2: &mut f64, best_face: &mut usize| {
+        let mut exact = |f: usize, best_d2: &mut f64, best: &mut Hit| {
             if stamp[f] == tick {
                 return;
             }
             stamp[f] = tick;
-            let d2 = self.face_distance2(p, f);
-            if closer(d2, f, *best_d2, *best_face) || (*best_face == usize::MAX && !best_d2.is_finite()) {
+            let (d2, hit) = self.hit(p, f);
+            if closer(d2, f, *best_d2, best.face) || (best.face == usize::MAX && !best_d2.is_finite()) {
                 *best_d2 = best_d2.min(d2);
-                *best_face = f;
+                *best = hit;
             }
         };
         // A first bound from the caller's hint, then the home cell (or the cell's hint: a face of
         // the nearest non-empty cell).
         if let Some(h) = hint {
-            exact(h, &mut best_d2, &mut best_face);
+            exact(h, &mut best_d2, &mut best);
         }
         let home_empty = g.start[home_index] == g.start[home_index + 1];
         if home_empty && !best_d2.is_finite() {
-            exact(g.hint[home_index] as usize, &mut best_d2, &mut best_face);
+            exact(g.hint[home_index] as usize, &mut best_d2, &mut best);
         }
         let q = self.relative(p);
         // A cell's faces are tested exactly unless their f32 lower bound rules them out; the home
         // cell's face of lowest bound first: usually the answer or close to it, so that the
         // bounds rule out most of the others.
-        let mut scan = |cell: usize, lowest_first: bool, best_d2: &mut f64, best_face: &mut usize| {
+        let mut scan = |cell: usize, lowest_first: bool, best_d2: &mut f64, best: &mut Hit| {
             let blocks = g.start[cell] as usize..g.start[cell + 1] as usize;
             g.bounds.scan(q, blocks, rejection_limit(*best_d2), lowest_first, |f| {
-                exact(f, best_d2, best_face);
+                exact(f, best_d2, best);
                 rejection_limit(*best_d2)
             });
         };
         if !home_empty {
-            scan(home_index, true, &mut best_d2, &mut best_face);
+            scan(home_index, true, &mut best_d2, &mut best);
         }
         if !best_d2.is_finite() {
             return None;
@@ -465,11 +472,11 @@ impl BodyQuery {
                 break;
             }
             g.for_ring_within(p, home, ring, best_d2 * (1.0 + TIE), |cell| {
-                scan(g.index(cell), false, &mut best_d2, &mut best_face);
+                scan(g.index(cell), false, &mut best_d2, &mut best);
                 best_d2 * (1.0 + TIE)
             });
         }
-        (best_face != usize::MAX).then_some(best_face)
+        (best.face != usize::MAX).then_some(best)
     }
 
     /// The BVH of far queries, built on first need (about 5 ms for 30k faces), with its leaves'
@@ -490,33 +497,49 @@ impl BodyQuery {
         [q.x as f32, q.y as f32, q.z as f32]
     }
 
-    /// Squared distance from p to face f.
-    fn face_distance2(&self, p: &Vec3, f: usize) -> f64 {
-        triangle_distance2(p, &self.grid.tris[f])
+    /// Squared distance from p to face f, and p's closest point there.
+    fn hit(&self, p: &Vec3, f: usize) -> (f64, Hit) {
+        // The corners from the per-face copy (the same values as through `faces` and
+        // `positions`, one cache line instead of four).
+        let (d2, bary, feature) = triangle_closest(p, &self.grid.tris[f]);
+        (d2, Hit { face: f, bary, feature })
     }
 
-    /// Exact closest point within `max_dist` through the BVH, starting from face `hint` (at
-    /// squared distance `hint_d2`) when that is within `max_dist`.
-    fn bvh_search(&self, p: &Vec3, max_dist: f64, hint: usize, hint_d2: f64) -> Option<usize> {
+    /// Exact closest point within `max_dist` through the BVH, starting from `start` (at squared
+    /// distance `start_d2`) when that is within `max_dist`.
+    fn bvh_search(&self, p: &Vec3, max_dist: f64, start: Hit, start_d2: f64) -> Option<Hit> {
         let max_d2 = max_dist * max_dist;
-        let (mut best_d2, mut best_face) = if hint_d2 <= max_d2 { (hint_d2, hint) } else { (max_d2, usize::MAX) };
+        let (mut best_d2, mut best) = if start_d2 <= max_d2 { (start_d2, start) } else { (max_d2, Hit::NONE) };
         let far = self.far_index();
         let q = self.relative(p);
         far.bvh.nearest(&(p - self.origin), best_d2, |slots| {
             let first = far.leaf_block[slots.start] as usize;
             let blocks = first..first + slots.len().div_ceil(LANES);
             far.bounds.scan(q, blocks, rejection_limit(best_d2), false, |f| {
-                let d2 = self.face_distance2(p, f);
-                if closer(d2, f, best_d2, best_face) {
+                let (d2, hit) = self.hit(p, f);
+                if closer(d2, f, best_d2, best.face) {
                     best_d2 = best_d2.min(d2);
-                    best_face = f;
+                    best = hit;
                 }
                 rejection_limit(best_d2)
             });
             best_d2
         });
-        (best_face != usize::MAX).then_some(best_face)
+        (best.face != usize::MAX).then_some(best)
     }
+}
+
+/// A face a search found and the closest point there (its barycentric weights and feature).
+#[derive(Clone, Copy)]
+struct Hit {
+    face: usize,
+    bary: [f64; 3],
+    feature: TriangleFeature,
+}
+
+impl Hit {
+    /// Nothing found yet.
+    const NONE: Hit = Hit { face: usize::MAX, bary: [0.0; 3], feature: TriangleFeature::Face };
 }
 
 /// Points searched at least per rayon job (under one take of a thread's stamps).
@@ -646,10 +669,17 @@ impl FarIndex {
     }
 }
 
-/// Squared distance from p to the triangle with corners `t`.
+/// Squared distance from p to the triangle with corners `t` (for the tests' brute force).
+#[cfg(test)]
 pub(crate) fn triangle_distance2(p: &Vec3, t: &[Vec3; 3]) -> f64 {
-    let (w, _) = closest_point_on_triangle(p, &t[0], &t[1], &t[2]);
-    (t[0] * w[0] + t[1] * w[1] + t[2] * w[2] - p).norm_squared()
+    triangle_closest(p, t).0
+}
+
+/// Squared distance from p to the triangle with corners `t`, and the barycentric weights and
+/// feature of p's closest point there.
+fn triangle_closest(p: &Vec3, t: &[Vec3; 3]) -> (f64, [f64; 3], TriangleFeature) {
+    let (w, feature) = closest_point_on_triangle(p, &t[0], &t[1], &t[2]);
+    ((t[0] * w[0] + t[1] * w[1] + t[2] * w[2] - p).norm_squared(), w, feature)
 }
 
 /// Relative tolerance on squared distances under which two faces are equally close.
