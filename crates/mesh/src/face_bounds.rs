@@ -110,7 +110,7 @@ impl FaceBounds {
     ) {
         let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
         for chunk in self.blocks[blocks].chunks(CHUNK_BLOCKS) {
-            let mut lb = [0.0f32; CHUNK_BLOCKS * LANES];
+            let mut lb = [0.0f32; CHUNK_FACES];
             let mut mask = 0u32;
             let within = f32x4::splat(limit);
             for (i, b) in chunk.iter().enumerate() {
@@ -150,6 +150,9 @@ impl FaceBounds {
 /// fewer instructions than 16 (whose larger buffer of bounds is zeroed at every scan) and
 /// fewer mispredicted branches than 4.
 const CHUNK_BLOCKS: usize = 8;
+
+/// Faces bounded together by [`FaceBounds::scan`].
+pub(crate) const CHUNK_FACES: usize = CHUNK_BLOCKS * LANES;
 
 /// Lower bounds of the squared distances from q to four faces: each face lies in its plane
 /// within the disc of radius r around its centroid, so the distance is at least √(h² + (ℓ − r)₊²)

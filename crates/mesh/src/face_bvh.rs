@@ -4,9 +4,12 @@ use wide::f32x4;
 
 use crate::Vec3;
 
-/// Faces per leaf at most: with four children a node, 8 measured best (band points 5,368
-/// instructions a point, against 5,700 with 4 and 5,511 with 16; cachegrind, 2026-12-15).
-const LEAF_SIZE: usize = 8;
+/// Faces per leaf at most: one chunk of [`crate::face_bounds::FaceBounds::scan`], whose
+/// bounds are computed together. Since scans work by chunks, 32 measured best (paired example
+/// runs, the fastest of seven: long skirt 5.65 → 4.86 ms, t-shirt 4.87 → 4.49, band 5.54 →
+/// 5.20 against 8; 24 alike; 16 and 64 slower; 2026-12-15). Before, 8 had beaten 4 and 16.
+const LEAF_SIZE: usize = 32;
+const _: () = assert!(LEAF_SIZE <= crate::face_bounds::CHUNK_FACES);
 
 /// Children per node: a node's four boxes are tested as one SSE vector.
 const WIDTH: usize = 4;
