@@ -110,35 +110,39 @@ impl FaceBounds {
     ) {
         let q = [f32x4::splat(q[0]), f32x4::splat(q[1]), f32x4::splat(q[2])];
         for chunk in self.blocks[blocks].chunks(CHUNK_BLOCKS) {
-            let mut lb = [0.0f32; CHUNK_FACES];
+            // The bounds, and the lanes within the limit (block i's in bits 4i..4i + 4).
+            let mut lb = [f32x4::ZERO; CHUNK_BLOCKS];
             let mut mask = 0u32;
-            let within = f32x4::splat(limit);
-            for (i, b) in chunk.iter().enumerate() {
-                let l = lower_bounds2(q, &b.comp);
-                mask |= l.simd_le(within).to_bitmask() << (i * LANES);
-                lb[i * LANES..(i + 1) * LANES].copy_from_slice(&l.to_array());
+            let splat = f32x4::splat(limit);
+            for (i, (l, b)) in lb.iter_mut().zip(chunk).enumerate() {
+                *l = lower_bounds2(q, &b.comp);
+                mask |= l.simd_le(splat).to_bitmask() << (i * LANES);
             }
+            let lb = &lb[..chunk.len()];
+            let within = |limit: f32| {
+                let limit = f32x4::splat(limit);
+                lb.iter().enumerate().fold(0u32, |m, (i, l)| m | (l.simd_le(limit).to_bitmask() << (i * LANES)))
+            };
             let face = |k: usize| chunk[k / LANES].face[k % LANES];
             if lowest_first && mask != 0 {
-                let mut rest = mask;
-                let mut low = mask.trailing_zeros() as usize;
-                while rest != 0 {
-                    let k = rest.trailing_zeros() as usize;
-                    rest &= rest - 1;
-                    if lb[k] < lb[low] {
-                        low = k;
-                    }
+                // The lowest bound of the chunk (a padding lane's is never below a face's), found
+                // without a branch on the data, then its first lane.
+                let low = lb.iter().fold(f32x4::splat(f32::INFINITY), |m, &l| m.fast_min(l)).to_array();
+                let low = f32x4::splat(low[0].min(low[1]).min(low[2].min(low[3])));
+                let first =
+                    lb.iter().enumerate().fold(0u32, |m, (i, l)| m | (l.simd_eq(low).to_bitmask() << (i * LANES)));
+                let k = first.trailing_zeros() as usize;
+                if face(k) != PAD {
+                    limit = visit(face(k) as usize);
                 }
-                mask &= !(1u32 << low);
-                if face(low) != PAD {
-                    limit = visit(face(low) as usize);
-                }
+                // The others against the limit as it now is: most drop out here, in one step.
+                mask &= within(limit) & !(1u32 << k);
             }
             while mask != 0 {
                 let k = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
                 // The limit may have shrunk since the chunk was bounded.
-                if lb[k] <= limit && face(k) != PAD {
+                if lb[k / LANES].to_array()[k % LANES] <= limit && face(k) != PAD {
                     limit = visit(face(k) as usize);
                 }
             }
