@@ -98,7 +98,7 @@ impl FaceBounds {
     ///
     /// A chunk's bounds are all computed before any of its faces is visited: free of branches,
     /// so they overlap in the pipeline, and one loop over the chunk's candidates replaces a
-    /// branch per block (10k points near a body 4.2 → 3.7 ms, see README's body-query section).
+    /// branch per block (what that gained: README, body queries, the fourth session).
     #[inline]
     pub(crate) fn scan(
         &self,
