@@ -731,22 +731,32 @@ impl Grid {
             hint: Vec::new(),
             level: Vec::new(),
         };
-        // (cell, face) for each cell that a face's box overlaps, in face order.
+        // (cell, face) for each cell that a face's box overlaps, in face order: plain loops over
+        // chunks of faces, then the chunks joined (nested iterator adaptors cost about 160
+        // instructions a pair, a fifth of a build).
         let g = &grid;
-        let pairs: Vec<(u32, u32)> = g
+        const FACES_PER_JOB: usize = 4096;
+        let parts: Vec<Vec<(u32, u32)>> = g
             .tris
-            .par_iter()
+            .par_chunks(FACES_PER_JOB)
             .enumerate()
-            .with_min_len(4096)
-            .flat_map_iter(|(f, tri)| {
-                let (a, b) = bounding_box(tri);
-                let (ca, cb) = (g.cell_of(&a), g.cell_of(&b));
-                (ca[2]..=cb[2]).flat_map(move |z| {
-                    (ca[1]..=cb[1])
-                        .flat_map(move |y| (ca[0]..=cb[0]).map(move |x| (g.index([x, y, z]) as u32, f as u32)))
-                })
+            .map(|(job, tris)| {
+                let mut out = Vec::with_capacity(tris.len() * 4);
+                for (i, tri) in tris.iter().enumerate() {
+                    let f = (job * FACES_PER_JOB + i) as u32;
+                    let (a, b) = bounding_box(tri);
+                    let (ca, cb) = (g.cell_of(&a), g.cell_of(&b));
+                    for z in ca[2]..=cb[2] {
+                        for y in ca[1]..=cb[1] {
+                            let row = g.index([0, y, z]);
+                            out.extend((ca[0]..=cb[0]).map(|x| ((row + x) as u32, f)));
+                        }
+                    }
+                }
+                out
             })
             .collect();
+        let pairs = parts.concat();
         for &(c, _) in &pairs {
             grid.start[c as usize + 1] += 1;
         }
