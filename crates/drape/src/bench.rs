@@ -16,6 +16,10 @@ pub struct BenchRow {
     pub vertices: usize,
     pub runs: usize,
     pub median_ms: BTreeMap<String, f64>,
+    /// The fastest of the runs, where a bench reports it: on a machine shared with other work
+    /// the medians move with the other load, the fastest run much less.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub fastest_ms: BTreeMap<String, f64>,
     /// What else describes the case (handles, body size, ...).
     pub info: BTreeMap<String, f64>,
 }
@@ -90,7 +94,7 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
             ("n_steps".to_string(), cfg.n_steps as f64),
             ("body_vertices".to_string(), scene.body_target.n_vertices() as f64),
         ]);
-        rows.push(BenchRow { vertices: n, runs: runs.max(1), median_ms, info });
+        rows.push(BenchRow { vertices: n, runs: runs.max(1), median_ms, fastest_ms: BTreeMap::new(), info });
     }
     Ok(rows)
 }
@@ -176,6 +180,7 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
     Ok(vec![BenchRow {
         vertices: points,
         runs: runs.max(1),
+        fastest_ms: t.iter().map(|(k, v)| (k.to_string(), v.iter().copied().fold(f64::INFINITY, f64::min))).collect(),
         median_ms: t.into_iter().map(|(k, v)| (k.to_string(), median(v))).collect(),
         info: BTreeMap::from([
             ("body_vertices".into(), body.n_vertices() as f64),
@@ -224,6 +229,7 @@ pub fn bench_losses(sizes: &[usize], runs: usize) -> Result<Vec<BenchRow>, Drape
             rows.push(BenchRow {
                 vertices: n,
                 runs: runs.max(1),
+                fastest_ms: BTreeMap::new(),
                 median_ms: BTreeMap::from([
                     ("setup".to_string(), median(setup)),
                     ("forward".to_string(), median(forward)),
@@ -307,6 +313,7 @@ pub fn bench_pen(
         rows.push(BenchRow {
             vertices: n,
             runs: runs.max(1),
+            fastest_ms: BTreeMap::new(),
             median_ms: t.into_iter().map(|(k, v)| (k.to_string(), median(v))).collect(),
             info: BTreeMap::from([
                 ("actual_vertices".into(), g.mesh.n_vertices() as f64),
@@ -316,4 +323,22 @@ pub fn bench_pen(
         });
     }
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn query_bench_reports_a_fastest_run_no_slower_than_the_median() {
+        let rows = bench_query(300, 1000, 3).expect("bench");
+        let row = &rows[0];
+        assert_eq!(row.runs, 3);
+        assert!(row.median_ms.contains_key("near_grid") && row.median_ms.contains_key("build"));
+        assert_eq!(row.fastest_ms.keys().collect::<Vec<_>>(), row.median_ms.keys().collect::<Vec<_>>());
+        for (k, &m) in &row.median_ms {
+            let f = row.fastest_ms[k];
+            assert!(f.is_finite() && f >= 0.0 && f <= m, "{k}: fastest {f} ms, median {m} ms");
+        }
+    }
 }
