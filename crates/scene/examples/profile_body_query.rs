@@ -7,8 +7,9 @@
 //! ```
 //! MODE: `near` (within 1 cm along vertex normals), `surf` (within 1 cm above random points of
 //! faces), `band` (2 cm inside to 5 cm outside along vertex normals), `scene:DIR` (a scene's
-//! garment vertices against its template body), `build` (builds the query and its BVH REPS
-//! times), `new` (times `BodyQuery::new` alone), `dump` (prints a hash of the answers for band
+//! garment vertices against its template body), `near:DIR` (times `BodyQuery::near` over the
+//! scene's template body around its garment, 5 cm margin: what ARAP builds each step), `build`
+//! (builds the query and its BVH REPS times), `new` (times `BodyQuery::new` alone), `dump` (prints a hash of the answers for band
 //! points, their copies scaled out and in, and a search bounded to 2 cm: equal hashes mean
 //! bit-identical answers). Instructions per point, free of the machine's noise: the difference
 //! of two cachegrind runs with REPS 1 and 3, divided by 20,000 (with `RAYON_NUM_THREADS=1`).
@@ -39,7 +40,7 @@ fn main() {
             }
         })
         .collect();
-    let (body, pts) = match mode.strip_prefix("scene:") {
+    let (body, pts) = match mode.strip_prefix("scene:").or(mode.strip_prefix("near:")) {
         Some(dir) => {
             let read =
                 |name: &str| gensim_mesh::read_obj(&std::path::Path::new(dir).join(name)).expect("profiling setup");
@@ -47,6 +48,13 @@ fn main() {
         }
         None => (body, pts),
     };
+    if mode.starts_with("near:") {
+        // What motion-aware ARAP builds at each step: the query over the body near the garment.
+        time_runs(&mode, reps, || {
+            std::hint::black_box(gensim_mesh::BodyQuery::near(&body, &pts, 0.05).expect("profiling setup"));
+        });
+        return;
+    }
     if mode == "new" {
         time_runs(&mode, reps, || {
             std::hint::black_box(gensim_mesh::BodyQuery::new(&body).expect("profiling setup"));
