@@ -9,10 +9,11 @@
 //! faces), `band` (2 cm inside to 5 cm outside along vertex normals), `scene:DIR` (a scene's
 //! garment vertices against its template body), `near:DIR` (times `BodyQuery::near` over the
 //! scene's template body around its garment, 5 cm margin: what ARAP builds each step), `build`
-//! (builds the query and its BVH REPS times), `new` (times `BodyQuery::new` alone), `dump` (prints a hash of the answers for band
-//! points, their copies scaled out and in, and a search bounded to 2 cm: equal hashes mean
-//! bit-identical answers). Instructions per point, free of the machine's noise: the difference
-//! of two cachegrind runs with REPS 1 and 3, divided by 20,000 (with `RAYON_NUM_THREADS=1`).
+//! (builds the query and its BVH REPS times), `new` (times `BodyQuery::new` alone), `dump`
+//! (prints a hash of the answers for band points, their copies scaled out and in, and a search
+//! bounded to 2 cm: equal hashes mean bit-identical answers). Instructions per point, free of
+//! the machine's noise: the difference of two cachegrind runs with REPS 1 and 3, divided by
+//! 20,000 (with `RAYON_NUM_THREADS=1`).
 
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
