@@ -205,7 +205,7 @@ impl BodyQuery {
 
     /// Closest points for many points, in parallel. Errors on a non-finite point.
     pub fn closest_many(&self, points: &[Vec3]) -> Result<Vec<ClosestPoint>, MeshError> {
-        Ok(self.unwrap_found(self.search_many(points, f64::INFINITY)?, points))
+        self.closest_many_from(points, None)
     }
 
     /// [`BodyQuery::closest_many`] with a face per point that is probably near its answer (the
@@ -218,31 +218,36 @@ impl BodyQuery {
         if hints.len() != points.len() {
             return Err(MeshError::HintCount { points: points.len(), hints: hints.len() });
         }
-        let hints = self.cull.is_none().then_some(hints);
-        Ok(self.unwrap_found(self.search_many_hinted(points, f64::INFINITY, hints)?, points))
+        self.closest_many_from(points, self.cull.is_none().then_some(hints))
     }
 
-    /// The answers of an unbounded search, which always finds a face (the mesh is not empty).
-    fn unwrap_found(&self, found: Vec<Option<ClosestPoint>>, points: &[Vec3]) -> Vec<ClosestPoint> {
-        found
-            .into_par_iter()
-            .zip(points)
-            .with_min_len(1024)
-            .map(|(c, p)| c.unwrap_or_else(|| self.on_face(p, 0)))
-            .collect()
+    /// The unbounded searches' answers (which always find a face: the mesh is not empty), those
+    /// a culled query cannot vouch for answered again by the whole body.
+    fn closest_many_from(&self, points: &[Vec3], hints: Option<&[u32]>) -> Result<Vec<ClosestPoint>, MeshError> {
+        let mut out = self.answers(points, f64::INFINITY, hints, |p, hit| match hit {
+            Some(h) => self.answer(p, h),
+            None => self.on_face(p, 0),
+        })?;
+        let redo = self.unvouched(points, f64::INFINITY, |i| Some(out[i].signed_distance.abs()));
+        if !redo.is_empty() {
+            let again = self.full()?.closest_many(&redo.iter().map(|&i| points[i]).collect::<Vec<_>>())?;
+            for (i, a) in redo.into_iter().zip(again) {
+                out[i] = a;
+            }
+        }
+        Ok(out)
     }
 
-    fn search_many(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
-        self.search_many_hinted(points, max_dist, None)
-    }
-
-    /// Parallel grid searches in grid-cell order, each rayon job under its thread's stamps.
-    fn search_many_hinted(
+    /// Parallel grid searches in grid-cell order, each rayon job under its thread's stamps; then
+    /// `make(point, hit)` in the caller's order makes each point's answer (in parallel), so the
+    /// answers are built once, where they are returned.
+    fn answers<T: Send>(
         &self,
         points: &[Vec3],
         max_dist: f64,
         hints: Option<&[u32]>,
-    ) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
+        make: impl Fn(&Vec3, &Option<Hit>) -> T + Sync,
+    ) -> Result<Vec<T>, MeshError> {
         check_queries(points)?;
         // Visit the points in grid-cell order (z-slabs, then rows): neighbouring queries touch the
         // same cells and faces, so the cell lists stay in cache whatever order the caller uses.
@@ -250,7 +255,7 @@ impl BodyQuery {
         let cells: Vec<u32> = points.par_iter().with_min_len(1024).map(|p| g.index(g.cell_of(p)) as u32).collect();
         let order = cell_order(&cells, g.dims.iter().product());
         // Each rayon job of points runs under its thread's stamps (see `Stamps`).
-        let answers: Vec<Option<ClosestPoint>> = order
+        let hits: Vec<Option<Hit>> = order
             .par_iter()
             .with_min_len(STAMP_CHUNK)
             .map_init(
@@ -264,7 +269,7 @@ impl BodyQuery {
                     let previous = (cell == *last_cell && *last_face != usize::MAX).then_some(*last_face);
                     let hit = self.grid_search(p, &mut s.0.stamp, tick, max_dist, hint, previous);
                     (*last_cell, *last_face) = (cell, hit.map_or(usize::MAX, |h| h.face));
-                    hit.map(|h| self.answer(p, &h))
+                    hit
                 },
             )
             .collect();
@@ -273,26 +278,32 @@ impl BodyQuery {
         for (k, &(_, i)) in order.iter().enumerate() {
             at[i as usize] = k as u32;
         }
-        let mut out: Vec<Option<ClosestPoint>> =
-            at.par_iter().with_min_len(1024).map(|&k| answers[k as usize]).collect();
-        if self.cull.is_some() {
-            let redo: Vec<usize> = (0..points.len())
-                .filter(|&i| !self.vouched(&points[i], out[i].map(|c| c.signed_distance.abs()), max_dist))
-                .collect();
-            if !redo.is_empty() {
-                let again = self.full()?.search_many(&redo.iter().map(|&i| points[i]).collect::<Vec<_>>(), max_dist)?;
-                for (i, a) in redo.into_iter().zip(again) {
-                    out[i] = a;
-                }
-            }
+        Ok(at.par_iter().zip(points).with_min_len(1024).map(|(&k, p)| make(p, &hits[k as usize])).collect())
+    }
+
+    /// The points whose answers (`found(i)`: point i's distance, `None` when nothing was found
+    /// within `max_dist`) a culled query cannot vouch for; none when not culled.
+    fn unvouched(&self, points: &[Vec3], max_dist: f64, found: impl Fn(usize) -> Option<f64>) -> Vec<usize> {
+        if self.cull.is_none() {
+            return Vec::new();
         }
-        Ok(out)
+        (0..points.len()).filter(|&i| !self.vouched(&points[i], found(i), max_dist)).collect()
     }
 
     /// Closest points for the points within `max_dist` of the surface (exact), `None` for the
     /// others. Much cheaper than [`BodyQuery::closest_many`] for points far from the body.
     pub fn closest_many_within(&self, points: &[Vec3], max_dist: f64) -> Result<Vec<Option<ClosestPoint>>, MeshError> {
-        self.search_many(points, if max_dist.is_nan() { 0.0 } else { max_dist.max(0.0) })
+        let max_dist = if max_dist.is_nan() { 0.0 } else { max_dist.max(0.0) };
+        let mut out = self.answers(points, max_dist, None, |p, hit| hit.as_ref().map(|h| self.answer(p, h)))?;
+        let redo = self.unvouched(points, max_dist, |i| out[i].map(|c| c.signed_distance.abs()));
+        if !redo.is_empty() {
+            let again =
+                self.full()?.closest_many_within(&redo.iter().map(|&i| points[i]).collect::<Vec<_>>(), max_dist)?;
+            for (i, a) in redo.into_iter().zip(again) {
+                out[i] = a;
+            }
+        }
+        Ok(out)
     }
 
     /// Inside test (pseudo-normal sign of the closest feature).
