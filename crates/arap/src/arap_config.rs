@@ -65,17 +65,14 @@ impl ArapConfig {
     }
 
     pub fn validate(&self) -> Result<(), ArapError> {
-        if !(self.follow_weight.is_finite() && (0.0..=1e6).contains(&self.follow_weight))
-            || !(self.follow_band_m.is_finite() && (0.0..=1.0).contains(&self.follow_band_m))
-        {
+        // (A range holds no NaN and no infinity.)
+        if !(0.0..=1e6).contains(&self.follow_weight) || !(0.0..=1.0).contains(&self.follow_band_m) {
             return Err(ArapError::Config(format!(
                 "follow_weight = {} must be in 0..=1e6 and follow_band_m = {} in 0..=1",
                 self.follow_weight, self.follow_band_m
             )));
         }
-        if !(self.contact_weight.is_finite() && (0.0..=1e6).contains(&self.contact_weight))
-            || !(self.contact_margin_m.is_finite() && (0.0..=0.05).contains(&self.contact_margin_m))
-        {
+        if !(0.0..=1e6).contains(&self.contact_weight) || !(0.0..=0.05).contains(&self.contact_margin_m) {
             return Err(ArapError::Config(format!(
                 "contact_weight = {} must be in 0..=1e6 and contact_margin_m = {} in 0..=0.05",
                 self.contact_weight, self.contact_margin_m

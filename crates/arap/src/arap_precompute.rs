@@ -100,10 +100,7 @@ pub fn arap_precompute_with(rest: &TriMesh, handles: &[u32], follow: &[(u32, f64
     }
     // Rigid groups: components without a handle, anchored to the component of the nearest handle.
     let mut rigid_groups = Vec::new();
-    for c in 0..n_comp {
-        if comp_has_handle[c] {
-            continue;
-        }
+    for (c, _) in comp_has_handle.iter().enumerate().filter(|(_, has)| !**has) {
         let vertices: Vec<u32> = (0..n as u32).filter(|&v| label[v as usize] as usize == c).collect();
         let centre = vertices.iter().map(|&v| rest.positions[v as usize]).sum::<Vec3>() / vertices.len() as f64;
         let nearest = handle_list
@@ -121,9 +118,9 @@ pub fn arap_precompute_with(rest: &TriMesh, handles: &[u32], follow: &[(u32, f64
         rigid_groups.push(RigidGroup { vertices, anchor });
     }
     let mut free = Vec::new();
-    for v in 0..n {
-        if let Role::Free(_) = roles[v] {
-            roles[v] = Role::Free(free.len() as u32);
+    for (v, role) in roles.iter_mut().enumerate() {
+        if let Role::Free(_) = role {
+            *role = Role::Free(free.len() as u32);
             free.push(v as u32);
         }
     }

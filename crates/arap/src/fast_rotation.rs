@@ -16,7 +16,7 @@ pub fn closest_rotation(a: &Matrix3<f64>, q: &mut UnitQuaternion<f64>, max_itera
         }
         omega /= dot.abs() + 1e-9;
         let w = omega.norm();
-        if !(w > 1e-9) {
+        if w.is_nan() || w <= 1e-9 {
             break;
         }
         *q = UnitQuaternion::from_scaled_axis(omega) * *q;

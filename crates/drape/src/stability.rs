@@ -26,6 +26,9 @@ impl StabilityRow {
     }
 }
 
+/// Makes one case's scene.
+type SceneMaker = Box<dyn Fn() -> Result<Scene, DrapeError>>;
+
 /// The stability suite: extreme fabrics, poses and bodies, broken garments, a very large
 /// garment and NaN input, each draped by `arap+pen+refine` (K refinement iterations). Every
 /// case must give finite positions or a clear error; a panic is recorded, not propagated.
@@ -33,7 +36,7 @@ impl StabilityRow {
 pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Result<Vec<StabilityRow>, DrapeError> {
     let fabrics = FabricLibrary::embedded();
     let n = if quick { 1000 } else { 3000 };
-    let mut cases: Vec<(String, Box<dyn Fn() -> Result<Scene, DrapeError>>)> = Vec::new();
+    let mut cases: Vec<(String, SceneMaker)> = Vec::new();
     let fab = fabrics.clone();
     cases.push((
         "leather, x100 stiffness".into(),

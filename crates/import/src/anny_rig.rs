@@ -105,8 +105,8 @@ impl AnnyRig {
                 JointAnchor::Cube(g) => {
                     let ranges = groups.get(g).ok_or_else(|| ImportError::Invalid(format!("no vertex group {g}")))?;
                     for &(lo, hi) in ranges {
-                        for v in lo..=hi.min(positions.len().saturating_sub(1)) {
-                            sum += positions[v];
+                        for p in positions.get(lo..=hi.min(positions.len().saturating_sub(1))).into_iter().flatten() {
+                            sum += p;
                             n += 1;
                         }
                     }

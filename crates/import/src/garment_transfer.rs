@@ -58,11 +58,9 @@ fn push_out_and_relax(mesh: &mut TriMesh, q: &BodyQuery) -> Result<(), ImportErr
             break;
         }
         let mut region = touched.clone();
-        for v in 0..n {
-            if touched[v] {
-                for &w in topo.neighbours_of(v) {
-                    region[w as usize] = true;
-                }
+        for (v, _) in touched.iter().enumerate().filter(|(_, t)| **t) {
+            for &w in topo.neighbours_of(v) {
+                region[w as usize] = true;
             }
         }
         for _ in 0..2 {

@@ -62,7 +62,7 @@ mod tests {
     #[test]
     fn bad_lines_are_errors_with_their_line() {
         for bad in ["0 1 2", "7 0 0 0", "x 0 0 0", "0 nan 0 0", "0 a 0 0"] {
-            let err = MakeHumanTarget::parse(bad, "t.target", 3).err().expect("error");
+            let err = MakeHumanTarget::parse(bad, "t.target", 3).expect_err("error");
             assert!(err.to_string().starts_with("t.target:1:"), "{err}");
         }
     }

@@ -1102,7 +1102,7 @@ mod tests {
     fn searches_on_one_thread_across_bodies_agree_with_fresh_ones() {
         // The thread's stamps carry over from one body's searches to another's.
         let (a, b) = (sphere(1.0, 3), sphere(0.5, 5));
-        let (qa, qb) = (BodyQuery::new(&a).unwrap(), BodyQuery::new(&b).unwrap());
+        let (qa, qb) = (BodyQuery::new(&a).expect("sphere"), BodyQuery::new(&b).expect("sphere"));
         let pts: Vec<Vec3> = (0..200)
             .map(|i| Vec3::new((i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.3).sin()))
             .collect();

@@ -59,7 +59,7 @@ pub fn closest_point_on_triangle(p: &Vec3, a: &Vec3, b: &Vec3, c: &Vec3) -> ([f6
         return ([0.0, 1.0 - w, w], TriangleFeature::Edge(0));
     }
     let denom = va + vb + vc;
-    if !(denom.abs() > 1e-300) || !denom.is_finite() {
+    if !denom.is_finite() || denom.abs() <= 1e-300 {
         return degenerate(p, a, b, c);
     }
     let v = vb / denom;

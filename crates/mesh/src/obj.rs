@@ -164,7 +164,8 @@ mod tests {
     #[test]
     fn malformed_files_are_errors() {
         // (input, what must be reported)
-        let cases: &[(&str, fn(&MeshError) -> bool)] = &[
+        type Expect = fn(&MeshError) -> bool;
+        let cases: &[(&str, Expect)] = &[
             ("", |e| matches!(e, MeshError::NoVertices)),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\n", |e| matches!(e, MeshError::NoFaces)),
             ("v 0 0 0\nv 1 0 0\nf 1 2\n", |e| matches!(e, MeshError::MalformedObj { .. })),

@@ -126,12 +126,11 @@ impl GarmentPhysics {
             }
         }
         let (mut num, mut den) = (0.0, 0.0);
-        for i in 0..x.len() {
-            let area = self.vertex_area[i];
-            if self.boundary[i] || area <= 0.0 {
+        for ((&area, &boundary), l) in self.vertex_area.iter().zip(&self.boundary).zip(&lap) {
+            if boundary || area <= 0.0 {
                 continue;
             }
-            let delta = lap[i] / (2.0 * area.max(1e-18));
+            let delta = l / (2.0 * area.max(1e-18));
             num += area * delta.norm_squared();
             den += area;
         }

@@ -54,7 +54,7 @@ pub fn render_views(meshes: &[(&TriMesh, [f64; 3])], views: &[View], size: usize
                 let [wa, wb, wc] = t.map(|i| view.to_camera(&mesh.positions[i as usize]));
                 let n = (wb - wa).cross(&(wc - wa));
                 let nn = n.norm();
-                if !(nn > 0.0) {
+                if nn.is_nan() || nn <= 0.0 {
                     continue;
                 }
                 // Two-sided Lambert plus ambient.

@@ -40,10 +40,10 @@ fn killed_run_resumes_and_finishes() {
     let mut child = train(&cfg, false).spawn().expect("spawn train");
     let t0 = Instant::now();
     loop {
-        if let Ok(Some(s)) = TrainState::load(&out) {
-            if s.epochs_done >= 1 {
-                break;
-            }
+        if let Ok(Some(s)) = TrainState::load(&out)
+            && s.epochs_done >= 1
+        {
+            break;
         }
         assert!(t0.elapsed() < Duration::from_secs(600), "no checkpoint after 10 minutes");
         assert!(child.try_wait().expect("wait").is_none(), "train exited before its first checkpoint");
