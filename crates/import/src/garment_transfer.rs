@@ -1,6 +1,6 @@
-use gensim_mesh::{BodyQuery, Topology, TriMesh, Vec3};
+use gensim_mesh::{BodyQuery, Topology, TriMesh, Vec3, rotation_between};
 use gensim_scene::{Affine, GarmentTemplate, Joint, MIN_CLEARANCE_M, Mannequin, find_pins, push_outside_of};
-use nalgebra::{Matrix3, UnitQuaternion};
+use nalgebra::Matrix3;
 
 use crate::{AnnyBody, ImportError, anny_bone_of};
 
@@ -120,8 +120,7 @@ pub fn transfer_garment(garment: &GarmentTemplate, body: &AnnyBody) -> Result<Ga
             let lambda = ((b1 - a1).norm() / (b0 - a0).norm()).clamp(0.3, 3.0);
             let along = d0 * d0.transpose();
             let scale = along * lambda + (Matrix3::identity() - along) * rho;
-            let align = UnitQuaternion::rotation_between(&d0, &d1).unwrap_or_else(UnitQuaternion::identity);
-            let mm = align.to_rotation_matrix().matrix() * scale;
+            let mm = rotation_between(&d0, &d1).matrix() * scale;
             Ok(Affine { m: mm, t: a1 - mm * a0 })
         })
         .collect::<Result<_, ImportError>>()?;

@@ -1,6 +1,6 @@
-use gensim_mesh::Vec3;
+use gensim_mesh::{Vec3, rotation_between};
 use gensim_scene::{Joint, Pose};
-use nalgebra::{Rotation3, UnitQuaternion};
+use nalgebra::UnitQuaternion;
 
 use crate::{AnnyBody, Bvh, ImportError};
 
@@ -49,17 +49,6 @@ pub fn pose_on_anny(body: &AnnyBody, pose: &Pose) -> Result<(Vec<UnitQuaternion<
     Ok((body.globals_from_locals(&local), t))
 }
 
-fn rotation_between(a: &Vec3, b: &Vec3) -> UnitQuaternion<f64> {
-    UnitQuaternion::rotation_between(a, b).unwrap_or_else(|| {
-        // Opposite vectors: half a turn about any perpendicular axis.
-        let axis = if a.x.abs() < 0.9 { a.cross(&Vec3::x()) } else { a.cross(&Vec3::y()) };
-        UnitQuaternion::from_rotation_matrix(&Rotation3::from_axis_angle(
-            &nalgebra::Unit::new_normalize(axis),
-            std::f64::consts::PI,
-        ))
-    })
-}
-
 fn leg_length(lengths: impl Iterator<Item = f64>) -> f64 {
     lengths.sum()
 }
@@ -87,7 +76,9 @@ pub fn retarget_bvh(body: &AnnyBody, bvh: &Bvh, frame: usize) -> Result<(Vec<Uni
             Some(j) => {
                 let d_anny = (body.tails[b] - body.heads[b]).try_normalize(1e-9);
                 match (d_anny, bvh.rest_direction(j)) {
-                    (Some(da), Some(db)) => g_bvh[j] * rotation_between(&da, &db),
+                    (Some(da), Some(db)) => {
+                        g_bvh[j] * UnitQuaternion::from_rotation_matrix(&rotation_between(&da, &db))
+                    }
                     _ => g_bvh[j],
                 }
             }

@@ -1,7 +1,7 @@
 use std::sync::OnceLock;
 
-use gensim_mesh::{Topology, TriMesh, Vec3};
-use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+use gensim_mesh::{Topology, TriMesh, Vec3, rotation_between};
+use nalgebra::{Matrix3, UnitQuaternion};
 
 use crate::body_field::{BodyField, girth_factors};
 use crate::marching_tetrahedra::marching_tetrahedra;
@@ -115,17 +115,6 @@ impl Mannequin {
         let t = self.bone_transforms(shape, pose)?;
         let positions = self.mesh.positions.iter().enumerate().map(|(v, x)| self.weights.blend(v, x, &t)).collect();
         Ok(self.mesh.with_positions(positions)?)
-    }
-}
-
-/// The rotation taking unit vector `a` to unit vector `b`, robust near 0 and π (nalgebra's
-/// `rotation_between` takes `acos` of a dot product that rounding can push past 1, giving NaN).
-fn rotation_between(a: &Vec3, b: &Vec3) -> Rotation3<f64> {
-    let axis = a.cross(b);
-    let angle = axis.norm().atan2(a.dot(b));
-    match nalgebra::Unit::try_new(axis, 1e-12) {
-        Some(axis) => Rotation3::from_axis_angle(&axis, angle),
-        None => Rotation3::identity(),
     }
 }
 
