@@ -100,7 +100,9 @@ pub fn guard_correction(
     if aligned.len() != n || corrected.len() != n {
         return Err(DrapeError::Invalid("the guard needs one aligned and one corrected position per vertex".into()));
     }
-    let physics = GarmentPhysics::new(&scene.garment, &scene.fabric);
+    // One topology for the scores and the local candidate.
+    let topo = Topology::new(&scene.garment);
+    let physics = GarmentPhysics::with_topology(&scene.garment, &topo, &scene.fabric);
     let w = LossWeights::default();
     let score = |x: &[Vec3], cps: &[SurfaceContact]| {
         let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
@@ -116,7 +118,6 @@ pub fn guard_correction(
     let mut candidates: Vec<(GuardCandidate, Vec<f64>)> =
         GUARD_SCALES.iter().map(|&s| (GuardCandidate::Scaled(s), vec![s; n])).collect();
     if inside_aligned > 0 {
-        let topo = Topology::new(&scene.garment);
         candidates.push((GuardCandidate::Local, local_fraction(&topo, &aligned_cps, GUARD_LOCAL_RINGS)));
     }
     // Scored one after the other: each query already runs on both cores (scoring the candidates

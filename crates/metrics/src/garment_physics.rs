@@ -36,13 +36,18 @@ struct Hinge {
 
 impl GarmentPhysics {
     pub fn new(rest: &TriMesh, fabric: &Fabric) -> Self {
-        let topo = Topology::new(rest);
+        Self::with_topology(rest, &Topology::new(rest), fabric)
+    }
+
+    /// [`GarmentPhysics::new`] with the rest mesh's topology already built (`topo` must be
+    /// `Topology::new(rest)`).
+    pub fn with_topology(rest: &TriMesh, topo: &Topology, fabric: &Fabric) -> Self {
         let r = &rest.positions;
         let areas = face_areas(rest);
         let vertex_area = vertex_areas(rest);
         let weight_n = vertex_area.iter().map(|&a| fabric.density_kg_m2 * a * GRAVITY).collect();
         let rest_length = topo.edges.iter().map(|&[a, b]| (r[a as usize] - r[b as usize]).norm().max(1e-9)).collect();
-        let hinges = interior_edges(rest, &topo)
+        let hinges = interior_edges(rest, topo)
             .iter()
             .map(|h| {
                 let [a, b] = h.edge.map(|i| i as usize);
@@ -67,7 +72,7 @@ impl GarmentPhysics {
             hinges,
             faces: rest.faces.clone(),
             cot: cotan_weights(rest).cot,
-            boundary: boundary_vertices(rest, &topo),
+            boundary: boundary_vertices(rest, topo),
         }
     }
 
