@@ -1,4 +1,4 @@
-use gensim_mesh::{BodyQuery, TriMesh, Vec3};
+use gensim_mesh::{BodyQuery, ClosestPoint, TriMesh, Vec3};
 use nalgebra::Matrix3;
 
 use crate::ArapError;
@@ -31,6 +31,20 @@ pub fn bind_to_body(
     body: &TriMesh,
     query: &BodyQuery,
 ) -> Result<Vec<HandleBinding>, ArapError> {
+    bind_to_body_reusing(garment, vertices, body, query, &[])
+}
+
+/// [`bind_to_body`] that takes a vertex's closest point from `known` (per garment vertex:
+/// answers of `query` found before, `None` where there is none) and queries only the others;
+/// a `known` of another length than the garment's vertices is ignored.
+pub fn bind_to_body_reusing(
+    garment: &TriMesh,
+    vertices: &[u32],
+    body: &TriMesh,
+    query: &BodyQuery,
+    known: &[Option<ClosestPoint>],
+) -> Result<Vec<HandleBinding>, ArapError> {
+    let known = if known.len() == garment.n_vertices() { known } else { &[] };
     let points: Vec<Vec3> = vertices
         .iter()
         .map(|&v| {
@@ -41,7 +55,15 @@ pub fn bind_to_body(
                 .ok_or(ArapError::BadHandle { index: v, n_vertices: garment.n_vertices() })
         })
         .collect::<Result<_, _>>()?;
-    let closest = query.closest_many(&points)?;
+    let found = |v: u32| known.get(v as usize).copied().flatten();
+    let ask: Vec<Vec3> = vertices.iter().zip(&points).filter(|&(&v, _)| found(v).is_none()).map(|(_, p)| *p).collect();
+    let mut asked = query.closest_many(&ask)?.into_iter();
+    let closest: Vec<ClosestPoint> = vertices
+        .iter()
+        .map(|&v| {
+            found(v).or_else(|| asked.next()).ok_or(ArapError::BadHandle { index: v, n_vertices: garment.n_vertices() })
+        })
+        .collect::<Result<_, _>>()?;
     Ok(vertices
         .iter()
         .zip(points.iter().zip(closest))
@@ -85,6 +107,9 @@ mod tests {
         .expect("valid");
         let q = BodyQuery::new(&body).expect("body");
         let b = bind_to_body(&garment, &[0, 1, 2], &body, &q).expect("binds");
+        // Reusing earlier answers (vertex 1's) gives the same bindings.
+        let known = [None, Some(q.closest(&garment.positions[1])), None];
+        assert_eq!(bind_to_body_reusing(&garment, &[0, 1, 2], &body, &q, &known).expect("binds"), b);
         let rest = place_bindings(&b, &body.positions, &body.faces);
         for (p, r) in garment.positions.iter().zip(&rest) {
             assert!((p - r).norm() < 1e-12);

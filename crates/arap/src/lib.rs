@@ -22,7 +22,7 @@ pub use arap_solve::{ArapState, EnergyReport, arap_energy, arap_solve, kabsch};
 pub use body_contact::{CONTACT_REACH_M, CONTACT_STEP_REACH_M, STEP_MOTION_M, detect_contacts, push_out_of_body};
 pub use error::ArapError;
 pub use fast_rotation::{closest_rotation, closest_rotation_svd};
-pub use handle_binding::{HandleBinding, bind_to_body, face_frame, place_bindings};
+pub use handle_binding::{HandleBinding, bind_to_body, bind_to_body_reusing, face_frame, place_bindings};
 pub use lbs_baseline::{lbs_frames, lbs_skinned};
 pub use motion_aware_arap::{
     ArapResult, NOT_ON_BODY_M, PreparedArap, prepare_arap, run_arap, run_arap_with, template_query_margin,

@@ -5,7 +5,7 @@ use nalgebra::UnitQuaternion;
 
 use crate::{
     ArapConfig, ArapData, ArapError, ArapState, CONTACT_REACH_M, CONTACT_STEP_REACH_M, HandleBinding, STEP_MOTION_M,
-    arap_precompute_with, arap_solve, bind_to_body, detect_contacts, kabsch, place_bindings, push_out_of_body,
+    arap_precompute_with, arap_solve, bind_to_body_reusing, detect_contacts, kabsch, place_bindings, push_out_of_body,
 };
 
 /// A garment prepared for motion-aware ARAP against one template body: handle bindings and the
@@ -124,9 +124,10 @@ pub fn prepare_arap(
         Vec::new()
     };
     let data = arap_precompute_with(garment, &handles, &follow)?;
-    let bindings = bind_to_body(garment, &data.handles, body_template, &query)?;
+    // The handles and the followed vertices are within reach: their closest points are known.
+    let bindings = bind_to_body_reusing(garment, &data.handles, body_template, &query, &near)?;
     let follow_vertices: Vec<u32> = data.follow.iter().map(|&(i, _)| data.free[i as usize]).collect();
-    let follow_bindings = bind_to_body(garment, &follow_vertices, body_template, &query)?;
+    let follow_bindings = bind_to_body_reusing(garment, &follow_vertices, body_template, &query, &near)?;
     Ok(PreparedArap {
         data,
         bindings,
