@@ -8,7 +8,9 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
 /// mimalloc keeps freed pages for reuse, where the system allocator returns large blocks to the
-/// kernel and a fresh process page-faults on every tensor buffer (measured in README).
+/// kernel and a fresh process page-faults on every tensor buffer (measured in README). Built
+/// with `no_thp` (workspace `Cargo.toml`): mimalloc's transparent-huge-page advice made a fresh
+/// drape zero 2 MB pages on first touch, and one run in three took 0.3–1 s instead of 0.2 s.
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
