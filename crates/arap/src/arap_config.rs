@@ -49,7 +49,7 @@ impl Default for ArapConfig {
             follow_band_m: 0.05,
             contact_weight: 1.0,
             contact_margin_m: 0.003,
-            contact_every_steps: 2,
+            contact_every_steps: 1,
         }
     }
 }
