@@ -147,8 +147,7 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
                 Some(t) => t,
                 None => pin_targets(scene)?,
             };
-            let device = opts.pen.map(|p| p.device.clone()).unwrap_or_else(gensim_losses::cpu_device);
-            positions = refine(scene, &positions, &targets, &body, &opts.refine, &device)?;
+            positions = refine(scene, &positions, &targets, &body, &opts.refine)?;
             stage_ms.insert("refine".to_string(), ms(t));
         }
     }

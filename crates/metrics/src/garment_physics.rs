@@ -11,27 +11,27 @@ use crate::{BodyContact, GRAVITY, PIN_SCALE_M, PhysicsTerms, boundary_vertices, 
 /// same order.
 #[derive(Debug, Clone)]
 pub struct GarmentPhysics {
-    rest_y: Vec<f64>,
+    pub(crate) rest_y: Vec<f64>,
     /// Per vertex: density × area × g.
-    weight_n: Vec<f64>,
-    vertex_area: Vec<f64>,
-    edges: Vec<[u32; 2]>,
-    rest_length: Vec<f64>,
-    stretch_mean: f64,
-    stretch_std: f64,
+    pub(crate) weight_n: Vec<f64>,
+    pub(crate) vertex_area: Vec<f64>,
+    pub(crate) edges: Vec<[u32; 2]>,
+    pub(crate) rest_length: Vec<f64>,
+    pub(crate) stretch_mean: f64,
+    pub(crate) stretch_std: f64,
     /// Per interior edge: the edge, the opposite vertices, rest (cos, sin) and stiffness.
-    hinges: Vec<Hinge>,
-    faces: Vec<[u32; 3]>,
-    cot: Vec<[f64; 3]>,
-    boundary: Vec<bool>,
+    pub(crate) hinges: Vec<Hinge>,
+    pub(crate) faces: Vec<[u32; 3]>,
+    pub(crate) cot: Vec<[f64; 3]>,
+    pub(crate) boundary: Vec<bool>,
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Hinge {
-    edge: [usize; 2],
-    opposite: [usize; 2],
-    rest_cos_sin: (f64, f64),
-    stiffness: f64,
+pub(crate) struct Hinge {
+    pub(crate) edge: [usize; 2],
+    pub(crate) opposite: [usize; 2],
+    pub(crate) rest_cos_sin: (f64, f64),
+    pub(crate) stiffness: f64,
 }
 
 impl GarmentPhysics {

@@ -7,6 +7,7 @@ mod drape_metrics;
 mod edge_metrics;
 mod garment_physics;
 mod loss_weights;
+mod physics_gradient;
 mod physics_terms;
 mod vertex_distance;
 

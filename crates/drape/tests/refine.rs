@@ -1,0 +1,92 @@
+//! Test-time refinement over several garments, poses and fabrics: it lowers the physics energy
+//! it minimises (more with more iterations), leaves every position finite, keeps the garment's
+//! vertices out of the body as well as its start did (its projection puts back what the soft
+//! collision term lets through), and rejects inputs of the wrong size.
+
+use gensim_drape::{DrapeOptions, RefineConfig, Stages, pin_targets, refine, run_stages};
+use gensim_mesh::{BodyQuery, Vec3};
+use gensim_metrics::{BodyContact, LossWeights, physics_terms};
+use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
+
+fn scene(garment: GarmentType, pose: &str, fabric: &str) -> Scene {
+    let spec = SceneSpec {
+        garment,
+        vertices: 1200,
+        pose: pose.into(),
+        shape: "random".into(),
+        fabric: fabric.into(),
+        seed: 9,
+    };
+    generate_scene(&spec, &FabricLibrary::embedded()).expect("scene")
+}
+
+/// (vertices inside the body, total energy with the default weights against the closest points).
+fn score(scene: &Scene, x: &[Vec3], body: &BodyQuery) -> (usize, f64) {
+    let cps = body.closest_many(x).expect("finite");
+    let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
+    let w = LossWeights::default();
+    let targets = pin_targets(scene).expect("pins");
+    let e = physics_terms(&scene.garment, x, &scene.fabric, &scene.pins, &targets, &contacts, w.collision_margin_m)
+        .total(&w);
+    (cps.iter().filter(|c| c.signed_distance < 0.0).count(), e)
+}
+
+#[test]
+fn refinement_lowers_the_energy_and_stays_out_of_the_body() {
+    for (garment, pose, fabric) in [
+        (GarmentType::SkirtFlared, "walk", "silk"),
+        (GarmentType::Dress, "arms-raised", "cotton"),
+        (GarmentType::Pants, "sit", "leather"),
+    ] {
+        let scene = scene(garment, pose, fabric);
+        let name = garment.name();
+        let start = run_stages(&scene, &DrapeOptions::new(Stages::ARAP, None)).expect("arap").positions;
+        let body = BodyQuery::new(&scene.body_target).expect("body");
+        let targets = pin_targets(&scene).expect("pins");
+        let (inside0, e0) = score(&scene, &start, &body);
+        let mut last = e0;
+        for k in [50, 300] {
+            let cfg = RefineConfig { iterations: k, ..RefineConfig::default() };
+            let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
+            assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())), "{name}: non-finite position");
+            let (inside, e) = score(&scene, &x, &body);
+            assert!(e < last, "{name}, K = {k}: energy {e} not below {last}");
+            // A vertex or two may settle onto the surface from either side; no more.
+            assert!(inside <= inside0 + 2, "{name}, K = {k}: {inside} vertices inside the body, {inside0} before");
+            last = e;
+        }
+        assert!(last < 0.95 * e0, "{name}: 300 iterations took the energy only from {e0} to {last}");
+    }
+}
+
+#[test]
+fn refinement_of_a_stiff_fabric_with_tiny_steps_stays_finite_and_zero_iterations_change_nothing() {
+    let scene = scene(GarmentType::Top, "crouch", "leather");
+    let start = run_stages(&scene, &DrapeOptions::new(Stages::LBS, None)).expect("lbs").positions;
+    let body = BodyQuery::new(&scene.body_target).expect("body");
+    let targets = pin_targets(&scene).expect("pins");
+    let none = refine(&scene, &start, &targets, &body, &RefineConfig { iterations: 0, ..RefineConfig::default() })
+        .expect("refine");
+    assert_eq!(none, start);
+    let cfg =
+        RefineConfig { iterations: 40, step_m: 1e-9, contact_every: 1, project_out: false, ..RefineConfig::default() };
+    let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
+    let moved = x.iter().zip(&start).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    assert!(moved.is_finite() && moved < 1e-6, "a 1 nm step moved a vertex {moved} m");
+    // With the projection the same tiny steps put what LBS left inside the body back on it.
+    let (inside0, _) = score(&scene, &start, &body);
+    let x = refine(&scene, &start, &targets, &body, &RefineConfig { project_out: true, ..cfg }).expect("refine");
+    let (inside, _) = score(&scene, &x, &body);
+    assert!(inside0 > 20 && inside * 4 < inside0, "{inside0} vertices inside the body before, {inside} after");
+}
+
+#[test]
+fn refinement_rejects_inputs_of_the_wrong_size() {
+    let scene = scene(GarmentType::SkirtShort, "a-pose", "denim");
+    let body = BodyQuery::new(&scene.body_target).expect("body");
+    let targets = pin_targets(&scene).expect("pins");
+    let start = scene.garment.positions.clone();
+    let cfg = RefineConfig::default();
+    assert!(refine(&scene, &start[1..], &targets, &body, &cfg).is_err());
+    assert!(refine(&scene, &start, &targets[1..], &body, &cfg).is_err());
+}

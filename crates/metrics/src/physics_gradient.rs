@@ -1,0 +1,274 @@
+use gensim_mesh::Vec3;
+
+use crate::{BodyContact, GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M};
+
+impl GarmentPhysics {
+    /// The weighted total `Σ γ_k L_k` of [`GarmentPhysics::terms`] and its exact gradient with
+    /// respect to every position (#V, J/m in the weights' units), in one pass, plain f64: what
+    /// test-time refinement minimises. The value equals `terms(..).total(weights)` up to
+    /// rounding (tested to 1e-12 relative); the gradient matches central differences (tested).
+    /// `contacts` empty: no collision term. A hinge whose normals' product is below the floor
+    /// of [`hinge_cos_sin`](crate::hinge_cos_sin) is differentiated through its floored form;
+    /// an edge of zero length has no stretch gradient.
+    ///
+    /// # Parameters
+    /// - `x`: #V positions (panics on another length, as `terms` does).
+    /// - `pins`, `pin_targets`, `contacts`: as for [`GarmentPhysics::terms`].
+    pub fn total_and_gradient(
+        &self,
+        x: &[Vec3],
+        pins: &[u32],
+        pin_targets: &[Vec3],
+        contacts: &[BodyContact],
+        weights: &LossWeights,
+    ) -> (f64, Vec<Vec3>) {
+        assert_eq!(x.len(), self.n_vertices(), "one position per garment vertex");
+        // Bending (the largest part) on one core, the other terms on the other.
+        let ((total, mut grad), (bending, bending_grad)) = rayon::join(
+            || self.other_terms(x, pins, pin_targets, contacts, weights),
+            || self.bending_and_gradient(x, weights),
+        );
+        grad.iter_mut().zip(bending_grad).for_each(|(g, b)| *g += b);
+        (total + bending, grad)
+    }
+
+    /// Gravity, restrain, pin, smoothing and collision: (weighted sum, gradient).
+    fn other_terms(
+        &self,
+        x: &[Vec3],
+        pins: &[u32],
+        pin_targets: &[Vec3],
+        contacts: &[BodyContact],
+        weights: &LossWeights,
+    ) -> (f64, Vec<Vec3>) {
+        let n = x.len();
+        let mut grad = vec![Vec3::zeros(); n];
+        let mut total = 0.0;
+
+        // Gravity: Σ m_i g (y_i − ŷ_i).
+        for i in 0..n {
+            total += weights.gravity * self.weight_n[i] * (x[i].y - self.rest_y[i]);
+            grad[i].y += weights.gravity * self.weight_n[i];
+        }
+
+        // Restrain: mean_e relu(|φ − μ| − σ)² / σ².
+        let (mu, sigma) = (self.stretch_mean, self.stretch_std);
+        let per_edge = weights.restrain / (self.edges.len().max(1) as f64 * sigma * sigma);
+        for (&[a, b], &l0) in self.edges.iter().zip(&self.rest_length) {
+            let (a, b) = (a as usize, b as usize);
+            let e = x[a] - x[b];
+            let l = e.norm();
+            let phi = (l - l0) / l0;
+            let excess = ((phi - mu).abs() - sigma).max(0.0);
+            if excess > 0.0 {
+                total += per_edge * excess * excess;
+                if l > 0.0 {
+                    let g = e * (per_edge * 2.0 * excess * (phi - mu).signum() / (l0 * l));
+                    grad[a] += g;
+                    grad[b] -= g;
+                }
+            }
+        }
+
+        // Pin: mean_p |x_p − t_p|² / ℓ².
+        if !pins.is_empty() {
+            let per_pin = weights.pin / (pins.len() as f64 * PIN_SCALE_M * PIN_SCALE_M);
+            for (&p, t) in pins.iter().zip(pin_targets) {
+                let d = x[p as usize] - t;
+                total += per_pin * d.norm_squared();
+                grad[p as usize] += d * (2.0 * per_pin);
+            }
+        }
+
+        // Smoothing: Σ_i c_i |(Lx)_i|², c_i = A_i / (4 A_i² Σ A) over interior vertices; L is
+        // symmetric, so the gradient is 2 L (c ⊙ Lx).
+        let lap = self.laplacian(x);
+        let den: f64 =
+            (0..n).filter(|&i| !self.boundary[i] && self.vertex_area[i] > 0.0).map(|i| self.vertex_area[i]).sum();
+        if den > 0.0 {
+            let mut u = vec![Vec3::zeros(); n];
+            for i in 0..n {
+                let area = self.vertex_area[i];
+                if self.boundary[i] || area <= 0.0 {
+                    continue;
+                }
+                let ci = weights.smoothing * area / (4.0 * area.max(1e-18).powi(2) * den);
+                total += ci * lap[i].norm_squared();
+                u[i] = lap[i] * (2.0 * ci);
+            }
+            for (i, g) in self.laplacian(&u).into_iter().enumerate() {
+                grad[i] += g;
+            }
+        }
+
+        // Collision: mean_i relu(ε − d_i)² / ε², d_i = (x_i − c_i)·n_i.
+        if !contacts.is_empty() {
+            let eps = weights.collision_margin_m.max(1e-9);
+            let per_vertex = weights.collision / (n as f64 * eps * eps);
+            for (i, c) in contacts.iter().enumerate().take(n) {
+                let depth = (eps - (x[i] - c.point).dot(&c.normal)).max(0.0);
+                if depth > 0.0 {
+                    total += per_vertex * depth * depth;
+                    grad[i] -= c.normal * (2.0 * per_vertex * depth);
+                }
+            }
+        }
+        (total, grad)
+    }
+
+    /// The weighted bending term and its gradient.
+    fn bending_and_gradient(&self, x: &[Vec3], weights: &LossWeights) -> (f64, Vec<Vec3>) {
+        let mut grad = vec![Vec3::zeros(); x.len()];
+        let mut total = 0.0;
+        // Bending: Σ_h k_h 2(1 − cos(θ − θ̂)), θ the signed dihedral angle of n0 = (b−a)×(c−a)
+        // and n1 = (a−b)×(d−b) about a→b. With C = n0·n1 and S = (n0×n1)·ê, cos θ = C/l and
+        // sin θ = S/l, l = |n0||n1| (= √(C² + S²): both normals are ⟂ the edge, and so ê's own
+        // change does not move S). Unfloored, dE/dθ = 2k sin(θ − θ̂) and
+        // ∂θ/∂n0 = (C (n1×ê) − S n1)/l², ∂θ/∂n1 = (C (ê×n0) − S n0)/l²; floored (l fixed at
+        // the floor), E = 2k(1 − (C cos θ̂ + S sin θ̂)/floor) is linear in C and S.
+        for h in &self.hinges {
+            let [a, b] = h.edge;
+            let [c, d] = h.opposite;
+            let (u0, v0) = (x[b] - x[a], x[c] - x[a]);
+            let (u1, v1) = (x[a] - x[b], x[d] - x[b]);
+            let (n0, n1) = (u0.cross(&v0), u1.cross(&v1));
+            let e = u0 / u0.norm().max(1e-12);
+            let (cc, ss) = (n0.dot(&n1), n0.cross(&n1).dot(&e));
+            let l_raw = n0.norm() * n1.norm();
+            let l = l_raw.max(NORMAL_PRODUCT_FLOOR);
+            let (cos1, sin1) = (cc / l, ss / l);
+            let (cos0, sin0) = h.rest_cos_sin;
+            let k = weights.bending * h.stiffness;
+            total += k * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0));
+            let (dc, ds) = if l_raw > NORMAL_PRODUCT_FLOOR {
+                // dE/dθ · ∂θ/∂(C, S), with ∂θ/∂C = −S/l², ∂θ/∂S = C/l².
+                let de = 2.0 * k * (sin1 * cos0 - cos1 * sin0);
+                (-de * ss / (l * l), de * cc / (l * l))
+            } else {
+                (-2.0 * k * cos0 / l, -2.0 * k * sin0 / l)
+            };
+            // ∂C/∂n0 = n1, ∂S/∂n0 = n1×ê; ∂C/∂n1 = n0, ∂S/∂n1 = ê×n0.
+            let g0 = n1 * dc + n1.cross(&e) * ds;
+            let g1 = n0 * dc + e.cross(&n0) * ds;
+            // n = u×v: ∂(g·n)/∂u = v×g, ∂(g·n)/∂v = g×u.
+            let (du0, dv0) = (v0.cross(&g0), g0.cross(&u0));
+            let (du1, dv1) = (v1.cross(&g1), g1.cross(&u1));
+            grad[b] += du0;
+            grad[c] += dv0;
+            grad[a] -= du0 + dv0;
+            grad[a] += du1;
+            grad[d] += dv1;
+            grad[b] -= du1 + dv1;
+        }
+
+        (total, grad)
+    }
+
+    /// (L x)_i = Σ_j ½(cot α + cot β)(x_j − x_i), rest weights, summed face by face as
+    /// [`GarmentPhysics::terms`] sums it.
+    fn laplacian(&self, x: &[Vec3]) -> Vec<Vec3> {
+        let mut lap = vec![Vec3::zeros(); x.len()];
+        for (t, c) in self.faces.iter().zip(&self.cot) {
+            for k in 0..3 {
+                let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+                let w = 0.5 * c[k];
+                lap[i] += (x[j] - x[i]) * w;
+                lap[j] += (x[i] - x[j]) * w;
+            }
+        }
+        lap
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gensim_mesh::TriMesh;
+    use gensim_scene::FabricLibrary;
+
+    /// A wavy, pinned 7×6 sheet, stretched and folded so that every term is active.
+    fn case() -> (GarmentPhysics, Vec<Vec3>, Vec<u32>, Vec<Vec3>, Vec<BodyContact>) {
+        let (nx, ny) = (7usize, 6usize);
+        let mut positions = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                positions.push(Vec3::new(i as f64 * 0.02, 0.3, j as f64 * 0.02));
+            }
+        }
+        let mut faces = Vec::new();
+        for j in 0..ny - 1 {
+            for i in 0..nx - 1 {
+                let v = (j * nx + i) as u32;
+                faces.push([v, v + nx as u32, v + 1]);
+                faces.push([v + 1, v + nx as u32, v + nx as u32 + 1]);
+            }
+        }
+        let rest = TriMesh::new(positions.clone(), faces).expect("valid sheet");
+        let fabric = FabricLibrary::embedded().get("denim").expect("denim is in the library");
+        let physics = GarmentPhysics::new(&rest, &fabric);
+        let x: Vec<Vec3> = positions
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let (s, t) = (k as f64 * 0.7).sin_cos();
+                Vec3::new(p.x * 1.08 + 0.003 * s, p.y - 0.02 * (p.x * 40.0).sin() + 0.002 * t, p.z * 0.97)
+            })
+            .collect();
+        let pins = vec![0, 3, 6];
+        let targets = pins.iter().map(|&p| positions[p as usize] + Vec3::new(0.004, -0.002, 0.001)).collect();
+        let contacts = x
+            .iter()
+            .map(|p| BodyContact { point: Vec3::new(p.x, 0.281, p.z), normal: Vec3::new(0.0, 1.0, 0.0) })
+            .collect();
+        (physics, x, pins, targets, contacts)
+    }
+
+    #[test]
+    fn value_is_the_weighted_total_of_the_terms() {
+        let (physics, x, pins, targets, contacts) = case();
+        let w = LossWeights::default();
+        let (total, _) = physics.total_and_gradient(&x, &pins, &targets, &contacts, &w);
+        let terms = physics.terms(&x, &pins, &targets, &contacts, w.collision_margin_m);
+        let expected = terms.total(&w);
+        assert!(terms.restrain > 0.0 && terms.bending > 0.0 && terms.collision > 0.0 && terms.smoothing > 0.0);
+        assert!((total - expected).abs() <= 1e-12 * expected.abs(), "{total} against {expected}");
+    }
+
+    #[test]
+    fn gradient_matches_central_differences() {
+        let (physics, x, pins, targets, contacts) = case();
+        let w = LossWeights::default();
+        let (_, grad) = physics.total_and_gradient(&x, &pins, &targets, &contacts, &w);
+        let h = 1e-7;
+        let mut worst: f64 = 0.0;
+        let scale = grad.iter().map(|g| g.norm()).fold(0.0, f64::max);
+        for i in 0..x.len() {
+            for k in 0..3 {
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[i][k] += h;
+                xm[i][k] -= h;
+                let fp = physics.total_and_gradient(&xp, &pins, &targets, &contacts, &w).0;
+                let fm = physics.total_and_gradient(&xm, &pins, &targets, &contacts, &w).0;
+                worst = worst.max(((fp - fm) / (2.0 * h) - grad[i][k]).abs());
+            }
+        }
+        assert!(worst <= 1e-5 * scale, "largest difference {worst} against a gradient scale of {scale}");
+    }
+
+    #[test]
+    fn rest_state_has_only_gravity_gradient() {
+        // At rest, no pins or contacts: restrain, bending and smoothing are stationary (the flat
+        // sheet's Laplacian vanishes), so the gradient is the gravity weight on y alone.
+        let (physics, _, _, _, _) = case();
+        let (nx, ny) = (7usize, 6usize);
+        let x: Vec<Vec3> =
+            (0..ny).flat_map(|j| (0..nx).map(move |i| Vec3::new(i as f64 * 0.02, 0.3, j as f64 * 0.02))).collect();
+        let w = LossWeights::default();
+        let (total, grad) = physics.total_and_gradient(&x, &[], &[], &[], &w);
+        assert!(total.abs() < 1e-12, "{total}");
+        for (i, g) in grad.iter().enumerate() {
+            assert!(g.x.abs() < 1e-9 && g.z.abs() < 1e-9, "vertex {i}: {g:?}");
+            assert!((g.y - w.gravity * physics.weight_n[i]).abs() < 1e-9, "vertex {i}: {g:?}");
+        }
+    }
+}
