@@ -8,6 +8,7 @@ mod drape;
 mod drape_input;
 mod drape_report;
 mod error;
+mod lbfgs;
 mod pen_guard;
 mod pen_runtime;
 mod refine;
@@ -25,6 +26,6 @@ pub use pen_guard::{
     GUARD_BISECTIONS, GUARD_LOCAL_RINGS, GUARD_SCALES, GuardCandidate, PenGuardReport, SurfaceContact, guard_correction,
 };
 pub use pen_runtime::PenRuntime;
-pub use refine::{RefineConfig, refine};
+pub use refine::{RefineConfig, RefineMethod, refine};
 pub use stability::{StabilityRow, stability_suite};
 pub use stages::{Alignment, Stages};

@@ -3,15 +3,56 @@ use gensim_mesh::{BodyQuery, Vec3};
 use gensim_metrics::{BodyContact, GarmentPhysics};
 use gensim_scene::Scene;
 
+use faer::Side;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+
 use crate::DrapeError;
+use crate::lbfgs::{Lbfgs, dot};
+
+/// How refinement minimises the energy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RefineMethod {
+    /// Adam with the fixed step `step_m`, as in training.
+    Adam,
+    /// L-BFGS preconditioned by a fixed approximate Hessian
+    /// ([`GarmentPhysics::hessian_triplets`], factored once), with a backtracking line search
+    /// and no vertex moving more than `max_move_m` a step.
+    Lbfgs,
+}
+
+impl RefineMethod {
+    /// `adam` or `lbfgs`.
+    pub fn parse(name: &str) -> Result<Self, DrapeError> {
+        match name {
+            "adam" => Ok(Self::Adam),
+            "lbfgs" => Ok(Self::Lbfgs),
+            other => Err(DrapeError::Invalid(format!("unknown refinement method {other:?} (adam or lbfgs)"))),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Adam => "adam",
+            Self::Lbfgs => "lbfgs",
+        }
+    }
+}
 
 /// Settings of test-time refinement.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RefineConfig {
-    /// K, the number of gradient iterations.
+    /// K, the number of iterations (Adam: one gradient each; L-BFGS: one step each, its line
+    /// search's rejected trials included in no count).
     pub iterations: usize,
+    pub method: RefineMethod,
     /// Adam step size (metres per iteration, roughly the largest move of one vertex).
     pub step_m: f64,
+    /// L-BFGS: the largest move of any vertex in one step, metres.
+    pub max_move_m: f64,
+    /// L-BFGS: remembered steps.
+    pub memory: usize,
     /// The closest body points (collision and contact constants) are recomputed this often.
     pub contact_every: usize,
     /// After each step, a vertex behind its collision plane (the tangent plane at its closest
@@ -24,16 +65,26 @@ pub struct RefineConfig {
 
 impl Default for RefineConfig {
     fn default() -> Self {
-        Self { iterations: 100, step_m: 5e-4, contact_every: 10, project_out: true, weights: LossWeights::default() }
+        Self {
+            iterations: 100,
+            method: RefineMethod::Lbfgs,
+            step_m: 5e-4,
+            max_move_m: 5e-3,
+            memory: 10,
+            contact_every: 10,
+            project_out: true,
+            weights: LossWeights::default(),
+        }
     }
 }
 
 /// Test-time refinement: minimises the physics energy the network is trained on (the six terms
 /// with `cfg.weights`, in plain f64 through [`GarmentPhysics::total_and_gradient`]) directly
-/// over the garment positions for K iterations from `start`, with Adam; with `project_out`,
-/// each step puts the vertices that crossed their collision plane back onto it. The closest
-/// body points (the collision term's planes) are constants between refreshes, every
-/// `contact_every` iterations. With large K this is the project's converged reference.
+/// over the garment positions for K iterations from `start`, by preconditioned L-BFGS (the
+/// default) or Adam; with `project_out`, each step puts the vertices that crossed their
+/// collision plane back in front of it. The closest body points (the collision term's planes)
+/// are constants between refreshes, every `contact_every` iterations. With large K (L-BFGS
+/// stops early once no step lowers the energy) this is the project's converged reference.
 pub fn refine(
     scene: &Scene,
     start: &[Vec3],
@@ -52,7 +103,10 @@ pub fn refine(
     }
     let physics = GarmentPhysics::new(&scene.garment, &scene.fabric);
     let problem = Problem { physics: &physics, pins: &scene.pins, pin_targets, body, weights: &cfg.weights };
-    let out = refine_adam(&problem, start, cfg)?;
+    let out = match cfg.method {
+        RefineMethod::Adam => refine_adam(&problem, start, cfg)?,
+        RefineMethod::Lbfgs => refine_lbfgs(&problem, start, cfg)?,
+    };
     if out.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
         return Err(DrapeError::Invalid("refinement diverged (non-finite positions)".into()));
     }
@@ -89,6 +143,20 @@ impl Problem<'_> {
             .collect())
     }
 
+    /// Puts each vertex less than `clearance` in front of its collision plane onto that
+    /// distance; whether any moved.
+    fn project(x: &mut [Vec3], contacts: &[BodyContact], clearance: f64) -> bool {
+        let mut moved = false;
+        for (x, c) in x.iter_mut().zip(contacts) {
+            let height = (*x - c.point).dot(&c.normal);
+            if height < clearance {
+                *x += c.normal * (clearance - height);
+                moved = true;
+            }
+        }
+        moved
+    }
+
     /// Energy and gradient at x with the collision planes of `contacts`.
     fn energy(&self, x: &[Vec3], contacts: &[BodyContact]) -> (f64, Vec<Vec3>) {
         self.physics.total_and_gradient(x, self.pins, self.pin_targets, contacts, self.weights)
@@ -117,19 +185,127 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
         let (_, g) = problem.energy(&x, &contacts);
         let t = (it + 1) as i32;
         let (c1, c2) = (1.0 - b1.powi(t), 1.0 - b2.powi(t));
-        for (((x, g), (m, v)), c) in x.iter_mut().zip(&g).zip(m.iter_mut().zip(v.iter_mut())).zip(&contacts) {
+        for ((x, g), (m, v)) in x.iter_mut().zip(&g).zip(m.iter_mut().zip(v.iter_mut())) {
             *m = *m * b1 + g * (1.0 - b1);
             *v = *v * b2 + g.component_mul(g) * (1.0 - b2);
             for k in 0..3 {
                 x[k] -= cfg.step_m * (m[k] / c1) / ((v[k] / c2).sqrt() + eps);
             }
-            if cfg.project_out {
-                let height = (*x - c.point).dot(&c.normal);
-                if height < clearance {
-                    *x += c.normal * (clearance - height);
-                }
-            }
+        }
+        if cfg.project_out {
+            Problem::project(&mut x, &contacts, clearance);
         }
     }
     Ok(x)
+}
+
+/// L-BFGS with H0 = (H + δI)⁻¹, H the approximate Hessian at the start (factored once; δ a
+/// millionth of its mean diagonal, for the directions it leaves free: a garment's translation
+/// without pins). Each step tries the quasi-Newton step, shortened so that no vertex moves more
+/// than `max_move_m`, and halves it until the energy decreases enough (Armijo, c = 1e-4); after
+/// 12 halvings the memory is cleared and the step tried again from H0 alone; when that fails
+/// too, H is built again at the current positions (once per stall), and when even that fails
+/// the energy is converged to its rounding and refinement stops. With `project_out`,
+/// an accepted step's vertices behind their planes are put in front of them (the energy and
+/// gradient then taken again there).
+fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Result<Vec<Vec3>, DrapeError> {
+    let n = start.len();
+    let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
+    let every = cfg.contact_every.max(1);
+    let reach = 2.0 * max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
+    let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
+    let mut solve = preconditioner(problem, start)?;
+    // Whether the preconditioner was built at the current positions (after a stall it is built
+    // again there once before refinement gives up).
+    let mut fresh = true;
+    let flat = |p: &[Vec3]| p.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>();
+    let h0 = |solve: &Llt<usize, f64>, q: &[f64]| {
+        let mut rhs = faer::Mat::<f64>::from_fn(n, 3, |i, k| q[3 * i + k]);
+        solve.solve_in_place(rhs.as_mut());
+        (0..3 * n).map(|j| rhs[(j / 3, j % 3)]).collect::<Vec<f64>>()
+    };
+    let mut x = start.to_vec();
+    let mut memory = Lbfgs::new(cfg.memory);
+    let mut contacts = Vec::new();
+    let (mut f, mut g) = (0.0, Vec::new());
+    for it in 0..cfg.iterations {
+        if it % every == 0 {
+            contacts = problem.contacts(&x, reach)?;
+            if cfg.project_out {
+                Problem::project(&mut x, &contacts, clearance);
+            }
+            let (fx, gx) = problem.energy(&x, &contacts);
+            (f, g) = (fx, flat(&gx));
+        }
+        let mut d = memory.direction(&g, |q| h0(&solve, q));
+        let mut slope = dot(&g, &d);
+        if !(slope < 0.0) {
+            memory.clear();
+            d = h0(&solve, &g).iter().map(|v| -v).collect();
+            slope = dot(&g, &d);
+            if !(slope < 0.0) {
+                break;
+            }
+        }
+        let largest = d.chunks_exact(3).map(|c| (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()).fold(0.0, f64::max);
+        if !(largest > 0.0 && largest.is_finite()) {
+            break;
+        }
+        let mut t = 1.0f64.min(max_move / largest);
+        let mut accepted = None;
+        for _ in 0..12 {
+            let xn: Vec<Vec3> =
+                x.iter().zip(d.chunks_exact(3)).map(|(p, d)| p + Vec3::new(d[0], d[1], d[2]) * t).collect();
+            let (fnew, gnew) = problem.energy(&xn, &contacts);
+            if fnew <= f + 1e-4 * t * slope {
+                accepted = Some((xn, fnew, gnew));
+                break;
+            }
+            t *= 0.5;
+        }
+        let Some((mut xn, mut fnew, mut gnew)) = accepted else {
+            if !memory.is_empty() {
+                memory.clear();
+            } else if !fresh {
+                // The curvature moved away from the start's (a fold, a face nearly collapsed):
+                // the approximate Hessian again, here.
+                solve = preconditioner(problem, &x)?;
+                fresh = true;
+            } else {
+                break;
+            }
+            continue;
+        };
+        fresh = false;
+        if cfg.project_out && Problem::project(&mut xn, &contacts, clearance) {
+            (fnew, gnew) = problem.energy(&xn, &contacts);
+        }
+        let gnew = flat(&gnew);
+        let s = flat(&xn).iter().zip(flat(&x)).map(|(a, b)| a - b).collect();
+        let y = gnew.iter().zip(&g).map(|(a, b)| a - b).collect();
+        memory.remember(s, y);
+        (x, f, g) = (xn, fnew, gnew);
+    }
+    Ok(x)
+}
+
+/// The factored (H + δI) of [`refine_lbfgs`].
+fn preconditioner(problem: &Problem<'_>, x: &[Vec3]) -> Result<Llt<usize, f64>, DrapeError> {
+    let n = x.len();
+    let mut t = problem.physics.hessian_triplets(x, problem.pins, problem.weights);
+    let mut diag = vec![0.0; n];
+    for &(i, j, v) in &t {
+        if i == j {
+            diag[i as usize] += v;
+        }
+    }
+    let mean = diag.iter().sum::<f64>() / n.max(1) as f64;
+    let delta = if mean.is_finite() && mean > 0.0 { 1e-6 * mean } else { 1.0 };
+    t.extend((0..n as u32).map(|i| (i, i, delta)));
+    let triplets: Vec<Triplet<usize, usize, f64>> =
+        t.into_iter().filter(|&(i, j, _)| i >= j).map(|(i, j, v)| Triplet::new(i as usize, j as usize, v)).collect();
+    let fail = |e: String| DrapeError::Invalid(format!("refinement preconditioner: {e}"));
+    let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets).map_err(|e| fail(format!("{e:?}")))?;
+    let sym = SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(|e| fail(format!("{e:?}")))?;
+    Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Lower).map_err(|e| fail(format!("{e:?}")))
 }

@@ -3,7 +3,7 @@
 //! vertices out of the body as well as its start did (its projection puts back what the soft
 //! collision term lets through), and rejects inputs of the wrong size.
 
-use gensim_drape::{DrapeOptions, RefineConfig, Stages, pin_targets, refine, run_stages};
+use gensim_drape::{DrapeOptions, RefineConfig, RefineMethod, Stages, pin_targets, refine, run_stages};
 use gensim_mesh::{BodyQuery, Vec3};
 use gensim_metrics::{BodyContact, LossWeights, physics_terms};
 use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
@@ -44,18 +44,29 @@ fn refinement_lowers_the_energy_and_stays_out_of_the_body() {
         let body = BodyQuery::new(&scene.body_target).expect("body");
         let targets = pin_targets(&scene).expect("pins");
         let (inside0, e0) = score(&scene, &start, &body);
-        let mut last = e0;
-        for k in [50, 300] {
-            let cfg = RefineConfig { iterations: k, ..RefineConfig::default() };
-            let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
-            assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())), "{name}: non-finite position");
-            let (inside, e) = score(&scene, &x, &body);
-            assert!(e < last, "{name}, K = {k}: energy {e} not below {last}");
-            // A vertex or two may settle onto the surface from either side; no more.
-            assert!(inside <= inside0 + 2, "{name}, K = {k}: {inside} vertices inside the body, {inside0} before");
-            last = e;
+        let mut reached = Vec::new();
+        for method in [RefineMethod::Adam, RefineMethod::Lbfgs] {
+            let mut last = e0;
+            for k in [50, 300] {
+                let cfg = RefineConfig { iterations: k, method, ..RefineConfig::default() };
+                let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
+                let what = format!("{name}, {}, K = {k}", method.name());
+                assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())), "{what}: non-finite position");
+                let (inside, e) = score(&scene, &x, &body);
+                assert!(e < last, "{what}: energy {e} not below {last}");
+                // A vertex or two may settle onto the surface from either side; no more.
+                assert!(inside <= inside0 + 2, "{what}: {inside} vertices inside the body, {inside0} before");
+                last = e;
+            }
+            assert!(
+                last < 0.95 * e0,
+                "{name}, {}: 300 iterations took the energy only from {e0} to {last}",
+                method.name()
+            );
+            reached.push(last);
         }
-        assert!(last < 0.95 * e0, "{name}: 300 iterations took the energy only from {e0} to {last}");
+        // The preconditioned quasi-Newton steps get further than Adam's in as many iterations.
+        assert!(reached[1] < reached[0], "{name}: L-BFGS reached {}, Adam {}", reached[1], reached[0]);
     }
 }
 
@@ -68,8 +79,14 @@ fn refinement_of_a_stiff_fabric_with_tiny_steps_stays_finite_and_zero_iterations
     let none = refine(&scene, &start, &targets, &body, &RefineConfig { iterations: 0, ..RefineConfig::default() })
         .expect("refine");
     assert_eq!(none, start);
-    let cfg =
-        RefineConfig { iterations: 40, step_m: 1e-9, contact_every: 1, project_out: false, ..RefineConfig::default() };
+    let cfg = RefineConfig {
+        iterations: 40,
+        method: RefineMethod::Adam,
+        step_m: 1e-9,
+        contact_every: 1,
+        project_out: false,
+        ..RefineConfig::default()
+    };
     let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
     let moved = x.iter().zip(&start).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
     assert!(moved.is_finite() && moved < 1e-6, "a 1 nm step moved a vertex {moved} m");
@@ -78,6 +95,14 @@ fn refinement_of_a_stiff_fabric_with_tiny_steps_stays_finite_and_zero_iterations
     let x = refine(&scene, &start, &targets, &body, &RefineConfig { project_out: true, ..cfg }).expect("refine");
     let (inside, _) = score(&scene, &x, &body);
     assert!(inside0 > 20 && inside * 4 < inside0, "{inside0} vertices inside the body before, {inside} after");
+    // L-BFGS on the same stiff fabric from the same LBS start: finite, lower energy, no vertex
+    // moved more than its step bound allows.
+    let cfg = RefineConfig { iterations: 40, contact_every: 1, ..RefineConfig::default() };
+    let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
+    assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())));
+    assert!(score(&scene, &x, &body).1 < score(&scene, &start, &body).1);
+    let moved = x.iter().zip(&start).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    assert!(moved <= 40.0 * cfg.max_move_m + 0.01, "a vertex moved {moved} m in 40 steps");
 }
 
 #[test]

@@ -68,6 +68,9 @@ enum Command {
         /// Iterations K of +refine (test-time minimisation of the physics energy).
         #[arg(long, default_value_t = 100)]
         refine_iters: usize,
+        /// Optimiser of +refine: lbfgs (preconditioned, the default) or adam.
+        #[arg(long, default_value = "lbfgs")]
+        refine_method: String,
         /// Model file (burnpack or safetensors); defaults to the shipped model.
         #[arg(long)]
         checkpoint: Option<PathBuf>,
@@ -319,6 +322,7 @@ fn run(cli: Cli) -> Result<()> {
             pins,
             stages,
             refine_iters,
+            refine_method,
             checkpoint,
             device,
             arap_config,
@@ -343,6 +347,7 @@ fn run(cli: Cli) -> Result<()> {
             let mut opts = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
             opts.arap = load_arap_config(arap_config.as_deref())?;
             opts.refine.iterations = refine_iters;
+            opts.refine.method = gensim_drape::RefineMethod::parse(&refine_method)?;
             opts.pen_guard = !no_pen_guard;
             let fabrics = gensim_scene::FabricLibrary::embedded();
             let (report, _) = gensim_drape::drape(&input, &fabrics, &opts, out.as_deref())?;

@@ -8,6 +8,7 @@ mod edge_metrics;
 mod garment_physics;
 mod loss_weights;
 mod physics_gradient;
+mod physics_hessian;
 mod physics_terms;
 mod vertex_distance;
 

@@ -3,7 +3,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use gensim_arap::ArapConfig;
-use gensim_drape::{DrapeOptions, PenRuntime, Stages, run_stages, scene_metrics};
+use gensim_drape::{DrapeOptions, PenRuntime, RefineMethod, Stages, run_stages, scene_metrics};
 use gensim_metrics::vertex_distance;
 use gensim_render::{LinePlot, Series, write_png};
 use gensim_scene::FabricLibrary;
@@ -34,9 +34,12 @@ pub struct EvalConfig {
     /// Pipelines of `methods` also reported without the guard (rows named `… unguarded`): the
     /// network's own output.
     pub unguarded: Vec<String>,
-    /// K of the `arap+pen+refine` rows.
+    /// K of the `arap+pen+refine` rows (preconditioned L-BFGS, the default refinement).
     pub refine_iters: Vec<usize>,
-    /// K of the converged reference (`arap+pen+refine`), the target of `distance_mm`.
+    /// K of the `arap+pen+refine adam` rows (refinement by Adam, for comparison).
+    pub adam_iters: Vec<usize>,
+    /// K of the converged reference (`arap+pen+refine`, L-BFGS, which stops early once no step
+    /// lowers the energy), the target of `distance_mm`.
     pub reference_iters: usize,
     /// Timed repetitions of each pipeline (refinement rows with K ≥ 1000 run once).
     pub runs: usize,
@@ -64,7 +67,8 @@ impl Default for EvalConfig {
             methods: ["lbs", "arap", "lbs+pen", "arap+pen"].map(String::from).to_vec(),
             pen_guard: true,
             unguarded: vec!["arap+pen".to_string()],
-            refine_iters: vec![10, 100, 1000],
+            refine_iters: vec![10, 30, 100, 300],
+            adam_iters: vec![100, 1000],
             reference_iters: 2000,
             runs: 3,
             checkpoint: None,
@@ -90,7 +94,8 @@ mod tests {
     fn shipped_eval_config_parses_and_typos_fail() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/eval.toml");
         let c = EvalConfig::load(&path).expect("configs/eval.toml");
-        assert_eq!(c.refine_iters, vec![10, 100, 1000]);
+        assert_eq!(c.refine_iters, vec![10, 30, 100, 300]);
+        assert_eq!(c.adam_iters, vec![100, 1000]);
         assert!(toml::from_str::<EvalConfig>("scenez = 3").is_err());
     }
 
@@ -162,10 +167,11 @@ pub fn evaluate_methods(
 ) -> Result<Vec<EvalRow>, TrainError> {
     let fabrics = FabricLibrary::embedded();
     let specs = held_out_specs(config)?;
-    // (row name, stages, refinement K, guard)
-    let mut methods: Vec<(String, Stages, usize, bool)> = Vec::new();
+    // (row name, stages, refinement K and method, guard)
+    let lbfgs = RefineMethod::Lbfgs;
+    let mut methods: Vec<(String, Stages, usize, RefineMethod, bool)> = Vec::new();
     for m in &config.methods {
-        methods.push((m.clone(), Stages::parse(m)?, 0, config.pen_guard));
+        methods.push((m.clone(), Stages::parse(m)?, 0, lbfgs, config.pen_guard));
     }
     for m in &config.unguarded {
         let stages = Stages::parse(m)?;
@@ -175,33 +181,36 @@ pub fn evaluate_methods(
                 message: format!("unguarded '{m}' must be one of methods and run the network"),
             });
         }
-        methods.push((format!("{m} unguarded"), stages, 0, false));
+        methods.push((format!("{m} unguarded"), stages, 0, lbfgs, false));
     }
+    let refined = Stages::parse("arap+pen+refine")?;
     for &k in &config.refine_iters {
-        methods.push((format!("arap+pen+refine K={k}"), Stages::parse("arap+pen+refine")?, k, config.pen_guard));
+        methods.push((format!("arap+pen+refine K={k}"), refined, k, lbfgs, config.pen_guard));
+    }
+    for &k in &config.adam_iters {
+        methods.push((format!("arap+pen+refine adam K={k}"), refined, k, RefineMethod::Adam, config.pen_guard));
     }
     let mut per: BTreeMap<String, Vec<[f64; 6]>> = BTreeMap::new();
     let names: Vec<String> = specs.iter().map(|s| s.describe()).collect();
     for (i, spec) in specs.iter().enumerate() {
         progress(&format!("scene {}/{}: {}", i + 1, specs.len(), names[i]));
         let scene = scene_of(spec, &fabrics)?;
-        let opts = |stages: Stages, k: usize, guard: bool| {
+        let opts = |stages: Stages, k: usize, method: RefineMethod, guard: bool| {
             let mut o = DrapeOptions::new(stages, Some(pen));
             o.arap = config.arap.clone();
             o.refine.iterations = k;
+            o.refine.method = method;
             o.pen_guard = guard;
             o
         };
-        let reference =
-            run_stages(&scene, &opts(Stages::parse("arap+pen+refine")?, config.reference_iters, config.pen_guard))?
-                .positions;
-        for (name, stages, k, guard) in &methods {
+        let reference = run_stages(&scene, &opts(refined, config.reference_iters, lbfgs, config.pen_guard))?.positions;
+        for (name, stages, k, method, guard) in &methods {
             let runs = if *k >= 1000 { 1 } else { config.runs.max(1) };
             let mut times = Vec::new();
             let mut positions = Vec::new();
             for _ in 0..runs {
                 let t = Instant::now();
-                positions = run_stages(&scene, &opts(*stages, *k, *guard))?.positions;
+                positions = run_stages(&scene, &opts(*stages, *k, *method, *guard))?.positions;
                 times.push(t.elapsed().as_secs_f64() * 1e3);
             }
             let m = scene_metrics(&scene, &positions)?;
@@ -252,7 +261,8 @@ pub fn write_report(rows: &[EvalRow], config: &EvalConfig, command: &str, dir: &
         "# Error against run time\n\n{} held-out scenes (garment types {}; unseen body shapes and poses), \
          {} vertices. Run time: median over scenes of each scene's median of {} runs (one run for K ≥ 1000), \
          whole pipeline (ARAP or LBS, network, refinement), this machine's CPU. Metrics: means over scenes. \
-         `distance_mm`: mean vertex distance to `arap+pen+refine` with K = {}.\n\nReproduce: `{command}`\n\n",
+         `distance_mm`: mean vertex distance to the converged reference, `arap+pen+refine` (L-BFGS) with K = {} \
+         (it stops early once no step lowers the energy). Refinement rows without `adam`: L-BFGS.\n\nReproduce: `{command}`\n\n",
         rows.first().map(|r| r.scenes).unwrap_or(0),
         config.garments.join(", "),
         config.resolutions.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("/"),

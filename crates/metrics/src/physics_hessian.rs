@@ -1,0 +1,161 @@
+use gensim_mesh::Vec3;
+
+use crate::{GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M};
+
+impl GarmentPhysics {
+    /// A positive semi-definite approximation H of the Hessian of the weighted total of
+    /// [`GarmentPhysics::total_and_gradient`] at `x`, the same #V × #V matrix for each of the
+    /// three coordinates, as (row, column, value) triplets (both triangles; duplicates are to be
+    /// summed): a preconditioner for second-order refinement. Its parts:
+    /// - smoothing, exact: 2 Lᵀ C L (the term is quadratic in x);
+    /// - restrain: a spring of stiffness 2 γ2 / (E σ² l̂²) on every edge (the term's curvature
+    ///   along the edge outside its free band; inside the band it is zero);
+    /// - pins: 2 γ3 / (P ℓ²) on each pinned vertex's diagonal;
+    /// - bending, Gauss–Newton and diagonal: 2 γ4 k_h |∂θ_h/∂x_v|² for each hinge's four vertices
+    ///   (large where a face is nearly degenerate, so that a step moves such a vertex little).
+    ///
+    /// Gravity is linear and the collision term is left out (it changes with the contacts).
+    pub fn hessian_triplets(&self, x: &[Vec3], pins: &[u32], weights: &LossWeights) -> Vec<(u32, u32, f64)> {
+        let n = self.n_vertices();
+        assert_eq!(x.len(), n, "one position per garment vertex");
+        let mut t: Vec<(u32, u32, f64)> = Vec::new();
+        // Smoothing: rows of L (cotangent weights, the diagonal the negated row sum), then
+        // c_i L_ij L_ik for every pair in row i.
+        let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        for (f, c) in self.faces.iter().zip(&self.cot) {
+            for k in 0..3 {
+                let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
+                let w = 0.5 * c[k];
+                rows[i as usize].push((j, w));
+                rows[j as usize].push((i, w));
+            }
+        }
+        let den: f64 =
+            (0..n).filter(|&i| !self.boundary[i] && self.vertex_area[i] > 0.0).map(|i| self.vertex_area[i]).sum();
+        for (i, row) in rows.iter_mut().enumerate() {
+            let diag: f64 = -row.iter().map(|r| r.1).sum::<f64>();
+            row.push((i as u32, diag));
+            let area = self.vertex_area[i];
+            if self.boundary[i] || area <= 0.0 || den <= 0.0 {
+                continue;
+            }
+            let ci = weights.smoothing * area / (4.0 * area.max(1e-18).powi(2) * den);
+            for &(j, lj) in row.iter() {
+                for &(k, lk) in row.iter() {
+                    t.push((j, k, 2.0 * ci * lj * lk));
+                }
+            }
+        }
+        // Restrain springs.
+        let sigma = self.stretch_std;
+        let per_edge = weights.restrain / (self.edges.len().max(1) as f64 * sigma * sigma);
+        for (&[a, b], &l0) in self.edges.iter().zip(&self.rest_length) {
+            let k = 2.0 * per_edge / (l0 * l0);
+            t.extend([(a, a, k), (b, b, k), (a, b, -k), (b, a, -k)]);
+        }
+        // Pins.
+        if !pins.is_empty() {
+            let k = 2.0 * weights.pin / (pins.len() as f64 * PIN_SCALE_M * PIN_SCALE_M);
+            t.extend(pins.iter().map(|&p| (p, p, k)));
+        }
+        // Bending: ∂θ/∂x of the four vertices (the same chain as the gradient's), Gauss–Newton.
+        for h in &self.hinges {
+            let [a, b] = h.edge;
+            let [c, d] = h.opposite;
+            let (u0, v0) = (x[b] - x[a], x[c] - x[a]);
+            let (u1, v1) = (x[a] - x[b], x[d] - x[b]);
+            let (n0, n1) = (u0.cross(&v0), u1.cross(&v1));
+            let l = n0.norm() * n1.norm();
+            if l <= NORMAL_PRODUCT_FLOOR {
+                continue;
+            }
+            let e = u0 / u0.norm().max(1e-12);
+            let (cc, ss) = (n0.dot(&n1), n0.cross(&n1).dot(&e));
+            let (dc, ds) = (-ss / (l * l), cc / (l * l));
+            let g0 = n1 * dc + n1.cross(&e) * ds;
+            let g1 = n0 * dc + e.cross(&n0) * ds;
+            let (du0, dv0) = (v0.cross(&g0), g0.cross(&u0));
+            let (du1, dv1) = (v1.cross(&g1), g1.cross(&u1));
+            let k = 2.0 * weights.bending * h.stiffness;
+            for (v, j) in [(b, du0 - du1 - dv1), (c, dv0), (a, du1 - du0 - dv0), (d, dv1)] {
+                t.push((v as u32, v as u32, k * j.norm_squared()));
+            }
+        }
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gensim_mesh::TriMesh;
+    use gensim_scene::FabricLibrary;
+
+    fn sheet() -> (GarmentPhysics, Vec<Vec3>) {
+        let (nx, ny) = (6usize, 5usize);
+        let positions: Vec<Vec3> =
+            (0..ny).flat_map(|j| (0..nx).map(move |i| Vec3::new(i as f64 * 0.02, 0.3, j as f64 * 0.02))).collect();
+        let mut faces = Vec::new();
+        for j in 0..ny - 1 {
+            for i in 0..nx - 1 {
+                let v = (j * nx + i) as u32;
+                faces.push([v, v + nx as u32, v + 1]);
+                faces.push([v + 1, v + nx as u32, v + nx as u32 + 1]);
+            }
+        }
+        let rest = TriMesh::new(positions.clone(), faces).expect("valid sheet");
+        let physics = GarmentPhysics::new(&rest, &FabricLibrary::embedded().get("cotton").expect("cotton"));
+        let x = positions
+            .iter()
+            .enumerate()
+            .map(|(k, p)| p + Vec3::new(0.001 * (k as f64).sin(), 0.004 * (k as f64 * 1.3).cos(), 0.0))
+            .collect();
+        (physics, x)
+    }
+
+    fn dense(t: &[(u32, u32, f64)], n: usize) -> Vec<Vec<f64>> {
+        let mut m = vec![vec![0.0; n]; n];
+        for &(i, j, v) in t {
+            m[i as usize][j as usize] += v;
+        }
+        m
+    }
+
+    #[test]
+    fn approximation_is_symmetric_and_positive_semidefinite() {
+        let (physics, x) = sheet();
+        let n = x.len();
+        let m = dense(&physics.hessian_triplets(&x, &[0, 5], &LossWeights::default()), n);
+        for i in 0..n {
+            for j in 0..n {
+                assert!((m[i][j] - m[j][i]).abs() <= 1e-9 * m[i][i].abs().max(1.0), "({i}, {j})");
+            }
+        }
+        for s in 0..5 {
+            let v: Vec<f64> = (0..n).map(|i| ((i * 7 + s * 3) as f64).sin()).collect();
+            let q: f64 = (0..n).map(|i| v[i] * (0..n).map(|j| m[i][j] * v[j]).sum::<f64>()).sum();
+            assert!(q >= -1e-9, "vᵀHv = {q}");
+        }
+    }
+
+    #[test]
+    fn smoothing_part_is_the_exact_hessian() {
+        // With only the smoothing weight, H is the term's Hessian: vᵀHv/2 equals the energy of
+        // v (the term is quadratic, and zero at x = 0).
+        let (physics, x) = sheet();
+        let w = LossWeights {
+            gravity: 0.0,
+            restrain: 0.0,
+            pin: 0.0,
+            bending: 0.0,
+            collision: 0.0,
+            ..LossWeights::default()
+        };
+        let m = dense(&physics.hessian_triplets(&x, &[], &w), x.len());
+        let (e, _) = physics.total_and_gradient(&x, &[], &[], &[], &w);
+        let q: f64 = (0..3)
+            .map(|k| (0..x.len()).map(|i| x[i][k] * (0..x.len()).map(|j| m[i][j] * x[j][k]).sum::<f64>()).sum::<f64>())
+            .sum();
+        assert!(e > 0.0 && (q / 2.0 - e).abs() <= 1e-9 * e, "{} against {e}", q / 2.0);
+    }
+}

@@ -1,0 +1,142 @@
+//! An outside check of refinement: does minimising the project's physics energy bring a drape
+//! closer to where a *different* cloth model settles? Each held-out scene of an evaluation
+//! config is draped by `arap+pen` (the start), then refined (L-BFGS with several K, Adam), and
+//! separately settled from the same start by a small XPBD simulation (Macklin et al. 2016/2019:
+//! 1 constraint iteration per substep) that shares none of the energy's terms:
+//! inextensible edges (hard distance constraints at the rest length), cross-edge bending springs
+//! (compliance ℓ² / (10 B)), lumped masses (density × vertex area), the pins attached to their
+//! targets, gravity, velocity damping, and the body as a hard 2 mm shell (each substep's
+//! positions projected out along the closest point's normal). No smoothing term, no free
+//! stretch band, no soft collision. Prints the mean vertex distance of every result to the
+//! simulation's, per scene and averaged.
+//!
+//! `cargo run --release -p gensim-train --example xpbd_check -- [CONFIG] [SECONDS]`
+
+use gensim_drape::{DrapeOptions, PenRuntime, RefineConfig, RefineMethod, Stages, pick_device, pin_targets, refine};
+use gensim_mesh::{BodyQuery, Topology, Vec3, interior_edges, vertex_areas};
+use gensim_metrics::vertex_distance;
+use gensim_scene::{FabricLibrary, Scene};
+use gensim_train::{EvalConfig, held_out_specs, scene_of};
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let config = EvalConfig::load(std::path::Path::new(args.get(1).map_or("configs/eval.toml", String::as_str)))?;
+    let seconds: f64 = args.get(2).map_or(Ok(4.0), |s| s.parse())?;
+    let fabrics = FabricLibrary::embedded();
+    let pen = PenRuntime::shipped(&pick_device("cpu")?)?;
+    let rows: Vec<(&str, RefineMethod, usize)> = vec![
+        ("lbfgs K=30", RefineMethod::Lbfgs, 30),
+        ("lbfgs K=100", RefineMethod::Lbfgs, 100),
+        ("lbfgs K=300", RefineMethod::Lbfgs, 300),
+        ("lbfgs K=2000", RefineMethod::Lbfgs, 2000),
+        ("adam K=100", RefineMethod::Adam, 100),
+        ("adam K=1000", RefineMethod::Adam, 1000),
+    ];
+    let mut sums = vec![0.0; rows.len() + 1];
+    let specs = held_out_specs(&config)?;
+    for spec in &specs {
+        let scene = scene_of(spec, &fabrics)?;
+        let mut opts = DrapeOptions::new(Stages::ARAP_PEN, Some(&pen));
+        opts.arap = config.arap.clone();
+        let start = gensim_drape::run_stages(&scene, &opts)?.positions;
+        let body = BodyQuery::new(&scene.body_target)?;
+        let targets = pin_targets(&scene)?;
+        let (settled, speed) = xpbd_settle(&scene, &start, &targets, &body, seconds)?;
+        let dist = |x: &[Vec3]| vertex_distance(x, &settled).map_or(f64::NAN, |d| d.mean_mm);
+        let mut line = format!("{:<70} arap+pen {:6.2}", spec.describe(), dist(&start));
+        sums[0] += dist(&start);
+        for (k, (name, method, iters)) in rows.iter().enumerate() {
+            let cfg = RefineConfig { iterations: *iters, method: *method, ..RefineConfig::default() };
+            let x = refine(&scene, &start, &targets, &body, &cfg)?;
+            let d = dist(&x);
+            sums[k + 1] += d;
+            line.push_str(&format!("  {name} {d:6.2}"));
+        }
+        println!("{line}  (simulation's fastest vertex at the end: {speed:.4} m/s)");
+    }
+    let n = specs.len().max(1) as f64;
+    print!("mean distance to the XPBD drape, mm: arap+pen {:.2}", sums[0] / n);
+    for (k, (name, ..)) in rows.iter().enumerate() {
+        print!(", {name} {:.2}", sums[k + 1] / n);
+    }
+    println!();
+    Ok(())
+}
+
+/// Settles the garment from `start` for `seconds` of simulated time (60 frames a second, 10
+/// substeps a frame); returns the positions and the fastest vertex's speed at the end.
+fn xpbd_settle(
+    scene: &Scene,
+    start: &[Vec3],
+    pin_targets: &[Vec3],
+    body: &BodyQuery,
+    seconds: f64,
+) -> anyhow::Result<(Vec<Vec3>, f64)> {
+    let mesh = &scene.garment;
+    let topo = Topology::new(mesh);
+    let rest = &mesh.positions;
+    let n = start.len();
+    let area = vertex_areas(mesh);
+    let mut inv_mass: Vec<f64> = area.iter().map(|a| 1.0 / (scene.fabric.density_kg_m2 * a.max(1e-12))).collect();
+    for &p in &scene.pins {
+        inv_mass[p as usize] = 0.0;
+    }
+    let edges: Vec<(usize, usize, f64)> = topo
+        .edges
+        .iter()
+        .map(|&[a, b]| (a as usize, b as usize, (rest[a as usize] - rest[b as usize]).norm()))
+        .collect();
+    let bends: Vec<(usize, usize, f64, f64)> = interior_edges(mesh, &topo)
+        .iter()
+        .map(|h| {
+            let [c, d] = h.opposite.map(|v| v as usize);
+            let l = (rest[c] - rest[d]).norm();
+            let e = (rest[h.edge[0] as usize] - rest[h.edge[1] as usize]).norm_squared();
+            (c, d, l, e / (10.0 * scene.fabric.bending_stiffness_nm))
+        })
+        .collect();
+    let (frames, substeps) = ((seconds * 60.0).round() as usize, 10);
+    let h = 1.0 / 60.0 / substeps as f64;
+    let (shell, damping) = (0.002, 0.995);
+    let mut x = start.to_vec();
+    for (&p, t) in scene.pins.iter().zip(pin_targets) {
+        x[p as usize] = *t;
+    }
+    let mut v = vec![Vec3::zeros(); n];
+    let gravity = Vec3::new(0.0, -9.81, 0.0);
+    for _ in 0..frames * substeps {
+        let mut p: Vec<Vec3> =
+            (0..n).map(|i| if inv_mass[i] > 0.0 { x[i] + (v[i] + gravity * h) * h } else { x[i] }).collect();
+        let mut distance = |a: usize, b: usize, l0: f64, compliance: f64| {
+            let (wa, wb) = (inv_mass[a], inv_mass[b]);
+            let d = p[a] - p[b];
+            let l = d.norm();
+            let w = wa + wb + compliance / (h * h);
+            if l > 1e-12 && w > 0.0 {
+                let corr = d / l * ((l - l0) / w);
+                p[a] -= corr * wa;
+                p[b] += corr * wb;
+            }
+        };
+        for &(a, b, l0) in &edges {
+            distance(a, b, l0, 0.0);
+        }
+        for &(c, d, l0, compliance) in &bends {
+            distance(c, d, l0, compliance);
+        }
+        for (c, q) in body.closest_many(&p)?.iter().zip(p.iter_mut()) {
+            let height = (*q - c.point).dot(&c.normal);
+            if height < shell {
+                *q += c.normal * (shell - height);
+            }
+        }
+        for i in 0..n {
+            if inv_mass[i] > 0.0 {
+                v[i] = (p[i] - x[i]) / h * damping;
+                x[i] = p[i];
+            }
+        }
+    }
+    let speed = v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    Ok((x, speed))
+}
