@@ -1,4 +1,6 @@
-//! Time each physics loss term separately (forward, CPU).
+//! Time each physics loss term separately (forward, CPU), one gradient of the weighted total
+//! through burn's autodiff, and the same gradient in plain f64
+//! (`GarmentPhysics::total_and_gradient`, what test-time refinement uses).
 use std::time::Instant;
 
 use gensim_losses::*;
@@ -40,8 +42,8 @@ fn main() {
             t.sort_by(f64::total_cmp);
             eprintln!("{name:10} {:.2} ms", t[7]);
         }
-        // One refinement gradient (forward + backward of the weighted total), with and without
-        // the collision term (what `refine` leaves out when no vertex can reach the body).
+        // One gradient of the weighted total through autodiff (forward + backward), with and
+        // without the collision term.
         let dev = device.clone().autodiff();
         let graph = GarmentGraph::new(
             &[GarmentSpec { rest: &scene.garment, fabric: scene.fabric, pins: scene.pins.clone() }],
@@ -63,4 +65,20 @@ fn main() {
             eprintln!("gradient, {label:13} {:.2} ms", t[7]);
         }
     }
+    let physics = gensim_metrics::GarmentPhysics::new(&scene.garment, &scene.fabric);
+    let x = scene.garment.positions.clone();
+    let contacts: Vec<gensim_metrics::BodyContact> = x
+        .iter()
+        .map(|p| gensim_metrics::BodyContact { point: p - Vec3::new(0.0, 0.0, 0.01), normal: Vec3::z() })
+        .collect();
+    let targets: Vec<Vec3> = scene.pins.iter().map(|&p| x[p as usize]).collect();
+    let w = LossWeights::default();
+    let mut t = Vec::new();
+    for _ in 0..15 {
+        let t0 = Instant::now();
+        std::hint::black_box(physics.total_and_gradient(&x, &scene.pins, &targets, &contacts, &w));
+        t.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    t.sort_by(f64::total_cmp);
+    eprintln!("gradient, plain f64 (refinement's) {:.2} ms", t[7]);
 }

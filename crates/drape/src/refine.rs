@@ -55,10 +55,12 @@ pub struct RefineConfig {
     pub memory: usize,
     /// The closest body points (collision and contact constants) are recomputed this often.
     pub contact_every: usize,
-    /// After each step, a vertex behind its collision plane (the tangent plane at its closest
-    /// body point, as of the last refresh) or less than a third of the collision margin in front
-    /// of it is put there: the energy's collision term is a soft penalty that gravity and
-    /// smoothing outweigh where cloth wraps a limb.
+    /// Each step keeps every vertex that has been in front of its collision plane (the tangent
+    /// plane at its closest body point) at a refresh at least a third of the collision margin in
+    /// front of it: the energy's collision term is a soft penalty that gravity and smoothing
+    /// outweigh where cloth wraps a limb. What has been inside the body since refinement began
+    /// is left to that term (pushing it out at once would tear a stiff garment that the body
+    /// passes through).
     pub project_out: bool,
     pub weights: LossWeights,
 }
@@ -81,8 +83,8 @@ impl Default for RefineConfig {
 /// Test-time refinement: minimises the physics energy the network is trained on (the six terms
 /// with `cfg.weights`, in plain f64 through [`GarmentPhysics::total_and_gradient`]) directly
 /// over the garment positions for K iterations from `start`, by preconditioned L-BFGS (the
-/// default) or Adam; with `project_out`, each step puts the vertices that crossed their
-/// collision plane back in front of it. The closest body points (the collision term's planes)
+/// default) or Adam; with `project_out`, no step carries a vertex from in front of its
+/// collision plane to behind it. The closest body points (the collision term's planes)
 /// are constants between refreshes, every `contact_every` iterations. With large K (L-BFGS
 /// stops early once no step lowers the energy) this is the project's converged reference.
 pub fn refine(
@@ -143,18 +145,32 @@ impl Problem<'_> {
             .collect())
     }
 
-    /// Puts each vertex less than `clearance` in front of its collision plane onto that
-    /// distance; whether any moved.
-    fn project(x: &mut [Vec3], contacts: &[BodyContact], clearance: f64) -> bool {
-        let mut moved = false;
-        for (x, c) in x.iter_mut().zip(contacts) {
-            let height = (*x - c.point).dot(&c.normal);
-            if height < clearance {
-                *x += c.normal * (clearance - height);
-                moved = true;
+    /// Per vertex, the least height in front of its collision plane the projection keeps: the
+    /// clearance for a vertex that has been in front of its plane at this or an earlier refresh
+    /// (`outside`, updated here: once out, it stays out); `None` for one that has been behind
+    /// its plane since refinement began (inside the body from the start), which the soft
+    /// collision term alone pushes out.
+    fn floors(x: &[Vec3], contacts: &[BodyContact], clearance: f64, outside: &mut [bool]) -> Vec<Option<f64>> {
+        x.iter()
+            .zip(contacts)
+            .zip(outside.iter_mut())
+            .map(|((x, c), out)| {
+                *out |= (*x - c.point).dot(&c.normal) >= 0.0;
+                out.then_some(clearance)
+            })
+            .collect()
+    }
+
+    /// Lifts each vertex below its floor onto it, along its plane's normal.
+    fn project(x: &mut [Vec3], contacts: &[BodyContact], floors: &[Option<f64>]) {
+        for ((x, c), floor) in x.iter_mut().zip(contacts).zip(floors) {
+            if let Some(floor) = *floor {
+                let height = (*x - c.point).dot(&c.normal);
+                if height < floor {
+                    *x += c.normal * (floor - height);
+                }
             }
         }
-        moved
     }
 
     /// Energy and gradient at x with the collision planes of `contacts`.
@@ -177,10 +193,12 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
     // Where the projection puts a vertex: a third of the collision margin in front of its plane
     // (on the plane itself a vertex lies inside the body wherever the surface is concave).
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
-    let mut contacts = Vec::new();
+    let (mut contacts, mut floors) = (Vec::new(), Vec::new());
+    let mut outside = vec![false; start.len()];
     for it in 0..cfg.iterations {
         if it % every == 0 {
             contacts = problem.contacts(&x, reach)?;
+            floors = Problem::floors(&x, &contacts, clearance, &mut outside);
         }
         let (_, g) = problem.energy(&x, &contacts);
         let t = (it + 1) as i32;
@@ -193,7 +211,7 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
             }
         }
         if cfg.project_out {
-            Problem::project(&mut x, &contacts, clearance);
+            Problem::project(&mut x, &contacts, &floors);
         }
     }
     Ok(x)
@@ -201,13 +219,15 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
 
 /// L-BFGS with H0 = (H + δI)⁻¹, H the approximate Hessian at the start (factored once; δ a
 /// millionth of its mean diagonal, for the directions it leaves free: a garment's translation
-/// without pins). Each step tries the quasi-Newton step, shortened so that no vertex moves more
-/// than `max_move_m`, and halves it until the energy decreases enough (Armijo, c = 1e-4); after
+/// without pins). Each step tries the quasi-Newton step with each vertex's move bounded by
+/// `max_move_m` (or, when that is no descent direction, the whole step shortened to it), and
+/// halves it until the energy decreases enough (Armijo, c = 1e-4); after
 /// 12 halvings the memory is cleared and the step tried again from H0 alone; when that fails
 /// too, H is built again at the current positions (once per stall), and when even that fails
-/// the energy is converged to its rounding and refinement stops. With `project_out`,
-/// an accepted step's vertices behind their planes are put in front of them (the energy and
-/// gradient then taken again there).
+/// the energy is converged to its rounding and refinement stops. With `project_out` the search
+/// is projected: each trial's vertices below their floors ([`Problem::floors`]) are lifted onto
+/// them, and the lifted step must lower the energy (the vertices are lifted at each refresh
+/// too, the one place the energy may rise).
 fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Result<Vec<Vec3>, DrapeError> {
     let n = start.len();
     let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
@@ -226,13 +246,15 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
     };
     let mut x = start.to_vec();
     let mut memory = Lbfgs::new(cfg.memory);
-    let mut contacts = Vec::new();
+    let (mut contacts, mut floors) = (Vec::new(), Vec::new());
+    let mut outside = vec![false; start.len()];
     let (mut f, mut g) = (0.0, Vec::new());
     for it in 0..cfg.iterations {
         if it % every == 0 {
             contacts = problem.contacts(&x, reach)?;
+            floors = Problem::floors(&x, &contacts, clearance, &mut outside);
             if cfg.project_out {
-                Problem::project(&mut x, &contacts, clearance);
+                Problem::project(&mut x, &contacts, &floors);
             }
             let (fx, gx) = problem.energy(&x, &contacts);
             (f, g) = (fx, flat(&gx));
@@ -251,19 +273,48 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
         if !(largest > 0.0 && largest.is_finite()) {
             break;
         }
-        let mut t = 1.0f64.min(max_move / largest);
+        // Each vertex's move bounded by itself, so that a few stiff vertices (slivers, a
+        // garment far from its rest shape) do not shorten every other vertex's step; the
+        // whole direction scaled instead when the bounded one is no descent direction.
+        let bounded: Vec<f64> = d
+            .chunks_exact(3)
+            .flat_map(|c| {
+                let len = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+                let k = if len > max_move { max_move / len } else { 1.0 };
+                [c[0] * k, c[1] * k, c[2] * k]
+            })
+            .collect();
+        let bounded_slope = dot(&g, &bounded);
+        let mut t = if bounded_slope < 0.0 {
+            (d, slope) = (bounded, bounded_slope);
+            1.0
+        } else {
+            1.0f64.min(max_move / largest)
+        };
         let mut accepted = None;
         for _ in 0..12 {
-            let xn: Vec<Vec3> =
+            let mut xn: Vec<Vec3> =
                 x.iter().zip(d.chunks_exact(3)).map(|(p, d)| p + Vec3::new(d[0], d[1], d[2]) * t).collect();
+            // A projected search: the step taken is the projected one, and it must lower the
+            // energy enough along itself (never raise it).
+            let along = if cfg.project_out {
+                Problem::project(&mut xn, &contacts, &floors);
+                xn.iter()
+                    .zip(&x)
+                    .zip(g.chunks_exact(3))
+                    .map(|((a, b), g)| (a - b).dot(&Vec3::new(g[0], g[1], g[2])))
+                    .sum()
+            } else {
+                t * slope
+            };
             let (fnew, gnew) = problem.energy(&xn, &contacts);
-            if fnew <= f + 1e-4 * t * slope {
+            if fnew <= f + 1e-4 * along.min(0.0) {
                 accepted = Some((xn, fnew, gnew));
                 break;
             }
             t *= 0.5;
         }
-        let Some((mut xn, mut fnew, mut gnew)) = accepted else {
+        let Some((xn, fnew, gnew)) = accepted else {
             if !memory.is_empty() {
                 memory.clear();
             } else if !fresh {
@@ -277,9 +328,6 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
             continue;
         };
         fresh = false;
-        if cfg.project_out && Problem::project(&mut xn, &contacts, clearance) {
-            (fnew, gnew) = problem.energy(&xn, &contacts);
-        }
         let gnew = flat(&gnew);
         let s = flat(&xn).iter().zip(flat(&x)).map(|(a, b)| a - b).collect();
         let y = gnew.iter().zip(&g).map(|(a, b)| a - b).collect();

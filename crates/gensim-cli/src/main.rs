@@ -29,7 +29,7 @@ enum Command {
         #[arg(short, long, default_value = "out/demo")]
         out: PathBuf,
         /// Pipelines to run, comma separated (see `drape --stages`).
-        #[arg(long, value_delimiter = ',', default_value = "arap,arap+pen")]
+        #[arg(long, value_delimiter = ',', default_value = "arap,arap+pen,arap+pen+refine")]
         stages: Vec<String>,
         /// Model file (burnpack or safetensors); defaults to the shipped model.
         #[arg(long)]
@@ -62,8 +62,10 @@ enum Command {
         #[arg(long)]
         pins: Option<PathBuf>,
         /// Pipeline: lbs or arap, then optionally +pen, then optionally +refine
-        /// (lbs, arap, lbs+pen, arap+pen, arap+pen+refine, arap+refine, ...).
-        #[arg(long, default_value = "arap+pen")]
+        /// (lbs, arap, lbs+pen, arap+pen, arap+pen+refine, arap+refine, ...). The default ends
+        /// with refinement (about 0.3 s for 3k vertices here); `arap+pen` is the network's
+        /// one-pass drape.
+        #[arg(long, default_value = "arap+pen+refine")]
         stages: String,
         /// Iterations K of +refine (test-time minimisation of the physics energy).
         #[arg(long, default_value_t = 100)]
