@@ -261,11 +261,12 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
         }
         let mut d = memory.direction(&g, |q| h0(&solve, q));
         let mut slope = dot(&g, &d);
-        if !(slope < 0.0) {
+        // (Written out for NaN: a NaN slope is no descent direction either.)
+        if slope.is_nan() || slope >= 0.0 {
             memory.clear();
             d = h0(&solve, &g).iter().map(|v| -v).collect();
             slope = dot(&g, &d);
-            if !(slope < 0.0) {
+            if slope.is_nan() || slope >= 0.0 {
                 break;
             }
         }

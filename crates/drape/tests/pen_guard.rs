@@ -5,40 +5,20 @@
 
 use gensim_drape::{DrapeOptions, GuardCandidate, Stages, guard_correction, pin_targets, run_stages};
 use gensim_mesh::{BodyQuery, Vec3};
-use gensim_metrics::{BodyContact, LossWeights, physics_terms};
-use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
+use gensim_scene::{GarmentType, Scene};
+
+mod common;
+use common::{scene, score};
 
 fn scenes() -> Vec<Scene> {
-    let fabrics = FabricLibrary::embedded();
     [
         (GarmentType::SkirtLong, "walk", "cotton"),
         (GarmentType::Shorts, "crouch", "denim"),
         (GarmentType::TShirt, "arms-raised", "leather"),
     ]
     .into_iter()
-    .map(|(garment, pose, fabric)| {
-        let spec = SceneSpec {
-            garment,
-            vertices: 1200,
-            pose: pose.into(),
-            shape: "default".into(),
-            fabric: fabric.into(),
-            seed: 5,
-        };
-        generate_scene(&spec, &fabrics).expect("scene")
-    })
+    .map(|(garment, pose, fabric)| scene(garment, pose, "default", fabric, 5))
     .collect()
-}
-
-/// (vertices inside the body, total energy with the metrics' weights) of `x`.
-fn score(scene: &Scene, x: &[Vec3], body: &BodyQuery) -> (usize, f64) {
-    let cps = body.closest_many(x).expect("finite");
-    let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
-    let w = LossWeights::default();
-    let targets = pin_targets(scene).expect("pins");
-    let e = physics_terms(&scene.garment, x, &scene.fabric, &scene.pins, &targets, &contacts, w.collision_margin_m)
-        .total(&w);
-    (cps.iter().filter(|c| c.signed_distance < 0.0).count(), e)
 }
 
 #[test]
@@ -93,16 +73,7 @@ fn guard_never_carries_vertices_into_the_body_and_keeps_what_helps() {
 #[test]
 fn a_correction_that_only_helps_is_kept_whole() {
     use rand::{Rng, SeedableRng};
-    let fabrics = FabricLibrary::embedded();
-    let spec = SceneSpec {
-        garment: GarmentType::Tank,
-        vertices: 1200,
-        pose: "a-pose".into(),
-        shape: "default".into(),
-        fabric: "cotton".into(),
-        seed: 5,
-    };
-    let scene = generate_scene(&spec, &fabrics).expect("scene");
+    let scene = scene(GarmentType::Tank, "a-pose", "default", "cotton", 5);
     let body = BodyQuery::new(&scene.body_target).expect("body");
     let targets = pin_targets(&scene).expect("pins");
     // The template on its own body (nothing inside, nothing stretched), shaken by 1.5 mm: the

@@ -4,31 +4,14 @@
 //! collision term lets through), and rejects inputs of the wrong size.
 
 use gensim_drape::{DrapeOptions, RefineConfig, RefineMethod, Stages, pin_targets, refine, run_stages};
-use gensim_mesh::{BodyQuery, Vec3};
-use gensim_metrics::{BodyContact, LossWeights, physics_terms};
-use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
+use gensim_mesh::BodyQuery;
+use gensim_scene::{GarmentType, Scene};
+
+mod common;
+use common::score;
 
 fn scene(garment: GarmentType, pose: &str, fabric: &str) -> Scene {
-    let spec = SceneSpec {
-        garment,
-        vertices: 1200,
-        pose: pose.into(),
-        shape: "random".into(),
-        fabric: fabric.into(),
-        seed: 9,
-    };
-    generate_scene(&spec, &FabricLibrary::embedded()).expect("scene")
-}
-
-/// (vertices inside the body, total energy with the default weights against the closest points).
-fn score(scene: &Scene, x: &[Vec3], body: &BodyQuery) -> (usize, f64) {
-    let cps = body.closest_many(x).expect("finite");
-    let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
-    let w = LossWeights::default();
-    let targets = pin_targets(scene).expect("pins");
-    let e = physics_terms(&scene.garment, x, &scene.fabric, &scene.pins, &targets, &contacts, w.collision_margin_m)
-        .total(&w);
-    (cps.iter().filter(|c| c.signed_distance < 0.0).count(), e)
+    common::scene(garment, pose, "random", fabric, 9)
 }
 
 #[test]

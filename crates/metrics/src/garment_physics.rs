@@ -121,15 +121,7 @@ impl GarmentPhysics {
             bending += h.stiffness * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0));
         }
         let mean_dihedral_change = dihedral_sum / self.hinges.len().max(1) as f64;
-        let mut lap = vec![Vec3::zeros(); x.len()];
-        for (t, c) in self.faces.iter().zip(&self.cot) {
-            for k in 0..3 {
-                let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
-                let w = 0.5 * c[k];
-                lap[i] += (x[j] - x[i]) * w;
-                lap[j] += (x[i] - x[j]) * w;
-            }
-        }
+        let lap = self.laplacian(x);
         let (mut num, mut den) = (0.0, 0.0);
         for ((&area, &boundary), l) in self.vertex_area.iter().zip(&self.boundary).zip(&lap) {
             if boundary || area <= 0.0 {
@@ -153,4 +145,36 @@ impl GarmentPhysics {
         };
         PhysicsTerms { mean_dihedral_change, gravity, restrain, pin, bending, smoothing, collision }
     }
+}
+
+impl GarmentPhysics {
+    /// (L x)_i = Σ_j ½(cot α + cot β)(x_j − x_i), rest weights, summed face by face.
+    pub(crate) fn laplacian(&self, x: &[Vec3]) -> Vec<Vec3> {
+        let mut lap = vec![Vec3::zeros(); x.len()];
+        for (t, c) in self.faces.iter().zip(&self.cot) {
+            for k in 0..3 {
+                let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+                let w = 0.5 * c[k];
+                lap[i] += (x[j] - x[i]) * w;
+                lap[j] += (x[i] - x[j]) * w;
+            }
+        }
+        lap
+    }
+}
+
+/// A flat nx × ny sheet of 2 cm squares at y = 0.3 m, two triangles a square (tests).
+#[cfg(test)]
+pub(crate) fn grid_sheet(nx: usize, ny: usize) -> TriMesh {
+    let positions: Vec<Vec3> =
+        (0..ny).flat_map(|j| (0..nx).map(move |i| Vec3::new(i as f64 * 0.02, 0.3, j as f64 * 0.02))).collect();
+    let mut faces = Vec::new();
+    for j in 0..ny - 1 {
+        for i in 0..nx - 1 {
+            let v = (j * nx + i) as u32;
+            faces.push([v, v + nx as u32, v + 1]);
+            faces.push([v + 1, v + nx as u32, v + nx as u32 + 1]);
+        }
+    }
+    TriMesh::new(positions, faces).expect("a valid sheet")
 }

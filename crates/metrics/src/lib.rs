@@ -6,6 +6,7 @@ mod collision_metrics;
 mod drape_metrics;
 mod edge_metrics;
 mod garment_physics;
+mod hinge_frame;
 mod loss_weights;
 mod physics_gradient;
 mod physics_hessian;

@@ -1,5 +1,6 @@
 use gensim_mesh::Vec3;
 
+use crate::hinge_frame::HingeFrame;
 use crate::{BodyContact, GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M};
 
 impl GarmentPhysics {
@@ -127,32 +128,21 @@ impl GarmentPhysics {
         // ∂θ/∂n0 = (C (n1×ê) − S n1)/l², ∂θ/∂n1 = (C (ê×n0) − S n0)/l²; floored (l fixed at
         // the floor), E = 2k(1 − (C cos θ̂ + S sin θ̂)/floor) is linear in C and S.
         for h in &self.hinges {
-            let [a, b] = h.edge;
-            let [c, d] = h.opposite;
-            let (u0, v0) = (x[b] - x[a], x[c] - x[a]);
-            let (u1, v1) = (x[a] - x[b], x[d] - x[b]);
-            let (n0, n1) = (u0.cross(&v0), u1.cross(&v1));
-            let e = u0 / u0.norm().max(1e-12);
-            let (cc, ss) = (n0.dot(&n1), n0.cross(&n1).dot(&e));
-            let l_raw = n0.norm() * n1.norm();
-            let l = l_raw.max(NORMAL_PRODUCT_FLOOR);
-            let (cos1, sin1) = (cc / l, ss / l);
+            let ([a, b], [c, d]) = (h.edge, h.opposite);
+            let f = HingeFrame::new(x, h.edge, h.opposite);
+            let l = f.l.max(NORMAL_PRODUCT_FLOOR);
+            let (cos1, sin1) = (f.c / l, f.s / l);
             let (cos0, sin0) = h.rest_cos_sin;
             let k = weights.bending * h.stiffness;
             total += k * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0));
-            let (dc, ds) = if l_raw > NORMAL_PRODUCT_FLOOR {
+            let (dc, ds) = if f.l > NORMAL_PRODUCT_FLOOR {
                 // dE/dθ · ∂θ/∂(C, S), with ∂θ/∂C = −S/l², ∂θ/∂S = C/l².
                 let de = 2.0 * k * (sin1 * cos0 - cos1 * sin0);
-                (-de * ss / (l * l), de * cc / (l * l))
+                (-de * f.s / (l * l), de * f.c / (l * l))
             } else {
                 (-2.0 * k * cos0 / l, -2.0 * k * sin0 / l)
             };
-            // ∂C/∂n0 = n1, ∂S/∂n0 = n1×ê; ∂C/∂n1 = n0, ∂S/∂n1 = ê×n0.
-            let g0 = n1 * dc + n1.cross(&e) * ds;
-            let g1 = n0 * dc + e.cross(&n0) * ds;
-            // n = u×v: ∂(g·n)/∂u = v×g, ∂(g·n)/∂v = g×u.
-            let (du0, dv0) = (v0.cross(&g0), g0.cross(&u0));
-            let (du1, dv1) = (v1.cross(&g1), g1.cross(&u1));
+            let [du0, dv0, du1, dv1] = f.chain(dc, ds);
             grad[b] += du0;
             grad[c] += dv0;
             grad[a] -= du0 + dv0;
@@ -163,47 +153,17 @@ impl GarmentPhysics {
 
         (total, grad)
     }
-
-    /// (L x)_i = Σ_j ½(cot α + cot β)(x_j − x_i), rest weights, summed face by face as
-    /// [`GarmentPhysics::terms`] sums it.
-    fn laplacian(&self, x: &[Vec3]) -> Vec<Vec3> {
-        let mut lap = vec![Vec3::zeros(); x.len()];
-        for (t, c) in self.faces.iter().zip(&self.cot) {
-            for k in 0..3 {
-                let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
-                let w = 0.5 * c[k];
-                lap[i] += (x[j] - x[i]) * w;
-                lap[j] += (x[i] - x[j]) * w;
-            }
-        }
-        lap
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gensim_mesh::TriMesh;
     use gensim_scene::FabricLibrary;
 
     /// A wavy, pinned 7×6 sheet, stretched and folded so that every term is active.
     fn case() -> (GarmentPhysics, Vec<Vec3>, Vec<u32>, Vec<Vec3>, Vec<BodyContact>) {
-        let (nx, ny) = (7usize, 6usize);
-        let mut positions = Vec::new();
-        for j in 0..ny {
-            for i in 0..nx {
-                positions.push(Vec3::new(i as f64 * 0.02, 0.3, j as f64 * 0.02));
-            }
-        }
-        let mut faces = Vec::new();
-        for j in 0..ny - 1 {
-            for i in 0..nx - 1 {
-                let v = (j * nx + i) as u32;
-                faces.push([v, v + nx as u32, v + 1]);
-                faces.push([v + 1, v + nx as u32, v + nx as u32 + 1]);
-            }
-        }
-        let rest = TriMesh::new(positions.clone(), faces).expect("valid sheet");
+        let rest = crate::garment_physics::grid_sheet(7, 6);
+        let positions = rest.positions.clone();
         let fabric = FabricLibrary::embedded().get("denim").expect("denim is in the library");
         let physics = GarmentPhysics::new(&rest, &fabric);
         let x: Vec<Vec3> = positions
@@ -260,9 +220,7 @@ mod tests {
         // At rest, no pins or contacts: restrain, bending and smoothing are stationary (the flat
         // sheet's Laplacian vanishes), so the gradient is the gravity weight on y alone.
         let (physics, _, _, _, _) = case();
-        let (nx, ny) = (7usize, 6usize);
-        let x: Vec<Vec3> =
-            (0..ny).flat_map(|j| (0..nx).map(move |i| Vec3::new(i as f64 * 0.02, 0.3, j as f64 * 0.02))).collect();
+        let x = crate::garment_physics::grid_sheet(7, 6).positions;
         let w = LossWeights::default();
         let (total, grad) = physics.total_and_gradient(&x, &[], &[], &[], &w);
         assert!(total.abs() < 1e-12, "{total}");

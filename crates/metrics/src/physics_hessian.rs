@@ -1,5 +1,6 @@
 use gensim_mesh::Vec3;
 
+use crate::hinge_frame::HingeFrame;
 use crate::{GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M};
 
 impl GarmentPhysics {
@@ -60,22 +61,12 @@ impl GarmentPhysics {
         }
         // Bending: ∂θ/∂x of the four vertices (the same chain as the gradient's), Gauss–Newton.
         for h in &self.hinges {
-            let [a, b] = h.edge;
-            let [c, d] = h.opposite;
-            let (u0, v0) = (x[b] - x[a], x[c] - x[a]);
-            let (u1, v1) = (x[a] - x[b], x[d] - x[b]);
-            let (n0, n1) = (u0.cross(&v0), u1.cross(&v1));
-            let l = n0.norm() * n1.norm();
-            if l <= NORMAL_PRODUCT_FLOOR {
+            let ([a, b], [c, d]) = (h.edge, h.opposite);
+            let f = HingeFrame::new(x, h.edge, h.opposite);
+            if f.l <= NORMAL_PRODUCT_FLOOR {
                 continue;
             }
-            let e = u0 / u0.norm().max(1e-12);
-            let (cc, ss) = (n0.dot(&n1), n0.cross(&n1).dot(&e));
-            let (dc, ds) = (-ss / (l * l), cc / (l * l));
-            let g0 = n1 * dc + n1.cross(&e) * ds;
-            let g1 = n0 * dc + e.cross(&n0) * ds;
-            let (du0, dv0) = (v0.cross(&g0), g0.cross(&u0));
-            let (du1, dv1) = (v1.cross(&g1), g1.cross(&u1));
+            let [du0, dv0, du1, dv1] = f.chain(-f.s / (f.l * f.l), f.c / (f.l * f.l));
             let k = 2.0 * weights.bending * h.stiffness;
             for (v, j) in [(b, du0 - du1 - dv1), (c, dv0), (a, du1 - du0 - dv0), (d, dv1)] {
                 t.push((v as u32, v as u32, k * j.norm_squared()));
@@ -88,22 +79,11 @@ impl GarmentPhysics {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gensim_mesh::TriMesh;
     use gensim_scene::FabricLibrary;
 
     fn sheet() -> (GarmentPhysics, Vec<Vec3>) {
-        let (nx, ny) = (6usize, 5usize);
-        let positions: Vec<Vec3> =
-            (0..ny).flat_map(|j| (0..nx).map(move |i| Vec3::new(i as f64 * 0.02, 0.3, j as f64 * 0.02))).collect();
-        let mut faces = Vec::new();
-        for j in 0..ny - 1 {
-            for i in 0..nx - 1 {
-                let v = (j * nx + i) as u32;
-                faces.push([v, v + nx as u32, v + 1]);
-                faces.push([v + 1, v + nx as u32, v + nx as u32 + 1]);
-            }
-        }
-        let rest = TriMesh::new(positions.clone(), faces).expect("valid sheet");
+        let rest = crate::garment_physics::grid_sheet(6, 5);
+        let positions = rest.positions.clone();
         let physics = GarmentPhysics::new(&rest, &FabricLibrary::embedded().get("cotton").expect("cotton"));
         let x = positions
             .iter()
@@ -126,9 +106,9 @@ mod tests {
         let (physics, x) = sheet();
         let n = x.len();
         let m = dense(&physics.hessian_triplets(&x, &[0, 5], &LossWeights::default()), n);
-        for i in 0..n {
-            for j in 0..n {
-                assert!((m[i][j] - m[j][i]).abs() <= 1e-9 * m[i][i].abs().max(1.0), "({i}, {j})");
+        for (i, row) in m.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                assert!((v - m[j][i]).abs() <= 1e-9 * row[i].abs().max(1.0), "({i}, {j})");
             }
         }
         for s in 0..5 {

@@ -1,0 +1,25 @@
+//! Helpers shared by the drape crate's integration tests.
+
+use gensim_drape::pin_targets;
+use gensim_mesh::{BodyQuery, Vec3};
+use gensim_metrics::{BodyContact, LossWeights, physics_terms};
+use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
+
+/// A scene of `garment` (1,200 vertices) on the mannequin in `pose`, in `fabric`.
+pub fn scene(garment: GarmentType, pose: &str, shape: &str, fabric: &str, seed: u64) -> Scene {
+    let spec =
+        SceneSpec { garment, vertices: 1200, pose: pose.into(), shape: shape.into(), fabric: fabric.into(), seed };
+    generate_scene(&spec, &FabricLibrary::embedded()).expect("scene")
+}
+
+/// (vertices inside the body, total energy with the metrics' weights against the closest body
+/// points) of `x`.
+pub fn score(scene: &Scene, x: &[Vec3], body: &BodyQuery) -> (usize, f64) {
+    let cps = body.closest_many(x).expect("finite");
+    let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
+    let w = LossWeights::default();
+    let targets = pin_targets(scene).expect("pins");
+    let e = physics_terms(&scene.garment, x, &scene.fabric, &scene.pins, &targets, &contacts, w.collision_margin_m)
+        .total(&w);
+    (cps.iter().filter(|c| c.signed_distance < 0.0).count(), e)
+}
