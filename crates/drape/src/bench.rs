@@ -189,6 +189,51 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
     }])
 }
 
+/// Test-time refinement from ARAP on the walk skirt, each method with `iterations` steps:
+/// median and fastest wall time of `refine` (its own queries, preconditioner and steps; the
+/// target body's query structure built outside the timing, as the pipeline builds it), the
+/// energy it reaches (`energy_<method>`) and ARAP's (`energy_start`) in `info`.
+pub fn bench_refine(sizes: &[usize], iterations: usize, runs: usize) -> Result<Vec<BenchRow>, DrapeError> {
+    use crate::{RefineConfig, RefineMethod, pin_targets, refine, scene_metrics};
+    let fabrics = FabricLibrary::embedded();
+    let mut rows = Vec::new();
+    for &n in sizes {
+        let scene = walk_skirt_scene(n, &fabrics)?;
+        let cfg = ArapConfig::default();
+        let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &cfg)?;
+        let start = run_arap(&prep, &scene.body_target, &cfg)?.positions;
+        let body = BodyQuery::new(&scene.body_target)?;
+        let targets = pin_targets(&scene)?;
+        let mut row = BenchRow {
+            vertices: n,
+            runs: runs.max(1),
+            fastest_ms: BTreeMap::new(),
+            median_ms: BTreeMap::new(),
+            info: BTreeMap::from([
+                ("actual_vertices".to_string(), scene.garment.n_vertices() as f64),
+                ("iterations".to_string(), iterations as f64),
+                ("energy_start".to_string(), scene_metrics(&scene, &start)?.energy_total),
+            ]),
+        };
+        for method in [RefineMethod::Lbfgs, RefineMethod::Adam] {
+            let rc = RefineConfig { iterations, method, ..RefineConfig::default() };
+            let mut times = Vec::new();
+            let mut x = start.clone();
+            for _ in 0..runs.max(1) {
+                let t0 = Instant::now();
+                x = refine(&scene, &start, &targets, &body, &rc)?;
+                times.push(ms(t0));
+            }
+            let name = method.name();
+            row.fastest_ms.insert(name.to_string(), times.iter().copied().fold(f64::INFINITY, f64::min));
+            row.median_ms.insert(name.to_string(), median(times));
+            row.info.insert(format!("energy_{name}"), scene_metrics(&scene, &x)?.energy_total);
+        }
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
 /// `gensim bench losses`: forward evaluation of the six physics losses for long skirts of each
 /// size in one batch on the CPU, on burn's flex (the default) and ndarray backends, with the
 /// walk-pose ARAP result as positions.

@@ -11,11 +11,12 @@ mod error;
 mod lbfgs;
 mod pen_guard;
 mod pen_runtime;
+mod preconditioner;
 mod refine;
 mod stability;
 mod stages;
 
-pub use bench::{BenchRow, bench_arap, bench_losses, bench_pen, bench_query, median, walk_skirt_scene};
+pub use bench::{BenchRow, bench_arap, bench_losses, bench_pen, bench_query, bench_refine, median, walk_skirt_scene};
 pub use demo::{BODY_RGB, DemoGarment, GARMENT_RGB, run_demo, stages_file_name};
 pub use device::pick_device;
 pub use drape::{DrapeOptions, StagesResult, drape, pin_targets, run_stages, scene_metrics};

@@ -3,13 +3,9 @@ use gensim_mesh::{BodyQuery, Vec3};
 use gensim_metrics::{BodyContact, GarmentPhysics};
 use gensim_scene::Scene;
 
-use faer::Side;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMat, Triplet};
-
 use crate::DrapeError;
 use crate::lbfgs::{Lbfgs, dot};
+use crate::preconditioner::Preconditioner;
 
 /// How refinement minimises the energy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -217,9 +213,7 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
     Ok(x)
 }
 
-/// L-BFGS with H0 = (H + δI)⁻¹, H the approximate Hessian at the start (factored once; δ a
-/// millionth of its mean diagonal, for the directions it leaves free: a garment's translation
-/// without pins). Each step tries the quasi-Newton step with each vertex's move bounded by
+/// L-BFGS with H0 = (H + δI)⁻¹, H the approximate Hessian at the start (a [`Preconditioner`]). Each step tries the quasi-Newton step with each vertex's move bounded by
 /// `max_move_m` (or, when that is no descent direction, the whole step shortened to it), and
 /// halves it until the energy decreases enough (Armijo, c = 1e-4); after
 /// 12 halvings the memory is cleared and the step tried again from H0 alone; when that fails
@@ -229,21 +223,15 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
 /// them, and the lifted step must lower the energy (the vertices are lifted at each refresh
 /// too, the one place the energy may rise).
 fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Result<Vec<Vec3>, DrapeError> {
-    let n = start.len();
     let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
     let every = cfg.contact_every.max(1);
     let reach = 2.0 * max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
-    let mut solve = preconditioner(problem, start)?;
+    let mut solve = Preconditioner::new(problem.physics, start, problem.pins, problem.weights)?;
     // Whether the preconditioner was built at the current positions (after a stall it is built
     // again there once before refinement gives up).
     let mut fresh = true;
     let flat = |p: &[Vec3]| p.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>();
-    let h0 = |solve: &Llt<usize, f64>, q: &[f64]| {
-        let mut rhs = faer::Mat::<f64>::from_fn(n, 3, |i, k| q[3 * i + k]);
-        solve.solve_in_place(rhs.as_mut());
-        (0..3 * n).map(|j| rhs[(j / 3, j % 3)]).collect::<Vec<f64>>()
-    };
     let mut x = start.to_vec();
     let mut memory = Lbfgs::new(cfg.memory);
     let (mut contacts, mut floors) = (Vec::new(), Vec::new());
@@ -259,12 +247,12 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
             let (fx, gx) = problem.energy(&x, &contacts);
             (f, g) = (fx, flat(&gx));
         }
-        let mut d = memory.direction(&g, |q| h0(&solve, q));
+        let mut d = memory.direction(&g, |q| solve.solve(q));
         let mut slope = dot(&g, &d);
         // (Written out for NaN: a NaN slope is no descent direction either.)
         if slope.is_nan() || slope >= 0.0 {
             memory.clear();
-            d = h0(&solve, &g).iter().map(|v| -v).collect();
+            d = solve.solve(&g).iter().map(|v| -v).collect();
             slope = dot(&g, &d);
             if slope.is_nan() || slope >= 0.0 {
                 break;
@@ -321,7 +309,7 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
             } else if !fresh {
                 // The curvature moved away from the start's (a fold, a face nearly collapsed):
                 // the approximate Hessian again, here.
-                solve = preconditioner(problem, &x)?;
+                solve.factor(problem.physics, &x, problem.weights)?;
                 fresh = true;
             } else {
                 break;
@@ -336,25 +324,4 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
         (x, f, g) = (xn, fnew, gnew);
     }
     Ok(x)
-}
-
-/// The factored (H + δI) of [`refine_lbfgs`].
-fn preconditioner(problem: &Problem<'_>, x: &[Vec3]) -> Result<Llt<usize, f64>, DrapeError> {
-    let n = x.len();
-    let mut t = problem.physics.hessian_triplets(x, problem.pins, problem.weights);
-    let mut diag = vec![0.0; n];
-    for &(i, j, v) in &t {
-        if i == j {
-            diag[i as usize] += v;
-        }
-    }
-    let mean = diag.iter().sum::<f64>() / n.max(1) as f64;
-    let delta = if mean.is_finite() && mean > 0.0 { 1e-6 * mean } else { 1.0 };
-    t.extend((0..n as u32).map(|i| (i, i, delta)));
-    let triplets: Vec<Triplet<usize, usize, f64>> =
-        t.into_iter().filter(|&(i, j, _)| i >= j).map(|(i, j, v)| Triplet::new(i as usize, j as usize, v)).collect();
-    let fail = |e: String| DrapeError::Invalid(format!("refinement preconditioner: {e}"));
-    let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets).map_err(|e| fail(format!("{e:?}")))?;
-    let sym = SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(|e| fail(format!("{e:?}")))?;
-    Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Lower).map_err(|e| fail(format!("{e:?}")))
 }

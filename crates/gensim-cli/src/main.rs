@@ -234,6 +234,18 @@ enum BenchWhat {
         #[arg(long)]
         json: bool,
     },
+    /// Test-time refinement (L-BFGS and Adam) from ARAP on the walk skirt.
+    Refine {
+        #[arg(long, value_delimiter = ',', default_value = "3000")]
+        vertices: Vec<usize>,
+        /// Refinement iterations K.
+        #[arg(long, default_value_t = 100)]
+        iters: usize,
+        #[arg(long, default_value_t = 9)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Closest-point / signed-distance queries against the mannequin.
     Query {
         #[arg(long, default_value_t = 10_000)]
@@ -373,6 +385,9 @@ fn run(cli: Cli) -> Result<()> {
                     gensim_drape::bench_arap(&vertices, runs, &load_arap_config(arap_config.as_deref())?)?
                 }
                 BenchWhat::Losses { vertices, runs, json: _ } => gensim_drape::bench_losses(&vertices, runs)?,
+                BenchWhat::Refine { vertices, iters, runs, json: _ } => {
+                    gensim_drape::bench_refine(&vertices, iters, runs)?
+                }
                 BenchWhat::Pen { vertices, body_vertices, runs, checkpoint, device, json: _ } => {
                     let pen = load_pen(checkpoint.as_deref(), &device)?;
                     gensim_drape::bench_pen(&vertices, body_vertices, runs, &pen)?

@@ -4,21 +4,20 @@ use crate::hinge_frame::HingeFrame;
 use crate::{GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M};
 
 impl GarmentPhysics {
-    /// A positive semi-definite approximation H of the Hessian of the weighted total of
-    /// [`GarmentPhysics::total_and_gradient`] at `x`, the same #V × #V matrix for each of the
-    /// three coordinates, as (row, column, value) triplets (both triangles; duplicates are to be
-    /// summed): a preconditioner for second-order refinement. Its parts:
+    /// The parts that do not depend on the positions of a positive semi-definite approximation
+    /// H of the Hessian of the weighted total of [`GarmentPhysics::total_and_gradient`], the
+    /// same #V × #V matrix for each of the three coordinates, as (row, column, value) triplets
+    /// of its lower triangle (row ≥ column; duplicates are to be summed): with
+    /// [`GarmentPhysics::bending_hessian_diagonal`] on the diagonal, a preconditioner for
+    /// second-order refinement. Its parts:
     /// - smoothing, exact: 2 Lᵀ C L (the term is quadratic in x);
     /// - restrain: a spring of stiffness 2 γ2 / (E σ² l̂²) on every edge (the term's curvature
     ///   along the edge outside its free band; inside the band it is zero);
-    /// - pins: 2 γ3 / (P ℓ²) on each pinned vertex's diagonal;
-    /// - bending, Gauss–Newton and diagonal: 2 γ4 k_h |∂θ_h/∂x_v|² for each hinge's four vertices
-    ///   (large where a face is nearly degenerate, so that a step moves such a vertex little).
+    /// - pins: 2 γ3 / (P ℓ²) on each pinned vertex's diagonal.
     ///
     /// Gravity is linear and the collision term is left out (it changes with the contacts).
-    pub fn hessian_triplets(&self, x: &[Vec3], pins: &[u32], weights: &LossWeights) -> Vec<(u32, u32, f64)> {
+    pub fn hessian_triplets(&self, pins: &[u32], weights: &LossWeights) -> Vec<(u32, u32, f64)> {
         let n = self.n_vertices();
-        assert_eq!(x.len(), n, "one position per garment vertex");
         let mut t: Vec<(u32, u32, f64)> = Vec::new();
         // Smoothing: rows of L (cotangent weights, the diagonal the negated row sum), then
         // c_i L_ij L_ik for every pair in row i.
@@ -36,6 +35,15 @@ impl GarmentPhysics {
         for (i, row) in rows.iter_mut().enumerate() {
             let diag: f64 = -row.iter().map(|r| r.1).sum::<f64>();
             row.push((i as u32, diag));
+            // Each neighbour once (an interior edge came from both its faces): 4× fewer pairs.
+            row.sort_unstable_by_key(|r| r.0);
+            row.dedup_by(|next, kept| {
+                let same = next.0 == kept.0;
+                if same {
+                    kept.1 += next.1;
+                }
+                same
+            });
             let area = self.vertex_area[i];
             if self.boundary[i] || area <= 0.0 || den <= 0.0 {
                 continue;
@@ -43,7 +51,9 @@ impl GarmentPhysics {
             let ci = weights.smoothing * area / (4.0 * area.max(1e-18).powi(2) * den);
             for &(j, lj) in row.iter() {
                 for &(k, lk) in row.iter() {
-                    t.push((j, k, 2.0 * ci * lj * lk));
+                    if j >= k {
+                        t.push((j, k, 2.0 * ci * lj * lk));
+                    }
                 }
             }
         }
@@ -52,13 +62,22 @@ impl GarmentPhysics {
         let per_edge = weights.restrain / (self.edges.len().max(1) as f64 * sigma * sigma);
         for (&[a, b], &l0) in self.edges.iter().zip(&self.rest_length) {
             let k = 2.0 * per_edge / (l0 * l0);
-            t.extend([(a, a, k), (b, b, k), (a, b, -k), (b, a, -k)]);
+            t.extend([(a, a, k), (b, b, k), (a.max(b), a.min(b), -k)]);
         }
         // Pins.
         if !pins.is_empty() {
             let k = 2.0 * weights.pin / (pins.len() as f64 * PIN_SCALE_M * PIN_SCALE_M);
             t.extend(pins.iter().map(|&p| (p, p, k)));
         }
+        t
+    }
+
+    /// The bending term's part of that approximation at `x`, Gauss–Newton and diagonal:
+    /// 2 γ4 k_h |∂θ_h/∂x_v|² summed over each vertex's hinges (large where a face is nearly
+    /// degenerate, so that a step moves such a vertex little); #V values.
+    pub fn bending_hessian_diagonal(&self, x: &[Vec3], weights: &LossWeights) -> Vec<f64> {
+        assert_eq!(x.len(), self.n_vertices(), "one position per garment vertex");
+        let mut diag = vec![0.0; x.len()];
         // Bending: ∂θ/∂x of the four vertices (the same chain as the gradient's), Gauss–Newton.
         for h in &self.hinges {
             let ([a, b], [c, d]) = (h.edge, h.opposite);
@@ -69,10 +88,10 @@ impl GarmentPhysics {
             let [du0, dv0, du1, dv1] = f.chain(-f.s / (f.l * f.l), f.c / (f.l * f.l));
             let k = 2.0 * weights.bending * h.stiffness;
             for (v, j) in [(b, du0 - du1 - dv1), (c, dv0), (a, du1 - du0 - dv0), (d, dv1)] {
-                t.push((v as u32, v as u32, k * j.norm_squared()));
+                diag[v] += k * j.norm_squared();
             }
         }
-        t
+        diag
     }
 }
 
@@ -96,7 +115,11 @@ mod tests {
     fn dense(t: &[(u32, u32, f64)], n: usize) -> Vec<Vec<f64>> {
         let mut m = vec![vec![0.0; n]; n];
         for &(i, j, v) in t {
+            assert!(i >= j, "({i}, {j}) is not in the lower triangle");
             m[i as usize][j as usize] += v;
+            if i != j {
+                m[j as usize][i as usize] += v;
+            }
         }
         m
     }
@@ -105,7 +128,12 @@ mod tests {
     fn approximation_is_symmetric_and_positive_semidefinite() {
         let (physics, x) = sheet();
         let n = x.len();
-        let m = dense(&physics.hessian_triplets(&x, &[0, 5], &LossWeights::default()), n);
+        let w = LossWeights::default();
+        let mut t = physics.hessian_triplets(&[0, 5], &w);
+        let bending = physics.bending_hessian_diagonal(&x, &w);
+        assert!(bending.iter().all(|&b| b >= 0.0) && bending.iter().any(|&b| b > 0.0));
+        t.extend(bending.iter().enumerate().map(|(i, &b)| (i as u32, i as u32, b)));
+        let m = dense(&t, n);
         for (i, row) in m.iter().enumerate() {
             for (j, v) in row.iter().enumerate() {
                 assert!((v - m[j][i]).abs() <= 1e-9 * row[i].abs().max(1.0), "({i}, {j})");
@@ -131,7 +159,7 @@ mod tests {
             collision: 0.0,
             ..LossWeights::default()
         };
-        let m = dense(&physics.hessian_triplets(&x, &[], &w), x.len());
+        let m = dense(&physics.hessian_triplets(&[], &w), x.len());
         let (e, _) = physics.total_and_gradient(&x, &[], &[], &[], &w);
         let q: f64 = (0..3)
             .map(|k| (0..x.len()).map(|i| x[i][k] * (0..x.len()).map(|j| m[i][j] * x[j][k]).sum::<f64>()).sum::<f64>())
