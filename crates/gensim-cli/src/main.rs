@@ -63,7 +63,7 @@ enum Command {
         pins: Option<PathBuf>,
         /// Pipeline: lbs or arap, then optionally +pen, then optionally +refine
         /// (lbs, arap, lbs+pen, arap+pen, arap+pen+refine, arap+refine, ...). The default ends
-        /// with refinement (about 0.3 s for 3k vertices here); `arap+pen` is the network's
+        /// with refinement (about 0.2 s for 3k vertices here); `arap+pen` is the network's
         /// one-pass drape.
         #[arg(long, default_value = "arap+pen+refine")]
         stages: String,
