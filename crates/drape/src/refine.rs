@@ -213,15 +213,16 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
     Ok(x)
 }
 
-/// L-BFGS with H0 = (H + δI)⁻¹, H the approximate Hessian at the start (a [`Preconditioner`]). Each step tries the quasi-Newton step with each vertex's move bounded by
-/// `max_move_m` (or, when that is no descent direction, the whole step shortened to it), and
-/// halves it until the energy decreases enough (Armijo, c = 1e-4); after
-/// 12 halvings the memory is cleared and the step tried again from H0 alone; when that fails
-/// too, H is built again at the current positions (once per stall), and when even that fails
-/// the energy is converged to its rounding and refinement stops. With `project_out` the search
-/// is projected: each trial's vertices below their floors ([`Problem::floors`]) are lifted onto
-/// them, and the lifted step must lower the energy (the vertices are lifted at each refresh
-/// too, the one place the energy may rise).
+/// L-BFGS with H0 = (H + δI)⁻¹, H the approximate Hessian at the start (a
+/// [`Preconditioner`]). Each step tries the quasi-Newton step with each vertex's move bounded
+/// by `max_move_m` (or, when that is no descent direction, the whole step shortened to it), and
+/// halves it until the energy decreases enough (Armijo, c = 1e-4). After 12 halvings the memory
+/// is cleared and the step tried again from H0 alone; when that fails too, H is factored again
+/// at the current positions (once per stall), and when even that fails the energy is converged
+/// to its rounding and refinement stops. With `project_out` the search is projected: each
+/// trial's vertices below their floors ([`Problem::floors`]) are lifted onto them, and the
+/// lifted step must lower the energy (the vertices are lifted at each refresh too, the one
+/// place the energy may rise).
 fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Result<Vec<Vec3>, DrapeError> {
     let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
     let every = cfg.contact_every.max(1);
