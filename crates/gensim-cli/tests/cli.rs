@@ -60,6 +60,16 @@ fn scene_then_drape_prints_the_json_report() {
     for f in ["body_template.obj", "body_target.obj", "garment_template.obj", "scene.toml"] {
         assert!(scene.join(f).exists(), "{f} missing");
     }
+    // The default stages end with refinement; either method runs.
+    for method in ["lbfgs", "adam"] {
+        let obj = dir.join(format!("default-{method}.obj"));
+        let args = ["drape", "--scene", s, "--refine-iters", "5", "--refine-method", method, "--json", "-o"];
+        let out = gensim(&[&args[..], &[obj.to_str().expect("utf-8")]].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+        assert_eq!(v["stages"], "arap+pen+refine", "{method}");
+        assert!(v["stage_ms"]["refine"].as_f64().is_some_and(|x| x >= 0.0), "{method}");
+    }
     for (stages, keys) in [
         ("arap", &["arap"][..]),
         ("lbs", &["lbs"][..]),
@@ -157,6 +167,7 @@ fn bad_input_gives_a_message_and_a_non_zero_exit() {
     fails_with(&drape("away.obj", "ok.obj", "ok.obj"), "does not rest on the template body");
     fails_with(&drape("other.obj", "ok.obj", "other.obj"), "do not correspond");
     fails_with(&gensim(&["drape", "--scene", &d("x"), "--stages", "magic"]), "unknown stages");
+    fails_with(&gensim(&["drape", "--scene", &d("x"), "--refine-method", "newton"]), "unknown refinement method");
     std::fs::write(dir.join("arap.toml"), "n_stepz = 3\n").expect("write");
     fails_with(
         &gensim(&["bench", "arap", "--vertices", "500", "--runs", "1", "--arap-config", &d("arap.toml")]),
