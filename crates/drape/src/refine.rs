@@ -120,6 +120,9 @@ struct Problem<'a> {
     weights: &'a LossWeights,
 }
 
+/// Last looks with fresh planes after the iterations (each a query of the body).
+const FINAL_PASSES: usize = 3;
+
 /// How far below a vertex the collision plane of a vertex beyond reach lies: no move before the
 /// next refresh brings it within the margin, so its collision term stays zero, as it would
 /// against its closest body point.
@@ -207,6 +210,15 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
             }
         }
         if cfg.project_out {
+            Problem::project(&mut x, &contacts, &floors);
+        }
+    }
+    if cfg.project_out && cfg.iterations > 0 {
+        // The planes of the last refresh miss where the body is concave (a vertex sliding along
+        // one can enter a thigh): a last look with fresh planes puts back what went in.
+        for _ in 0..FINAL_PASSES {
+            let contacts = problem.contacts(&x, reach)?;
+            let floors = Problem::floors(&x, &contacts, clearance, &mut outside);
             Problem::project(&mut x, &contacts, &floors);
         }
     }
@@ -323,6 +335,15 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
         let y = gnew.iter().zip(&g).map(|(a, b)| a - b).collect();
         memory.remember(s, y);
         (x, f, g) = (xn, fnew, gnew);
+    }
+    if cfg.project_out && cfg.iterations > 0 {
+        // The planes of the last refresh miss where the body is concave (a vertex sliding along
+        // one can enter a thigh): a last look with fresh planes puts back what went in.
+        for _ in 0..FINAL_PASSES {
+            let contacts = problem.contacts(&x, reach)?;
+            let floors = Problem::floors(&x, &contacts, clearance, &mut outside);
+            Problem::project(&mut x, &contacts, &floors);
+        }
     }
     Ok(x)
 }
