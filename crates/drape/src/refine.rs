@@ -172,6 +172,18 @@ impl Problem<'_> {
         }
     }
 
+    /// After the iterations: the planes of the last refresh miss where the body is concave (a
+    /// vertex sliding along one can enter a thigh), so [`FINAL_PASSES`] looks with fresh planes
+    /// put back what went in.
+    fn last_looks(&self, x: &mut [Vec3], reach: f64, clearance: f64, outside: &mut [bool]) -> Result<(), DrapeError> {
+        for _ in 0..FINAL_PASSES {
+            let contacts = self.contacts(x, reach)?;
+            let floors = Problem::floors(x, &contacts, clearance, outside);
+            Problem::project(x, &contacts, &floors);
+        }
+        Ok(())
+    }
+
     /// Energy and gradient at x with the collision planes of `contacts`.
     fn energy(&self, x: &[Vec3], contacts: &[BodyContact]) -> (f64, Vec<Vec3>) {
         self.physics.total_and_gradient(x, self.pins, self.pin_targets, contacts, self.weights)
@@ -214,13 +226,7 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
         }
     }
     if cfg.project_out && cfg.iterations > 0 {
-        // The planes of the last refresh miss where the body is concave (a vertex sliding along
-        // one can enter a thigh): a last look with fresh planes puts back what went in.
-        for _ in 0..FINAL_PASSES {
-            let contacts = problem.contacts(&x, reach)?;
-            let floors = Problem::floors(&x, &contacts, clearance, &mut outside);
-            Problem::project(&mut x, &contacts, &floors);
-        }
+        problem.last_looks(&mut x, reach, clearance, &mut outside)?;
     }
     Ok(x)
 }
@@ -331,19 +337,13 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
         };
         fresh = false;
         let gnew = flat(&gnew);
-        let s = flat(&xn).iter().zip(flat(&x)).map(|(a, b)| a - b).collect();
+        let s = xn.iter().zip(&x).flat_map(|(a, b)| <[f64; 3]>::from(a - b)).collect();
         let y = gnew.iter().zip(&g).map(|(a, b)| a - b).collect();
         memory.remember(s, y);
         (x, f, g) = (xn, fnew, gnew);
     }
     if cfg.project_out && cfg.iterations > 0 {
-        // The planes of the last refresh miss where the body is concave (a vertex sliding along
-        // one can enter a thigh): a last look with fresh planes puts back what went in.
-        for _ in 0..FINAL_PASSES {
-            let contacts = problem.contacts(&x, reach)?;
-            let floors = Problem::floors(&x, &contacts, clearance, &mut outside);
-            Problem::project(&mut x, &contacts, &floors);
-        }
+        problem.last_looks(&mut x, reach, clearance, &mut outside)?;
     }
     Ok(x)
 }
