@@ -103,12 +103,21 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
 /// mannequin of about `body_vertices` vertices, in four placements: a band 2 cm inside to 5 cm
 /// outside the surface (unbounded search, grid and parry3d), within 1 cm of it along vertex
 /// normals and above random points of faces (where garment handles live), and the band again
-/// with the search bounded to 2 cm (what ARAP's handle selection runs). Also the cost of building the query structure, and of the BVH that the
-/// first query far from the surface builds.
+/// with the search bounded to 2 cm (what ARAP's handle selection runs); and the vertices of two
+/// garments of about `points` vertices fitted on that body (`garment_t_shirt`,
+/// `garment_skirt_long`: the drape's own workload, most of a skirt's vertices off the body in
+/// empty cells). Also the cost of building the query structure, and of the BVH that the first
+/// query far from the surface builds.
 pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<Vec<BenchRow>, DrapeError> {
     // Vertex count goes as 1/h² at the canonical 0.025 m spacing (about 11k vertices).
     let spacing = (0.025 * (11_146.0 / body_vertices.max(1000) as f64).sqrt()).clamp(0.005, 0.05);
-    let body = Mannequin::build(spacing)?.mesh;
+    let mannequin = Mannequin::build(spacing)?;
+    let body = mannequin.mesh;
+    let garment_size = points.clamp(*gensim_scene::VERTEX_RANGE.start(), *gensim_scene::VERTEX_RANGE.end());
+    let garment = |kind| -> Result<Vec<Vec3>, DrapeError> {
+        Ok(gensim_scene::build_garment(kind, garment_size, &mannequin.shape, &body)?.mesh.positions)
+    };
+    let (t_shirt, skirt) = (garment(GarmentType::TShirt)?, garment(GarmentType::SkirtLong)?);
     let normals = vertex_normals(&body);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let mut sample = |lo: f64, hi: f64| -> Vec<Vec3> {
@@ -176,6 +185,11 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
         let t7 = Instant::now();
         std::hint::black_box(q.closest_many(&band_moved)?);
         t.entry("band_moved").or_default().push(ms(t7));
+        for (name, garment) in [("garment_t_shirt", &t_shirt), ("garment_skirt_long", &skirt)] {
+            let t9 = Instant::now();
+            std::hint::black_box(q.closest_many(garment)?);
+            t.entry(name).or_default().push(ms(t9));
+        }
     }
     Ok(vec![BenchRow {
         vertices: points,
@@ -185,6 +199,8 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
         info: BTreeMap::from([
             ("body_vertices".into(), body.n_vertices() as f64),
             ("body_faces".into(), body.n_faces() as f64),
+            ("garment_t_shirt_vertices".into(), t_shirt.len() as f64),
+            ("garment_skirt_long_vertices".into(), skirt.len() as f64),
         ]),
     }])
 }
@@ -380,6 +396,8 @@ mod tests {
         let row = &rows[0];
         assert_eq!(row.runs, 3);
         assert!(row.median_ms.contains_key("near_grid") && row.median_ms.contains_key("build"));
+        assert!(row.median_ms.contains_key("garment_t_shirt") && row.median_ms.contains_key("garment_skirt_long"));
+        assert!(row.info["garment_t_shirt_vertices"] > 100.0);
         assert_eq!(row.fastest_ms.keys().collect::<Vec<_>>(), row.median_ms.keys().collect::<Vec<_>>());
         for (k, &m) in &row.median_ms {
             let f = row.fastest_ms[k];

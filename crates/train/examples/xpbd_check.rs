@@ -8,9 +8,14 @@
 //! targets, gravity, velocity damping, and the body as a hard 2 mm shell (each substep's
 //! positions projected out along the closest point's normal). No smoothing term, no free
 //! stretch band, no soft collision. Prints the mean vertex distance of every result to the
-//! simulation's, per scene and averaged.
+//! simulation's, per scene and averaged, with the mean edge strain of each (in brackets).
 //!
 //! `cargo run --release -p gensim-train --example xpbd_check -- [CONFIG] [SECONDS]`
+//!
+//! `XPBD_SUBSTEPS=N` sets the substeps a frame (10; at 10 the simulation's own edges stretched
+//! 1.6–4.8 % on the eval scenes, at 40 0.2–3.8 %: a stiffer cloth). `XPBD_VARIANTS=
+//! lbfgs:100:10:0.1,adam:1000:1:1,...` replaces the rows: method, K, and the restrain and
+//! smoothing weights as multiples of `LossWeights::default()` (what refinement uses).
 
 use gensim_drape::{DrapeOptions, PenRuntime, RefineConfig, RefineMethod, Stages, pick_device, pin_targets, refine};
 use gensim_mesh::{BodyQuery, Topology, Vec3, interior_edges, vertex_areas};
@@ -24,14 +29,33 @@ fn main() -> anyhow::Result<()> {
     let seconds: f64 = args.get(2).map_or(Ok(4.0), |s| s.parse())?;
     let fabrics = FabricLibrary::embedded();
     let pen = PenRuntime::shipped(&pick_device("cpu")?)?;
-    let rows: Vec<(&str, RefineMethod, usize)> = vec![
-        ("lbfgs K=30", RefineMethod::Lbfgs, 30),
-        ("lbfgs K=100", RefineMethod::Lbfgs, 100),
-        ("lbfgs K=300", RefineMethod::Lbfgs, 300),
-        ("lbfgs K=2000", RefineMethod::Lbfgs, 2000),
-        ("adam K=100", RefineMethod::Adam, 100),
-        ("adam K=1000", RefineMethod::Adam, 1000),
-    ];
+    let rows: Vec<(String, RefineMethod, usize, f64, f64)> = match std::env::var("XPBD_VARIANTS") {
+        Ok(v) => v
+            .split(',')
+            .map(|r| {
+                let f: Vec<&str> = r.split(':').collect();
+                let field = |k: usize| f.get(k).copied().unwrap_or("");
+                Ok((
+                    r.to_string(),
+                    RefineMethod::parse(field(0))?,
+                    field(1).parse()?,
+                    field(2).parse()?,
+                    field(3).parse()?,
+                ))
+            })
+            .collect::<anyhow::Result<_>>()?,
+        Err(_) => vec![
+            ("lbfgs K=30".into(), RefineMethod::Lbfgs, 30, 1.0, 1.0),
+            ("lbfgs K=100".into(), RefineMethod::Lbfgs, 100, 1.0, 1.0),
+            ("lbfgs K=300".into(), RefineMethod::Lbfgs, 300, 1.0, 1.0),
+            ("lbfgs K=2000".into(), RefineMethod::Lbfgs, 2000, 1.0, 1.0),
+            ("adam K=100".into(), RefineMethod::Adam, 100, 1.0, 1.0),
+            ("adam K=1000".into(), RefineMethod::Adam, 1000, 1.0, 1.0),
+        ],
+    };
+    let topo_strain = |scene: &Scene, x: &[Vec3]| {
+        gensim_metrics::edge_metrics(&Topology::new(&scene.garment), &scene.garment.positions, x).stretch_mean * 100.0
+    };
     let mut sums = vec![0.0; rows.len() + 1];
     let specs = held_out_specs(&config)?;
     for spec in &specs {
@@ -43,14 +67,26 @@ fn main() -> anyhow::Result<()> {
         let targets = pin_targets(&scene)?;
         let (settled, speed) = xpbd_settle(&scene, &start, &targets, &body, seconds)?;
         let dist = |x: &[Vec3]| vertex_distance(x, &settled).map_or(f64::NAN, |d| d.mean_mm);
-        let mut line = format!("{:<70} arap+pen {:6.2}", spec.describe(), dist(&start));
+        let mut line = format!(
+            "{:<70} xpbd strain {:.2}% arap+pen {:6.2} ({:.2}%)",
+            spec.describe(),
+            topo_strain(&scene, &settled),
+            dist(&start),
+            topo_strain(&scene, &start)
+        );
         sums[0] += dist(&start);
-        for (k, (name, method, iters)) in rows.iter().enumerate() {
-            let cfg = RefineConfig { iterations: *iters, method: *method, ..RefineConfig::default() };
+        for (k, (name, method, iters, rs, ss)) in rows.iter().enumerate() {
+            let training = gensim_metrics::LossWeights::default();
+            let weights = gensim_metrics::LossWeights {
+                restrain: training.restrain * rs,
+                smoothing: training.smoothing * ss,
+                ..training
+            };
+            let cfg = RefineConfig { iterations: *iters, method: *method, weights, ..RefineConfig::default() };
             let x = refine(&scene, &start, &targets, &body, &cfg)?;
             let d = dist(&x);
             sums[k + 1] += d;
-            line.push_str(&format!("  {name} {d:6.2}"));
+            line.push_str(&format!("  {name} {d:6.2} ({:.2}%)", topo_strain(&scene, &x)));
         }
         println!("{line}  (simulation's fastest vertex at the end: {speed:.4} m/s)");
     }
@@ -95,9 +131,12 @@ fn xpbd_settle(
             (c, d, l, e / (10.0 * scene.fabric.bending_stiffness_nm))
         })
         .collect();
-    let (frames, substeps) = ((seconds * 60.0).round() as usize, 10);
+    let substeps: usize = std::env::var("XPBD_SUBSTEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(10);
+    let frames = (seconds * 60.0).round() as usize;
     let h = 1.0 / 60.0 / substeps as f64;
-    let (shell, damping) = (0.002, 0.995);
+    // Velocity damping of 0.995 per substep at 10 substeps a frame (about e^−3 a second), the
+    // same per second whatever the substep count.
+    let (shell, damping) = (0.002, 0.995f64.powf(10.0 / substeps as f64));
     let mut x = start.to_vec();
     for (&p, t) in scene.pins.iter().zip(pin_targets) {
         x[p as usize] = *t;
