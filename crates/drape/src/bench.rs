@@ -100,7 +100,7 @@ pub fn bench_arap(sizes: &[usize], runs: usize, cfg: &ArapConfig) -> Result<Vec<
 }
 
 /// `gensim bench query`: closest point + signed distance for `points` points against a
-/// mannequin of about `body_vertices` vertices, in four placements: a band 2 cm inside to 5 cm
+/// mannequin of about `body_vertices` vertices, in several placements: a band 2 cm inside to 5 cm
 /// outside the surface (unbounded search, grid and parry3d), within 1 cm of it along vertex
 /// normals and above random points of faces (where garment handles live), and the band again
 /// with the search bounded to 2 cm (what ARAP's handle selection runs); and the vertices of two
