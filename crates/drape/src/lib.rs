@@ -27,6 +27,6 @@ pub use pen_guard::{
     GUARD_BISECTIONS, GUARD_LOCAL_RINGS, GUARD_SCALES, GuardCandidate, PenGuardReport, SurfaceContact, guard_correction,
 };
 pub use pen_runtime::PenRuntime;
-pub use refine::{RefineConfig, RefineMethod, refine};
+pub use refine::{RefineConfig, RefineMethod, refine, refinement_weights};
 pub use stability::{StabilityRow, stability_suite};
 pub use stages::{Alignment, Stages};

@@ -58,7 +58,21 @@ pub struct RefineConfig {
     /// is left to that term (pushing it out at once would tear a stiff garment that the body
     /// passes through).
     pub project_out: bool,
+    /// The energy's weights: [`refinement_weights`] by default, not quite the training energy's.
     pub weights: LossWeights,
+}
+
+/// The weights of the energy refinement minimises: the training energy's
+/// ([`LossWeights::default`]) with the stretch penalty beyond the fabric's band ten times
+/// stiffer. The training energy's minimum left edges stretched 1–4.5 % on average where an
+/// independent cloth simulation (XPBD with hard edge constraints at 40 substeps a frame:
+/// `cargo run --release -p gensim-train --example xpbd_check`) settled at 0.2–3.8 %; the
+/// stiffer term brings the drape closer to that simulation's (README, "An outside check").
+/// Smoothing ten times weaker came closer still but crumpled cotton at the mesh's scale, so
+/// it is left as it is. The network's training and the reported energy keep the defaults.
+pub fn refinement_weights() -> LossWeights {
+    let w = LossWeights::default();
+    LossWeights { restrain: 10.0 * w.restrain, ..w }
 }
 
 impl Default for RefineConfig {
@@ -71,7 +85,7 @@ impl Default for RefineConfig {
             memory: 10,
             contact_every: 10,
             project_out: true,
-            weights: LossWeights::default(),
+            weights: refinement_weights(),
         }
     }
 }
@@ -156,6 +170,23 @@ impl Problem<'_> {
             .map(|((x, c), out)| {
                 *out |= (*x - c.point).dot(&c.normal) >= 0.0;
                 out.then_some(clearance)
+            })
+            .collect()
+    }
+
+    /// The vertices resting on their floors (within 1e-9 m) whose gradient `g` (flat, 3 per
+    /// vertex) points out of their planes, so that a descent step would push them in; with
+    /// their planes' normals.
+    fn resting(x: &[Vec3], g: &[f64], contacts: &[BodyContact], floors: &[Option<f64>]) -> Vec<(usize, Vec3)> {
+        x.iter()
+            .zip(contacts)
+            .zip(floors)
+            .zip(g.chunks_exact(3))
+            .enumerate()
+            .filter_map(|(i, (((x, c), floor), g))| {
+                let floor = (*floor)?;
+                let pushes_in = Vec3::new(g[0], g[1], g[2]).dot(&c.normal) > 0.0;
+                (pushes_in && (*x - c.point).dot(&c.normal) <= floor + 1e-9).then_some((i, c.normal))
             })
             .collect()
     }
@@ -266,12 +297,20 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
             let (fx, gx) = problem.energy(&x, &contacts);
             (f, g) = (fx, flat(&gx));
         }
-        let mut d = memory.direction(&g, |q| solve.solve(q));
+        // A vertex resting on its floor that the gradient pushes into it moves along its plane:
+        // the direction is taken for the gradient with those normal parts removed, and has them
+        // removed too (P d for P g, P the projection per vertex: still a descent direction,
+        // its slope −(Pg)ᵀ B (Pg) for the positive definite L-BFGS operator B). Without it the
+        // projection undid part of every step, and the search failed at every length where a
+        // stiff stretch term pulled cloth against a leg.
+        let resting = if cfg.project_out { Problem::resting(&x, &g, &contacts, &floors) } else { Vec::new() };
+        let pg = along_planes(&g, &resting);
+        let mut d = along_planes(&memory.direction(&pg, |q| solve.solve(q)), &resting);
         let mut slope = dot(&g, &d);
         // (Written out for NaN: a NaN slope is no descent direction either.)
         if slope.is_nan() || slope >= 0.0 {
             memory.clear();
-            d = solve.solve(&g).iter().map(|v| -v).collect();
+            d = along_planes(&solve.solve(&pg).iter().map(|v| -v).collect::<Vec<_>>(), &resting);
             slope = dot(&g, &d);
             if slope.is_nan() || slope >= 0.0 {
                 break;
@@ -346,4 +385,40 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
         problem.last_looks(&mut x, reach, clearance, &mut outside)?;
     }
     Ok(x)
+}
+
+/// `v` (flat, 3 per vertex) with the part along each listed vertex's normal removed.
+fn along_planes(v: &[f64], planes: &[(usize, Vec3)]) -> Vec<f64> {
+    let mut out = v.to_vec();
+    for &(i, n) in planes {
+        let c = &mut out[3 * i..3 * i + 3];
+        let into = c[0] * n.x + c[1] * n.y + c[2] * n.z;
+        for (c, n) in c.iter_mut().zip([n.x, n.y, n.z]) {
+            *c -= into * n;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resting_vertices_pushed_in_lose_their_normal_part_only() {
+        let n = Vec3::new(0.0, 1.0, 0.0);
+        let contacts = vec![BodyContact { point: Vec3::zeros(), normal: n }; 3];
+        let floors = vec![Some(0.001), Some(0.001), None];
+        // Vertex 0 rests on its floor and the gradient pushes it in; vertex 1 rests but the
+        // gradient lifts it; vertex 2 has no floor.
+        let x = vec![Vec3::new(0.0, 0.001, 0.0), Vec3::new(1.0, 0.001, 0.0), Vec3::new(2.0, -0.5, 0.0)];
+        let g = vec![0.3, 2.0, -0.1, 0.0, -1.0, 0.0, 0.0, 5.0, 0.0];
+        let resting = Problem::resting(&x, &g, &contacts, &floors);
+        assert_eq!(resting.iter().map(|r| r.0).collect::<Vec<_>>(), vec![0]);
+        let pg = along_planes(&g, &resting);
+        assert_eq!(pg, vec![0.3, 0.0, -0.1, 0.0, -1.0, 0.0, 0.0, 5.0, 0.0]);
+        // A descent direction for P g stays one for g.
+        let d: Vec<f64> = pg.iter().map(|v| -v).collect();
+        assert!(dot(&g, &along_planes(&d, &resting)) < 0.0);
+    }
 }

@@ -8,7 +8,7 @@ use gensim_mesh::BodyQuery;
 use gensim_scene::{GarmentType, Scene};
 
 mod common;
-use common::score;
+use common::score_with;
 
 fn scene(garment: GarmentType, pose: &str, fabric: &str) -> Scene {
     common::scene(garment, pose, "random", fabric, 9)
@@ -26,7 +26,9 @@ fn refinement_lowers_the_energy_and_stays_out_of_the_body() {
         let start = run_stages(&scene, &DrapeOptions::new(Stages::ARAP, None)).expect("arap").positions;
         let body = BodyQuery::new(&scene.body_target).expect("body");
         let targets = pin_targets(&scene).expect("pins");
-        let (inside0, e0) = score(&scene, &start, &body);
+        // The energy refinement minimises (see `refinement_weights`).
+        let score = |x: &[gensim_mesh::Vec3]| score_with(&scene, x, &body, &RefineConfig::default().weights);
+        let (inside0, e0) = score(&start);
         let mut reached = Vec::new();
         for method in [RefineMethod::Adam, RefineMethod::Lbfgs] {
             let mut last = e0;
@@ -35,7 +37,7 @@ fn refinement_lowers_the_energy_and_stays_out_of_the_body() {
                 let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
                 let what = format!("{name}, {}, K = {k}", method.name());
                 assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())), "{what}: non-finite position");
-                let (inside, e) = score(&scene, &x, &body);
+                let (inside, e) = score(&x);
                 assert!(e < last, "{what}: energy {e} not below {last}");
                 // Vertices may settle onto the surface from either side (the collision planes are
                 // refreshed every 10 iterations): at most 0.5 % more inside; without keeping the
@@ -93,7 +95,8 @@ fn refinement_of_a_stiff_fabric_with_tiny_steps_stays_finite_and_zero_iterations
     let cfg = RefineConfig { iterations: 40, contact_every: 1, ..RefineConfig::default() };
     let x = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
     assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())));
-    assert!(score(&scene, &x, &body).1 < score(&scene, &start, &body).1);
+    let score = |x: &[gensim_mesh::Vec3]| score_with(&scene, x, &body, &cfg.weights).1;
+    assert!(score(&x) < score(&start));
     let moved = x.iter().zip(&start).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
     assert!(moved <= 40.0 * cfg.max_move_m + 0.01, "a vertex moved {moved} m in 40 steps");
 }

@@ -2,7 +2,7 @@
 //! closer to where a *different* cloth model settles? Each held-out scene of an evaluation
 //! config is draped by `arap+pen` (the start), then refined (L-BFGS with several K, Adam), and
 //! separately settled from the same start by a small XPBD simulation (Macklin et al. 2016/2019:
-//! 1 constraint iteration per substep) that shares none of the energy's terms:
+//! 1 constraint iteration per substep, 40 substeps a frame) that shares none of the energy's terms:
 //! inextensible edges (hard distance constraints at the rest length), cross-edge bending springs
 //! (compliance ℓ² / (10 B)), lumped masses (density × vertex area), the pins attached to their
 //! targets, gravity, velocity damping, and the body as a hard 2 mm shell (each substep's
@@ -12,10 +12,11 @@
 //!
 //! `cargo run --release -p gensim-train --example xpbd_check -- [CONFIG] [SECONDS]`
 //!
-//! `XPBD_SUBSTEPS=N` sets the substeps a frame (10; at 10 the simulation's own edges stretched
+//! `XPBD_SUBSTEPS=N` sets the substeps a frame (40; at 10 the simulation's own edges stretched
 //! 1.6–4.8 % on the eval scenes, at 40 0.2–3.8 %: a stiffer cloth). `XPBD_VARIANTS=
 //! lbfgs:100:10:0.1,adam:1000:1:1,...` replaces the rows: method, K, and the restrain and
-//! smoothing weights as multiples of `LossWeights::default()` (what refinement uses).
+//! smoothing weights as multiples of the training energy's, `LossWeights::default()`
+//! (refinement's own, `refinement_weights`, is 10 and 1).
 
 use gensim_drape::{DrapeOptions, PenRuntime, RefineConfig, RefineMethod, Stages, pick_device, pin_targets, refine};
 use gensim_mesh::{BodyQuery, Topology, Vec3, interior_edges, vertex_areas};
@@ -26,7 +27,7 @@ use gensim_train::{EvalConfig, held_out_specs, scene_of};
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let config = EvalConfig::load(std::path::Path::new(args.get(1).map_or("configs/eval.toml", String::as_str)))?;
-    let seconds: f64 = args.get(2).map_or(Ok(4.0), |s| s.parse())?;
+    let seconds: f64 = args.get(2).map_or(Ok(8.0), |s| s.parse())?;
     let fabrics = FabricLibrary::embedded();
     let pen = PenRuntime::shipped(&pick_device("cpu")?)?;
     let rows: Vec<(String, RefineMethod, usize, f64, f64)> = match std::env::var("XPBD_VARIANTS") {
@@ -45,12 +46,13 @@ fn main() -> anyhow::Result<()> {
             })
             .collect::<anyhow::Result<_>>()?,
         Err(_) => vec![
-            ("lbfgs K=30".into(), RefineMethod::Lbfgs, 30, 1.0, 1.0),
-            ("lbfgs K=100".into(), RefineMethod::Lbfgs, 100, 1.0, 1.0),
-            ("lbfgs K=300".into(), RefineMethod::Lbfgs, 300, 1.0, 1.0),
-            ("lbfgs K=2000".into(), RefineMethod::Lbfgs, 2000, 1.0, 1.0),
-            ("adam K=100".into(), RefineMethod::Adam, 100, 1.0, 1.0),
-            ("adam K=1000".into(), RefineMethod::Adam, 1000, 1.0, 1.0),
+            ("lbfgs K=30".into(), RefineMethod::Lbfgs, 30, 10.0, 1.0),
+            ("lbfgs K=100".into(), RefineMethod::Lbfgs, 100, 10.0, 1.0),
+            ("lbfgs K=300".into(), RefineMethod::Lbfgs, 300, 10.0, 1.0),
+            ("lbfgs K=2000".into(), RefineMethod::Lbfgs, 2000, 10.0, 1.0),
+            ("training energy lbfgs K=100".into(), RefineMethod::Lbfgs, 100, 1.0, 1.0),
+            ("training energy lbfgs K=2000".into(), RefineMethod::Lbfgs, 2000, 1.0, 1.0),
+            ("adam K=1000".into(), RefineMethod::Adam, 1000, 10.0, 1.0),
         ],
     };
     let topo_strain = |scene: &Scene, x: &[Vec3]| {
@@ -131,7 +133,7 @@ fn xpbd_settle(
             (c, d, l, e / (10.0 * scene.fabric.bending_stiffness_nm))
         })
         .collect();
-    let substeps: usize = std::env::var("XPBD_SUBSTEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(10);
+    let substeps: usize = std::env::var("XPBD_SUBSTEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(40);
     let frames = (seconds * 60.0).round() as usize;
     let h = 1.0 / 60.0 / substeps as f64;
     // Velocity damping of 0.995 per substep at 10 substeps a frame (about e^−3 a second), the

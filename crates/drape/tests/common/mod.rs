@@ -14,12 +14,17 @@ pub fn scene(garment: GarmentType, pose: &str, shape: &str, fabric: &str, seed: 
 
 /// (vertices inside the body, total energy with the metrics' weights against the closest body
 /// points) of `x`.
+#[allow(dead_code)] // not every test that includes this module uses both scores
 pub fn score(scene: &Scene, x: &[Vec3], body: &BodyQuery) -> (usize, f64) {
+    score_with(scene, x, body, &LossWeights::default())
+}
+
+/// [`score`] with the energy weighted by `w`.
+pub fn score_with(scene: &Scene, x: &[Vec3], body: &BodyQuery, w: &LossWeights) -> (usize, f64) {
     let cps = body.closest_many(x).expect("finite");
     let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
-    let w = LossWeights::default();
     let targets = pin_targets(scene).expect("pins");
     let e = physics_terms(&scene.garment, x, &scene.fabric, &scene.pins, &targets, &contacts, w.collision_margin_m)
-        .total(&w);
+        .total(w);
     (cps.iter().filter(|c| c.signed_distance < 0.0).count(), e)
 }
