@@ -64,6 +64,15 @@ impl ArapConfig {
         if self.follow_weight > 0.0 { self.follow_band_m } else { 0.0 }
     }
 
+    /// Reads a TOML file of these keys (`configs/arap.toml`), validated; unknown keys are errors.
+    pub fn load(path: &std::path::Path) -> Result<Self, ArapError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ArapError::Config(format!("cannot read {}: {e}", path.display())))?;
+        let cfg: Self = toml::from_str(&text).map_err(|e| ArapError::Config(format!("in {}: {e}", path.display())))?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
     pub fn validate(&self) -> Result<(), ArapError> {
         // (A range holds no NaN and no infinity.)
         if !(0.0..=1e6).contains(&self.follow_weight) || !(0.0..=1.0).contains(&self.follow_band_m) {

@@ -8,10 +8,9 @@ use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
 
-use crate::{
-    Alignment, DrapeError, DrapeInput, DrapeReport, PenGuardReport, PenRuntime, RefineConfig, Stages, guard_correction,
-    refine,
-};
+use gensim_refine::{RefineConfig, refine};
+
+use crate::{Alignment, DrapeError, DrapeInput, DrapeReport, PenGuardReport, PenRuntime, Stages, guard_correction};
 
 /// Everything a drape needs besides its input.
 #[derive(Debug, Clone)]

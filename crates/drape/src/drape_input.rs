@@ -1,6 +1,6 @@
 use std::path::{Path, PathBuf};
 
-use gensim_mesh::read_obj;
+use gensim_mesh::{TriMesh, read_obj};
 use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneConfig};
 
 use crate::DrapeError;
@@ -19,6 +19,16 @@ pub enum DrapeInput {
         garment_type: GarmentType,
         pins: Option<PathBuf>,
     },
+    /// Meshes in memory: garment (resting on the template body), template body, target body
+    /// (same topology as the template), fabric, type and pins (`None`: from the type).
+    Meshes {
+        garment: TriMesh,
+        body_template: TriMesh,
+        body_target: TriMesh,
+        fabric: String,
+        garment_type: GarmentType,
+        pins: Option<Vec<u32>>,
+    },
 }
 
 impl DrapeInput {
@@ -36,6 +46,15 @@ impl DrapeInput {
                     || read_obj(garment),
                 );
                 Ok(Scene::new(config, template?, target?, garment?, fabrics, None)?)
+            }
+            DrapeInput::Meshes { garment, body_template, body_target, fabric, garment_type, pins } => {
+                let config = SceneConfig {
+                    garment_type: *garment_type,
+                    fabric: fabric.clone(),
+                    pins: pins.clone(),
+                    generated_by: None,
+                };
+                Ok(Scene::new(config, body_template.clone(), body_target.clone(), garment.clone(), fabrics, None)?)
             }
         }
     }

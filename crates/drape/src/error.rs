@@ -9,6 +9,10 @@ pub enum DrapeError {
     Arap(#[from] gensim_arap::ArapError),
     #[error(transparent)]
     Pen(#[from] gensim_pen::PenError),
+    #[error(transparent)]
+    Refine(#[from] gensim_refine::RefineError),
+    #[error(transparent)]
+    Tensor(#[from] gensim_tensor::TensorError),
     #[error("unknown stages '{0}' (one of lbs, arap, then optionally +pen, then optionally +refine)")]
     UnknownStages(String),
     #[error("cannot read pins file {path}: {message}")]

@@ -1,5 +1,5 @@
 use gensim_mesh::{BodyQuery, ClosestPoint, Topology, Vec3};
-use gensim_metrics::{BodyContact, GarmentPhysics, LossWeights};
+use gensim_physics::{BodyContact, EnergyInput, GarmentPhysics, LossWeights};
 use gensim_scene::Scene;
 use serde::Serialize;
 
@@ -106,7 +106,8 @@ pub fn guard_correction(
     let w = LossWeights::default();
     let score = |x: &[Vec3], cps: &[SurfaceContact]| {
         let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
-        let energy = physics.terms(x, &scene.pins, pin_targets, &contacts, w.collision_margin_m).total(&w);
+        let input = EnergyInput { x, pins: &scene.pins, pin_targets, contacts: &contacts, weights: &w };
+        let energy = physics.terms(&input).weighted_sum(&w.gamma);
         (cps.iter().filter(|c| c.signed_distance < 0.0).count(), energy)
     };
     let aligned_cps: Vec<SurfaceContact> = match aligned_contacts {

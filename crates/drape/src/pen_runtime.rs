@@ -1,10 +1,10 @@
 use std::path::Path;
 
 use burn::tensor::Device;
-use gensim_losses::points;
 use gensim_mesh::{BodyQuery, Vec3};
 use gensim_pen::{PenBatch, PenConfig, PenModel, PenSample, SampleFeatures, load_model, load_model_static};
 use gensim_scene::Scene;
+use gensim_tensor::points;
 
 use crate::{DrapeError, SurfaceContact};
 
@@ -39,6 +39,17 @@ impl PenRuntime {
     pub fn load(path: &Path, device: &Device) -> Result<Self, DrapeError> {
         let (model, config) = load_model(path, device)?;
         Ok(Self { model, config, device: device.clone() })
+    }
+
+    /// The model at `checkpoint` (a model file, a training run folder or its checkpoint
+    /// folder), or the shipped one when `None`, on the device named `device` (`cpu`, `ndarray`,
+    /// `gpu`).
+    pub fn open(checkpoint: Option<&Path>, device: &str) -> Result<Self, DrapeError> {
+        let device = gensim_tensor::pick_device(device)?;
+        match checkpoint {
+            Some(path) => Self::load(&resolve_model(path)?, &device),
+            None => Self::shipped(&device),
+        }
     }
 
     /// Corrects `aligned` (one position per garment vertex) on the scene's target body.
@@ -79,4 +90,23 @@ impl PenRuntime {
             .collect();
         Ok((corrected, contacts))
     }
+}
+
+/// A model file from a path that may also be a training run folder or its checkpoint folder
+/// (whose `state.json` names the model file).
+pub fn resolve_model(path: &Path) -> Result<std::path::PathBuf, DrapeError> {
+    if !path.is_dir() {
+        return Ok(path.to_path_buf());
+    }
+    for dir in [path.join("checkpoint"), path.to_path_buf()] {
+        let state = dir.join("state.json");
+        if state.is_file() {
+            let bad = |m: String| DrapeError::Invalid(format!("{}: {m}", state.display()));
+            let text = std::fs::read_to_string(&state).map_err(|e| bad(e.to_string()))?;
+            let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+            let file = v["model_file"].as_str().ok_or_else(|| bad("no model_file".into()))?;
+            return Ok(dir.join(file));
+        }
+    }
+    Err(DrapeError::Invalid(format!("{} is a folder without a checkpoint (no state.json)", path.display())))
 }

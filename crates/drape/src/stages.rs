@@ -22,6 +22,8 @@ impl Stages {
     pub const LBS: Stages = Stages { alignment: Alignment::Lbs, pen: false, refine: false };
     pub const ARAP: Stages = Stages { alignment: Alignment::Arap, pen: false, refine: false };
     pub const ARAP_PEN: Stages = Stages { alignment: Alignment::Arap, pen: true, refine: false };
+    /// The default drape: `arap+pen+refine`.
+    pub const DEFAULT: Stages = Stages { alignment: Alignment::Arap, pen: true, refine: true };
 
     pub fn parse(text: &str) -> Result<Self, DrapeError> {
         let bad = || DrapeError::UnknownStages(text.into());

@@ -101,7 +101,7 @@ fn guard_rejects_mismatched_positions() {
 #[test]
 fn the_networks_contacts_give_the_guard_the_same_answer() {
     let scene = &scenes()[1];
-    let pen = gensim_drape::PenRuntime::shipped(&gensim_losses::cpu_device()).expect("shipped model");
+    let pen = gensim_drape::PenRuntime::shipped(&gensim_tensor::cpu_device()).expect("shipped model");
     let aligned = run_stages(scene, &DrapeOptions::new(Stages::ARAP, None)).expect("arap").positions;
     let body = BodyQuery::new(&scene.body_target).expect("body");
     let targets = pin_targets(scene).expect("pins");

@@ -3,8 +3,9 @@
 //! vertices out of the body as well as its start did (its projection puts back what the soft
 //! collision term lets through), and rejects inputs of the wrong size.
 
-use gensim_drape::{DrapeOptions, RefineConfig, RefineMethod, Stages, pin_targets, refine, run_stages};
+use gensim_drape::{DrapeOptions, Stages, pin_targets, run_stages};
 use gensim_mesh::BodyQuery;
+use gensim_refine::{RefineConfig, RefineMethod, refine};
 use gensim_scene::{GarmentType, Scene};
 
 mod common;

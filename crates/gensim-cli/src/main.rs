@@ -8,9 +8,9 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
 /// mimalloc keeps freed pages for reuse, where the system allocator returns large blocks to the
-/// kernel and a fresh process page-faults on every tensor buffer (measured in README). Built
-/// with `no_thp` (workspace `Cargo.toml`): mimalloc's transparent-huge-page advice made a fresh
-/// drape zero 2 MB pages on first touch, and one run in three took 0.3–1 s instead of 0.2 s.
+/// kernel and a fresh process page-faults on every tensor buffer; built with `no_thp`, as
+/// transparent huge pages made a fresh drape zero 2 MB pages on first touch
+/// (docs/measurements/end-to-end.md).
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
@@ -109,6 +109,9 @@ enum Command {
         /// `methods` (the error-against-run-time table) or `stability` (the stability suite).
         #[arg(long, default_value = "methods")]
         suite: String,
+        /// Redraw the table and plot from an `eval.json` instead of running the drapes.
+        #[arg(long)]
+        from_json: Option<PathBuf>,
     },
     /// Converts a trained model (a training run folder, its checkpoint folder, or a model file)
     /// to a model file in another format.
@@ -260,39 +263,11 @@ enum BenchWhat {
 }
 
 fn load_arap_config(path: Option<&std::path::Path>) -> Result<gensim_arap::ArapConfig> {
-    let Some(path) = path else { return Ok(gensim_arap::ArapConfig::default()) };
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let cfg: gensim_arap::ArapConfig = toml::from_str(&text).with_context(|| format!("in {}", path.display()))?;
-    cfg.validate()?;
-    Ok(cfg)
+    Ok(path.map(gensim_arap::ArapConfig::load).transpose()?.unwrap_or_default())
 }
 
-/// The network for `--checkpoint` (a model file) or the shipped one, on `--device`.
-fn load_pen(checkpoint: Option<&std::path::Path>, device: &str) -> Result<gensim_drape::PenRuntime> {
-    let device = gensim_drape::pick_device(device)?;
-    Ok(match checkpoint {
-        Some(path) => gensim_drape::PenRuntime::load(&resolve_model(path)?, &device)?,
-        None => gensim_drape::PenRuntime::shipped(&device)?,
-    })
-}
-
-/// A model file from a path that may also be a training run folder or its checkpoint folder.
-fn resolve_model(path: &std::path::Path) -> Result<PathBuf> {
-    if path.is_dir() {
-        for dir in [path.join("checkpoint"), path.to_path_buf()] {
-            let state = dir.join("state.json");
-            if state.is_file() {
-                let text = std::fs::read_to_string(&state).with_context(|| format!("reading {}", state.display()))?;
-                let v: serde_json::Value =
-                    serde_json::from_str(&text).with_context(|| format!("in {}", state.display()))?;
-                let file = v["model_file"].as_str().context("state.json has no model_file")?;
-                return Ok(dir.join(file));
-            }
-        }
-        anyhow::bail!("{} is a folder without a checkpoint (no state.json)", path.display());
-    }
-    Ok(path.to_path_buf())
-}
+/// K of the stability suite's refinement: the default drape's.
+const STABILITY_K: usize = 100;
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
@@ -308,8 +283,12 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Demo { out, stages, checkpoint, device } => {
             let stages = stages.iter().map(|s| gensim_drape::Stages::parse(s)).collect::<Result<Vec<_>, _>>()?;
-            let pen = if stages.iter().any(|s| s.pen) { Some(load_pen(checkpoint.as_deref(), &device)?) } else { None };
-            let rows = gensim_drape::run_demo(&out, &stages, pen.as_ref())?;
+            let pen = if stages.iter().any(|s| s.pen) {
+                Some(gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?)
+            } else {
+                None
+            };
+            let rows = gensim_eval::run_demo(&out, &stages, pen.as_ref())?;
             for r in &rows {
                 println!(
                     "{:<10} {:<9} {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, stretch p99 {:.3}, {:.2}% inside the body, energy {:.3}",
@@ -357,11 +336,12 @@ fn run(cli: Cli) -> Result<()> {
                 _ => anyhow::bail!("give either --scene DIR or --garment, --body-template and --body-target"),
             };
             let stages = gensim_drape::Stages::parse(&stages)?;
-            let pen = if stages.pen { Some(load_pen(checkpoint.as_deref(), &device)?) } else { None };
+            let pen =
+                if stages.pen { Some(gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?) } else { None };
             let mut opts = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
             opts.arap = load_arap_config(arap_config.as_deref())?;
             opts.refine.iterations = refine_iters;
-            opts.refine.method = gensim_drape::RefineMethod::parse(&refine_method)?;
+            opts.refine.method = gensim_refine::RefineMethod::parse(&refine_method)?;
             opts.pen_guard = !no_pen_guard;
             let fabrics = gensim_scene::FabricLibrary::embedded();
             let (report, _) = gensim_drape::drape(&input, &fabrics, &opts, out.as_deref())?;
@@ -382,69 +362,56 @@ fn run(cli: Cli) -> Result<()> {
         Command::Bench { what } => {
             let rows = match what {
                 BenchWhat::Arap { vertices, runs, arap_config, json: _ } => {
-                    gensim_drape::bench_arap(&vertices, runs, &load_arap_config(arap_config.as_deref())?)?
+                    gensim_eval::bench_arap(&vertices, runs, &load_arap_config(arap_config.as_deref())?)?
                 }
-                BenchWhat::Losses { vertices, runs, json: _ } => gensim_drape::bench_losses(&vertices, runs)?,
+                BenchWhat::Losses { vertices, runs, json: _ } => gensim_eval::bench_losses(&vertices, runs)?,
                 BenchWhat::Refine { vertices, iters, runs, json: _ } => {
-                    gensim_drape::bench_refine(&vertices, iters, runs)?
+                    gensim_eval::bench_refine(&vertices, iters, runs)?
                 }
                 BenchWhat::Pen { vertices, body_vertices, runs, checkpoint, device, json: _ } => {
-                    let pen = load_pen(checkpoint.as_deref(), &device)?;
-                    gensim_drape::bench_pen(&vertices, body_vertices, runs, &pen)?
+                    let pen = gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?;
+                    gensim_eval::bench_pen(&vertices, body_vertices, runs, &pen)?
                 }
                 BenchWhat::Query { points, body_vertices, runs, json: _ } => {
-                    gensim_drape::bench_query(points, body_vertices, runs)?
+                    gensim_eval::bench_query(points, body_vertices, runs)?
                 }
             };
             println!("{}", serde_json::to_string_pretty(&rows)?);
         }
-        Command::Eval { config, out, device, suite } => {
-            let mut cfg = gensim_train::EvalConfig::load(&config)?;
+        Command::Eval { config, out, device, suite, from_json } => {
+            let mut cfg = gensim_eval::EvalConfig::load(&config)?;
             if let Some(out) = out {
                 cfg.out_dir = out;
             }
-            let mut pen = load_pen(cfg.checkpoint.as_deref(), &device)?;
+            let mut pen = gensim_drape::PenRuntime::open(cfg.checkpoint.as_deref(), &device)?;
             if let Some(k) = cfg.output_smoothing {
                 pen.model.output_smoothing = k;
                 pen.config.output_smoothing = k;
             }
             if suite == "stability" {
-                let rows = gensim_drape::stability_suite(&pen, false, 100)?;
-                let mut md = String::from(
-                    "# Stability suite\n\nEach case draped by `arap+pen+refine` (K = 100) on this machine's CPU. \
-                     Reproduce: `gensim eval --suite stability`.\n\n| case | outcome | vertices | ms | collision % | energy total | edge error mm |\n|---|---|---:|---:|---:|---:|---:|\n",
-                );
-                let f = |v: Option<f64>, d: usize| v.map(|x| format!("{x:.d$}")).unwrap_or_else(|| "-".into());
-                for r in &rows {
-                    md.push_str(&format!(
-                        "| {} | {} | {} | {:.0} | {} | {} | {} |\n",
-                        r.case,
-                        r.outcome,
-                        r.vertices,
-                        r.ms,
-                        f(r.collision_pct, 2),
-                        f(r.energy_total, 3),
-                        f(r.edge_error_mm, 3)
-                    ));
-                }
+                let rows = gensim_eval::stability_suite(&pen, false, STABILITY_K)?;
                 std::fs::create_dir_all(&cfg.out_dir)?;
-                std::fs::write(cfg.out_dir.join("stability.md"), md)?;
+                std::fs::write(cfg.out_dir.join("stability.md"), gensim_eval::stability_table(&rows, STABILITY_K))?;
                 println!("{}", serde_json::to_string_pretty(&rows)?);
-                anyhow::ensure!(rows.iter().all(|r| r.is_acceptable()), "a stability case panicked");
+                let missed: Vec<&str> = rows.iter().filter(|r| !r.passed()).map(|r| r.case.as_str()).collect();
+                anyhow::ensure!(missed.is_empty(), "stability cases missed their bounds: {}", missed.join("; "));
                 return Ok(());
             }
             anyhow::ensure!(suite == "methods", "unknown suite '{suite}' (methods or stability)");
-            let rows = gensim_train::evaluate_methods(&cfg, &pen, &|msg| eprintln!("{msg}"))?;
+            let rows = match &from_json {
+                Some(path) => gensim_eval::read_rows(path)?,
+                None => gensim_eval::evaluate_methods(&cfg, &pen, &|msg| eprintln!("{msg}"))?,
+            };
             let command = format!("gensim eval --config {}", config.display());
-            gensim_train::write_report(&rows, &cfg, &command, &cfg.out_dir)?;
+            gensim_eval::write_report(&rows, &cfg, &command, &cfg.out_dir)?;
             println!("{}", serde_json::to_string_pretty(&rows)?);
             println!("wrote {}/eval.md, eval.json, error_vs_time.png", cfg.out_dir.display());
         }
         Command::Export { checkpoint, format, out } => {
             let format = gensim_pen::ModelFormat::parse(&format)
                 .with_context(|| format!("unknown format '{format}' (safetensors or burnpack)"))?;
-            let device = gensim_drape::pick_device("cpu")?;
-            let (model, config) = gensim_pen::load_model(&resolve_model(&checkpoint)?, &device)?;
+            let device = gensim_tensor::pick_device("cpu")?;
+            let (model, config) = gensim_pen::load_model(&gensim_drape::resolve_model(&checkpoint)?, &device)?;
             gensim_pen::save_model(&model, &config, &out, format)?;
             println!("wrote {} ({} parameters)", out.display(), model.n_parameters());
         }
@@ -455,8 +422,8 @@ fn run(cli: Cli) -> Result<()> {
             };
             if list {
                 println!("garment types: {}", gensim_scene::GarmentType::ALL.map(|g| g.name()).join(", "));
-                println!("poses: {}, random", gensim_scene::POSE_NAMES.join(", "));
-                println!("shapes: default, random, girth:FACTOR (mannequin); default, random (anny)");
+                println!("poses: {}, random, random:SEED, random:SEED@STRENGTH", gensim_scene::POSE_NAMES.join(", "));
+                println!("shapes: default, random, random:SEED, girth:FACTOR (girth: mannequin only)");
                 println!("bodies: mannequin, anny (scripts/fetch-assets.sh; --motion CLIP.bvh --frame N)");
                 println!("fabrics: {}", fabrics.names().join(", "));
                 return Ok(());
@@ -483,11 +450,8 @@ fn run(cli: Cli) -> Result<()> {
                         Some(path) => gensim_import::AnnyMotion::from_bvh_file(path, frame)?,
                         None => gensim_import::AnnyMotion::Pose(gensim_scene::parse_pose(&pose, seed)?),
                     };
-                    let target_shape = match shape.as_str() {
-                        "default" => gensim_import::Phenotype::default(),
-                        "random" => gensim_train::phenotype_of(&format!("random:{seed}")),
-                        other => anyhow::bail!("unknown Anny shape '{other}' (known: default, random)"),
-                    };
+                    let target_shape =
+                        gensim_import::Phenotype::of(&gensim_scene::ShapeDescription::parse(&shape, seed)?)?;
                     gensim_import::generate_anny_scene(
                         kind,
                         vertices,
@@ -526,9 +490,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Render { garment, body, out, size } => {
             let g = gensim_mesh::read_obj(&garment)?;
             let b = body.as_deref().map(gensim_mesh::read_obj).transpose()?;
-            let mut meshes = vec![(&g, if b.is_some() { GARMENT_RGB } else { BODY_RGB })];
+            let mut meshes = vec![(&g, if b.is_some() { gensim_render::GARMENT_RGB } else { gensim_render::BODY_RGB })];
             if let Some(b) = &b {
-                meshes.push((b, BODY_RGB));
+                meshes.push((b, gensim_render::BODY_RGB));
             }
             let views = [
                 gensim_render::View::FRONT,
@@ -543,5 +507,3 @@ fn run(cli: Cli) -> Result<()> {
     }
     Ok(())
 }
-
-use gensim_drape::{BODY_RGB, GARMENT_RGB};

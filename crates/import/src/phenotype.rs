@@ -63,6 +63,21 @@ impl Phenotype {
         Ok(())
     }
 
+    /// The phenotype of a shape description (`gensim_scene::body_description`): `default`,
+    /// or `random:SEED` for a seeded adult; a girth factor applies to the mannequin only.
+    pub fn of(shape: &gensim_scene::ShapeDescription) -> Result<Self, ImportError> {
+        use gensim_scene::ShapeDescription as S;
+        match *shape {
+            S::Default => Ok(Self::default()),
+            S::Random { seed } => {
+                Ok(Self::random_adult(&mut <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed)))
+            }
+            S::Girth { .. } => {
+                Err(ImportError::Invalid("girth:FACTOR shapes the mannequin only (Anny: default or random)".into()))
+            }
+        }
+    }
+
     /// A random adult: gender and muscle/weight anywhere, age 18–70 years, height 0.2–0.8, a
     /// random ethnic mix.
     pub fn random_adult(rng: &mut impl Rng) -> Self {

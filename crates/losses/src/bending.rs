@@ -2,7 +2,7 @@ use burn::tensor::Tensor;
 
 use crate::GarmentGraph;
 
-use gensim_metrics::NORMAL_PRODUCT_FLOOR;
+use gensim_physics::NORMAL_PRODUCT_FLOOR;
 
 /// Bending: `Σ_h k_h · 2(1 − cos(θ_h − θ̂_h))` per garment (J), k_h = 3B|ê_h|²/(Â_0 + Â_1)
 /// (discrete shells, Grinspun et al. 2003; B the fabric's bending stiffness). 2(1 − cos Δθ)

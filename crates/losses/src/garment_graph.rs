@@ -1,9 +1,11 @@
 use burn::tensor::{Device, Int, Tensor};
 use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
-use gensim_metrics::{boundary_vertices, hinge_cos_sin, hinge_stiffness};
+use gensim_physics::{boundary_vertices, hinge_cos_sin, hinge_stiffness};
 use gensim_scene::Fabric;
 
-use crate::{LossError, floats, ints, positions};
+use gensim_tensor::{floats, ints, positions};
+
+use crate::LossError;
 
 /// One garment of a batch.
 #[derive(Debug, Clone)]

@@ -2,7 +2,7 @@ use burn::tensor::Tensor;
 
 use crate::GarmentGraph;
 
-pub use gensim_metrics::GRAVITY;
+pub use gensim_physics::GRAVITY;
 
 /// Gravity potential `Σ_i m_i g (y_i − ŷ_i)` per garment (J), averaged over the batch.
 /// m_i = density × (area around i)/3; ŷ the template heights (a constant offset, so the

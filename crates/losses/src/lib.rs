@@ -4,7 +4,7 @@
 //! per-batch data of one or more garments (a disjoint union), [`LossInputs`] what changes per
 //! sample (pin targets, closest body points), [`physics_losses`] evaluates all six terms and
 //! [`LossWeights`] combines them. The f64 reference implementations are
-//! `gensim_metrics::physics_terms`; the tests compare the two and check gradients by finite
+//! `gensim_physics::physics_terms`; the tests compare the two and check gradients by finite
 //! differences.
 //!
 //! Architecture invariant: losses are pure functions of tensors; closest body points are
@@ -19,16 +19,14 @@ mod physics_losses;
 mod pin;
 mod restrain;
 mod smoothing;
-mod tensor_data;
 
 pub use bending::bending_loss;
 pub use collision::collision_loss;
 pub use error::LossError;
 pub use garment_graph::{GarmentGraph, GarmentSpec, LossInputs};
-pub use gensim_metrics::LossWeights;
+pub use gensim_physics::{LossWeights, Terms};
 pub use gravity::gravity_loss;
 pub use physics_losses::{ActiveTerms, LossTerms, physics_losses, physics_losses_of};
 pub use pin::pin_loss;
 pub use restrain::restrain_loss;
 pub use smoothing::smoothing_loss;
-pub use tensor_data::{cpu_device, floats, ints, ndarray_device, points, positions, to_vec};

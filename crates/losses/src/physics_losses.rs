@@ -1,44 +1,12 @@
 use burn::tensor::Tensor;
 
 use crate::{
-    GarmentGraph, LossInputs, LossWeights, bending_loss, collision_loss, gravity_loss, pin_loss, restrain_loss,
+    GarmentGraph, LossInputs, LossWeights, Terms, bending_loss, collision_loss, gravity_loss, pin_loss, restrain_loss,
     smoothing_loss,
 };
 
-/// The six terms, each [1], unweighted.
-#[derive(Debug, Clone)]
-pub struct LossTerms {
-    pub gravity: Tensor<1>,
-    pub restrain: Tensor<1>,
-    pub pin: Tensor<1>,
-    pub bending: Tensor<1>,
-    pub smoothing: Tensor<1>,
-    pub collision: Tensor<1>,
-}
-
-impl LossTerms {
-    /// `Σ γ_k L_k`, [1].
-    pub fn total(&self, w: &LossWeights) -> Tensor<1> {
-        self.gravity.clone() * w.gravity
-            + self.restrain.clone() * w.restrain
-            + self.pin.clone() * w.pin
-            + self.bending.clone() * w.bending
-            + self.smoothing.clone() * w.smoothing
-            + self.collision.clone() * w.collision
-    }
-
-    /// (name, tensor) pairs, for logging.
-    pub fn named(&self) -> [(&'static str, &Tensor<1>); 6] {
-        [
-            ("gravity", &self.gravity),
-            ("restrain", &self.restrain),
-            ("pin", &self.pin),
-            ("bending", &self.bending),
-            ("smoothing", &self.smoothing),
-            ("collision", &self.collision),
-        ]
-    }
-}
+/// The six terms, each [1], unweighted; `Terms::weighted_sum` gives `Σ γ_k L_k`, [1].
+pub type LossTerms = Terms<Tensor<1>>;
 
 /// Evaluates every term at positions `x`.
 ///
@@ -73,7 +41,7 @@ pub fn physics_losses_of(
     } else {
         x.clone().sum() * 0.0
     };
-    LossTerms {
+    Terms {
         gravity: gravity_loss(graph, x.clone()),
         restrain: restrain_loss(graph, x.clone()),
         pin: pin_loss(graph, x.clone(), inputs),

@@ -2,7 +2,7 @@ use burn::tensor::Tensor;
 
 use crate::{GarmentGraph, LossInputs};
 
-pub use gensim_metrics::PIN_SCALE_M;
+pub use gensim_physics::PIN_SCALE_M;
 
 /// Pin: `mean_p |x_p − t_p|² / ℓ²` per garment, ℓ = 1 cm; 0 for a batch without pins.
 ///

@@ -1,14 +1,12 @@
-//! The tensor losses against the f64 reference (`gensim_metrics::physics_terms`), their
+//! The tensor losses against the f64 reference (`gensim_physics::physics_terms`), their
 //! gradients against finite differences, their zeros, and their stability.
 
 use burn::tensor::{Device, Tensor};
-use gensim_losses::{
-    GarmentGraph, GarmentSpec, LossInputs, LossTerms, LossWeights, cpu_device, ndarray_device, physics_losses,
-    positions, to_vec,
-};
+use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossTerms, LossWeights, Terms, physics_losses};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
-use gensim_metrics::{BodyContact, PhysicsTerms, physics_terms};
+use gensim_physics::{BodyContact, EnergyInput, physics_terms};
 use gensim_scene::{Fabric, FabricLibrary, GarmentType, Mannequin, build_garment, find_pins};
+use gensim_tensor::{cpu_device, ndarray_device, positions, to_vec};
 
 fn fabric(name: &str) -> Fabric {
     FabricLibrary::embedded().get(name).expect("known fabric")
@@ -43,8 +41,10 @@ struct Case {
     contacts: Vec<BodyContact>,
 }
 
-fn reference(c: &Case, x: &[Vec3], eps: f64) -> PhysicsTerms {
-    physics_terms(&c.rest, x, &c.fabric, &c.pins, &c.targets, &c.contacts, eps)
+fn reference(c: &Case, x: &[Vec3], eps: f64) -> Terms<f64> {
+    let weights = LossWeights { collision_margin_m: eps, ..LossWeights::default() };
+    let input = EnergyInput { x, pins: &c.pins, pin_targets: &c.targets, contacts: &c.contacts, weights: &weights };
+    physics_terms(&c.rest, &c.fabric, &input)
 }
 
 fn tensors(c: &Case, x: &[Vec3], device: &Device) -> (GarmentGraph, LossInputs, Tensor<2>) {
@@ -60,8 +60,8 @@ fn values(t: &LossTerms) -> [f64; 6] {
     t.named().map(|(_, v)| to_vec(v.clone())[0])
 }
 
-fn ref_values(r: &PhysicsTerms) -> [f64; 6] {
-    [r.gravity, r.restrain, r.pin, r.bending, r.smoothing, r.collision]
+fn ref_values(r: &Terms<f64>) -> [f64; 6] {
+    r.named().map(|(_, v)| *v)
 }
 
 /// A sheet lying 2 mm above a flat "body" at y = −0.005 (+y normal), pinned at one corner.
@@ -135,17 +135,12 @@ fn gradients_match_finite_differences_of_the_reference() {
     let x = wobble(&case.rest.positions, 0.004);
     let (graph, inputs, _) = tensors(&case, &x, &device);
     let xt = positions(&x, &device).require_grad();
-    let total = physics_losses(&graph, xt.clone(), &inputs, &w).total(&w);
+    let total = physics_losses(&graph, xt.clone(), &inputs, &w).weighted_sum(&w.gamma);
     let grads = total.backward();
     let g = to_vec(xt.grad(&grads).expect("gradient"));
     let f = |x: &[Vec3]| {
         let r = reference(&case, x, w.collision_margin_m);
-        w.gravity * r.gravity
-            + w.restrain * r.restrain
-            + w.pin * r.pin
-            + w.bending * r.bending
-            + w.smoothing * r.smoothing
-            + w.collision * r.collision
+        r.weighted_sum(&w.gamma)
     };
     let h = 1e-6;
     let scale = g.iter().map(|v| v.abs()).fold(0.0, f64::max);
@@ -229,7 +224,7 @@ fn losses_and_gradients_stay_finite_on_degenerate_input() {
         let terms = physics_losses(&graph, xt.clone(), &inputs, &w);
         let vals = values(&terms);
         assert!(vals.iter().all(|v| v.is_finite()), "{what}: {vals:?}");
-        let grads = terms.total(&w).backward();
+        let grads = terms.weighted_sum(&w.gamma).backward();
         let g = to_vec(xt.grad(&grads).expect("gradient"));
         assert!(g.iter().all(|v| v.is_finite()), "{what}: non-finite gradient");
     }
@@ -283,8 +278,8 @@ fn skipping_the_collision_term_is_exact_only_where_it_has_nothing_to_act_on() {
     for (lift, expect_equal) in [(0.05, true), (0.0, false)] {
         let x: Vec<Vec3> = c.rest.positions.iter().map(|p| p + Vec3::new(0.0, lift, 0.0)).collect();
         let (graph, inputs, xt) = tensors(&c, &x, &device);
-        let all = to_vec(physics_losses(&graph, xt.clone(), &inputs, &w).total(&w))[0];
-        let some = to_vec(gensim_losses::physics_losses_of(&graph, xt, &inputs, &w, skip).total(&w))[0];
+        let all = to_vec(physics_losses(&graph, xt.clone(), &inputs, &w).weighted_sum(&w.gamma))[0];
+        let some = to_vec(gensim_losses::physics_losses_of(&graph, xt, &inputs, &w, skip).weighted_sum(&w.gamma))[0];
         assert_eq!(all == some, expect_equal, "lift {lift}: {all} vs {some}");
     }
 }

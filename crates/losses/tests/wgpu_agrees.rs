@@ -4,11 +4,10 @@
 #![cfg(feature = "wgpu")]
 
 use burn::tensor::{Device, DeviceKind};
-use gensim_losses::{
-    GarmentGraph, GarmentSpec, LossInputs, LossWeights, cpu_device, physics_losses, positions, to_vec,
-};
+use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossWeights, physics_losses};
 use gensim_mesh::{TriMesh, Vec3};
 use gensim_scene::FabricLibrary;
+use gensim_tensor::{cpu_device, positions, to_vec};
 
 fn sheet(n: usize) -> TriMesh {
     let mut pos = Vec::new();
@@ -42,7 +41,7 @@ fn evaluate(device: &Device) -> (Vec<f64>, Vec<f64>) {
     let xt = positions(&x, device).require_grad();
     let terms = physics_losses(&graph, xt.clone(), &inputs, &w);
     let values: Vec<f64> = terms.named().iter().map(|(_, t)| to_vec((*t).clone())[0]).collect();
-    let grads = terms.total(&w).backward();
+    let grads = terms.weighted_sum(&w.gamma).backward();
     (values, to_vec(xt.grad(&grads).expect("gradient")))
 }
 

@@ -2,7 +2,9 @@ use gensim_mesh::{BodyQuery, MeshError, Topology, TriMesh, Vec3};
 use gensim_scene::Fabric;
 use serde::Serialize;
 
-use crate::{BodyContact, LossWeights, PhysicsTerms, collision_metrics, edge_metrics, physics_terms};
+use gensim_physics::{BodyContact, EnergyInput, GarmentPhysics, LossWeights, Terms};
+
+use crate::{collision_metrics, edge_metrics};
 
 /// The metrics object of `gensim drape --json` (keys are stable; later stages add more).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -20,7 +22,7 @@ pub struct DrapeMetrics {
     pub bending: f64,
     /// Weighted sum of the six physics terms (default training weights), and the parts.
     pub energy_total: f64,
-    pub energy: PhysicsTerms,
+    pub energy: Terms<f64>,
 }
 
 /// What the physics terms need beyond the meshes.
@@ -45,15 +47,18 @@ pub fn drape_metrics(
     let c = collision_metrics(&closest);
     let contacts: Vec<BodyContact> = closest.iter().map(|k| BodyContact { point: k.point, normal: k.normal }).collect();
     let w = LossWeights::default();
-    let terms = physics_terms(rest, deformed, ctx.fabric, ctx.pins, ctx.pin_targets, &contacts, w.collision_margin_m);
+    let physics = GarmentPhysics::new(rest, ctx.fabric);
+    let input =
+        EnergyInput { x: deformed, pins: ctx.pins, pin_targets: ctx.pin_targets, contacts: &contacts, weights: &w };
+    let terms = physics.terms(&input);
     Ok(DrapeMetrics {
         edge_error_mm: e.edge_error_mm,
         stretch_p99: e.stretch_p99,
         smoothness: terms.smoothing,
         collision_pct: c.collision_pct,
         penetration_mm_max: c.penetration_mm_max,
-        bending: terms.mean_dihedral_change,
-        energy_total: terms.total(&w),
+        bending: physics.mean_dihedral_change(deformed),
+        energy_total: terms.weighted_sum(&w.gamma),
         energy: terms,
     })
 }

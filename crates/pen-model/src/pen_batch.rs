@@ -66,8 +66,8 @@ impl PenBatch {
             n_vertices: n,
             node: float2(node, [n, NODE_FEATURES], device),
             edge: float2(edge, [ne, EDGE_FEATURES], device),
-            edge_a: gensim_losses::ints(&ea, device),
-            edge_b: gensim_losses::ints(&eb, device),
+            edge_a: gensim_tensor::ints(&ea, device),
+            edge_b: gensim_tensor::ints(&eb, device),
             inv_degree: float2(inv, [n, 1], device),
             aligned: float2(aligned, [n, 3], device),
             normal: float2(normal, [n, 3], device),
@@ -106,7 +106,7 @@ impl GroupTensors {
             interp_k: ik,
             groups: float2(groups, [s * k, GROUP_FEATURES], device),
             centres: float2(centres, [s, 3], device),
-            interp_index: gensim_losses::ints(&idx, device),
+            interp_index: gensim_tensor::ints(&idx, device),
             interp_weight: Tensor::from_data(TensorData::new(w, [n, ik, 1]), device),
         })
     }

@@ -7,12 +7,12 @@ mod common;
 use burn::module::Param;
 use burn::tensor::{Device, Tensor, TensorData};
 use common::{Scene, small_config};
-use gensim_losses::{cpu_device, ndarray_device, to_vec};
 use gensim_mesh::{TriMesh, Vec3};
 use gensim_pen::{
     ModelFormat, PenBatch, PenConfig, PenError, PenModel, PenSample, SampleFeatures, displacement, load_model,
     save_model,
 };
+use gensim_tensor::{cpu_device, ndarray_device, to_vec};
 
 fn forward(model: &PenModel, f: &SampleFeatures, device: &Device) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let batch = PenBatch::new(&[f], device).expect("batch");

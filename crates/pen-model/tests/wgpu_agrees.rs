@@ -8,8 +8,8 @@ mod common;
 
 use burn::tensor::{Device, DeviceKind};
 use common::{Scene, small_config};
-use gensim_losses::{cpu_device, to_vec};
 use gensim_pen::{PenBatch, PenConfig, load_model};
+use gensim_tensor::{cpu_device, to_vec};
 
 fn gpu() -> Device {
     Device::wgpu(DeviceKind::DefaultDevice)

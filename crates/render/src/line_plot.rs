@@ -1,4 +1,42 @@
-use crate::{Image, draw_text, text_width};
+use std::path::Path;
+use std::sync::OnceLock;
+
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use crate::{Image, RenderError, write_png};
+
+/// How a series marks its points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    None,
+    Circle,
+    Square,
+    Triangle,
+    Cross,
+}
+
+impl Marker {
+    /// The markers in the order [`PALETTE`] pairs them with colours.
+    pub const CYCLE: [Marker; 4] = [Marker::Circle, Marker::Square, Marker::Triangle, Marker::Cross];
+}
+
+/// Twelve distinct colours (Tableau's ten, black and navy): series `i` takes colour `i` and
+/// marker `i % 4`, so no two of twelve series look alike.
+pub const PALETTE: [[u8; 3]; 12] = [
+    [31, 119, 180],
+    [255, 127, 14],
+    [44, 160, 44],
+    [214, 39, 40],
+    [148, 103, 189],
+    [140, 86, 75],
+    [227, 119, 194],
+    [127, 127, 127],
+    [188, 189, 34],
+    [23, 190, 207],
+    [0, 0, 0],
+    [0, 0, 128],
+];
 
 /// One curve of a plot.
 #[derive(Debug, Clone)]
@@ -6,11 +44,26 @@ pub struct Series {
     pub name: String,
     pub points: Vec<(f64, f64)>,
     pub rgb: [u8; 3],
-    /// Draw a square at each point.
-    pub markers: bool,
+    pub marker: Marker,
+    /// Join the points with a line.
+    pub line: bool,
 }
 
-/// A line plot: axes with their ranges labelled, curves, a legend.
+impl Series {
+    /// Series `index` of a plot in its own colour and marker ([`PALETTE`], [`Marker::CYCLE`]).
+    pub fn styled(index: usize, name: impl Into<String>, points: Vec<(f64, f64)>, line: bool) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            rgb: PALETTE[index % PALETTE.len()],
+            marker: Marker::CYCLE[index % Marker::CYCLE.len()],
+            line,
+        }
+    }
+}
+
+/// A line plot drawn with `plotters`: a title above the axes, labelled axes (linear or log),
+/// the curves, and a legend in a panel of its own beside the axes (so it covers no point).
 #[derive(Debug, Clone, Default)]
 pub struct LinePlot {
     pub title: String,
@@ -21,19 +74,54 @@ pub struct LinePlot {
     pub series: Vec<Series>,
 }
 
-const MARGIN_L: usize = 90;
-const MARGIN_R: usize = 20;
-const MARGIN_T: usize = 40;
-const MARGIN_B: usize = 50;
+const FONT: &str = "sans-serif";
+
+/// Registers the embedded font with plotters once (no system font is needed).
+fn register_font() -> Result<(), RenderError> {
+    static DONE: OnceLock<bool> = OnceLock::new();
+    let ok = *DONE.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT).is_ok()
+    });
+    if ok { Ok(()) } else { Err(RenderError::Plot("the embedded font did not load".into())) }
+}
+
+fn plot_err(e: impl std::fmt::Display) -> RenderError {
+    RenderError::Plot(e.to_string())
+}
 
 impl LinePlot {
-    /// Renders at `width` × `height`. Non-finite points (and non-positive ones on a log axis)
-    /// are left out.
-    pub fn render(&self, width: usize, height: usize) -> Image {
-        let mut img = Image::filled(width, height, [255, 255, 255]);
+    /// Draws the plot at `width` × `height` pixels. Non-finite points (and non-positive ones
+    /// on a log axis) are left out.
+    pub fn render(&self, width: usize, height: usize) -> Result<Image, RenderError> {
+        register_font()?;
+        let (w, h) = (width.max(320) as u32, height.max(240) as u32);
+        let mut rgb = vec![255u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            root.fill(&WHITE).map_err(plot_err)?;
+            let root = root.titled(&self.title, (FONT, 22)).map_err(plot_err)?;
+            let legend_w = self.legend_width();
+            let (chart_area, legend_area) = root.split_horizontally(w.saturating_sub(legend_w));
+            self.draw_chart(&chart_area)?;
+            self.draw_legend(&legend_area)?;
+            root.present().map_err(plot_err)?;
+        }
+        Ok(Image { width: w as usize, height: h as usize, rgb })
+    }
+
+    /// [`LinePlot::render`], written as PNG.
+    pub fn write_png(&self, path: &Path, width: usize, height: usize) -> Result<(), RenderError> {
+        write_png(&self.render(width, height)?, path)
+    }
+
+    fn legend_width(&self) -> u32 {
+        let longest = self.series.iter().map(|s| s.name.chars().count()).max().unwrap_or(0) as u32;
+        (longest * 8 + 56).clamp(120, 360)
+    }
+
+    fn transformed(&self) -> Vec<Vec<(f64, f64)>> {
         let tx = |v: f64, log: bool| if log { if v > 0.0 { v.log10() } else { f64::NAN } } else { v };
-        let pts: Vec<Vec<(f64, f64)>> = self
-            .series
+        self.series
             .iter()
             .map(|s| {
                 s.points
@@ -42,134 +130,99 @@ impl LinePlot {
                     .filter(|(x, y)| x.is_finite() && y.is_finite())
                     .collect()
             })
-            .collect();
-        let all = pts.iter().flatten();
+            .collect()
+    }
+
+    fn draw_chart(&self, area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), RenderError> {
+        let pts = self.transformed();
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-        for &(x, y) in all {
-            x0 = x0.min(x);
-            x1 = x1.max(x);
-            y0 = y0.min(y);
-            y1 = y1.max(y);
+        for &(x, y) in pts.iter().flatten() {
+            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
         }
         if !x0.is_finite() {
             (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
         }
         let pad = |a: f64, b: f64| {
-            let d = (b - a).abs().max(1e-12) * 0.05;
+            let d = (b - a).abs().max(1e-9) * 0.06;
             (a - d, b + d)
         };
-        let (x0, x1) = pad(x0, x1);
-        let (y0, y1) = pad(y0, y1);
-        let (pw, ph) =
-            (width.saturating_sub(MARGIN_L + MARGIN_R).max(1), height.saturating_sub(MARGIN_T + MARGIN_B).max(1));
-        let px = |x: f64| MARGIN_L as f64 + (x - x0) / (x1 - x0) * pw as f64;
-        let py = |y: f64| (MARGIN_T + ph) as f64 - (y - y0) / (y1 - y0) * ph as f64;
-        let grey = [200, 200, 200];
-        let black = [0, 0, 0];
-        // Grid at 5 ticks per axis, labels at each.
-        for k in 0..=4 {
-            let f = k as f64 / 4.0;
-            let (gx, gy) = (x0 + f * (x1 - x0), y0 + f * (y1 - y0));
-            img.line(px(gx), MARGIN_T as f64, px(gx), (MARGIN_T + ph) as f64, grey, 1);
-            img.line(MARGIN_L as f64, py(gy), (MARGIN_L + pw) as f64, py(gy), grey, 1);
-            let lx = label(gx, self.log_x);
-            let ly = label(gy, self.log_y);
-            let xw = text_width(&lx, 2);
-            draw_text(&mut img, (px(gx) as usize).saturating_sub(xw / 2), MARGIN_T + ph + 8, &lx, 2, black);
-            let yw = text_width(&ly, 2);
-            draw_text(&mut img, MARGIN_L.saturating_sub(yw + 6), (py(gy) as usize).saturating_sub(5), &ly, 2, black);
-        }
-        img.rect_outline(MARGIN_L, MARGIN_T, pw, ph, black);
-        draw_text(&mut img, MARGIN_L, 10, &self.title, 3, black);
-        let xl = &self.x_label;
-        draw_text(
-            &mut img,
-            MARGIN_L + pw.saturating_sub(text_width(xl, 2)) / 2,
-            height.saturating_sub(18),
-            xl,
-            2,
-            black,
-        );
-        draw_text(&mut img, 4, MARGIN_T.saturating_sub(14), &self.y_label, 2, black);
+        let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
+        let mut chart = ChartBuilder::on(area)
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(plot_err)?;
+        let label = |log: bool| move |v: &f64| if log { tick(10f64.powf(*v)) } else { tick(*v) };
+        let (fx, fy) = (label(self.log_x), label(self.log_y));
+        chart
+            .configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc(self.y_label.as_str())
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(plot_err)?;
         for (s, p) in self.series.iter().zip(&pts) {
-            for w in p.windows(2) {
-                img.line(px(w[0].0), py(w[0].1), px(w[1].0), py(w[1].1), s.rgb, 2);
+            let colour = RGBColor(s.rgb[0], s.rgb[1], s.rgb[2]);
+            if s.line && p.len() > 1 {
+                chart.draw_series(LineSeries::new(p.iter().copied(), colour.stroke_width(2))).map_err(plot_err)?;
             }
-            if s.markers {
-                for &(x, y) in p {
-                    img.square(px(x), py(y), 7, s.rgb);
+            let style = colour.filled();
+            match s.marker {
+                Marker::None => {}
+                Marker::Circle => {
+                    chart.draw_series(p.iter().map(|&q| Circle::new(q, 5, style))).map_err(plot_err)?;
+                }
+                Marker::Square => {
+                    chart
+                        .draw_series(p.iter().map(|&q| EmptyElement::at(q) + Rectangle::new([(-5, -5), (5, 5)], style)))
+                        .map_err(plot_err)?;
+                }
+                Marker::Triangle => {
+                    chart.draw_series(p.iter().map(|&q| TriangleMarker::new(q, 7, style))).map_err(plot_err)?;
+                }
+                Marker::Cross => {
+                    chart.draw_series(p.iter().map(|&q| Cross::new(q, 6, colour.stroke_width(3)))).map_err(plot_err)?;
                 }
             }
         }
-        // Legend, top right inside the frame.
-        let lw = self.series.iter().map(|s| text_width(&s.name, 2)).max().unwrap_or(0) + 40;
-        let lx = (MARGIN_L + pw).saturating_sub(lw + 8);
-        for (k, s) in self.series.iter().enumerate() {
-            let y = MARGIN_T + 8 + 16 * k;
-            img.line(lx as f64, y as f64 + 5.0, lx as f64 + 24.0, y as f64 + 5.0, s.rgb, 3);
-            draw_text(&mut img, lx + 32, y, &s.name, 2, black);
-        }
-        img
-    }
-}
-
-/// A tick label: the value (10^v on a log axis) with 3 significant digits.
-fn label(v: f64, log: bool) -> String {
-    let x = if log { 10f64.powf(v) } else { v };
-    if x == 0.0 {
-        "0".into()
-    } else if x.abs() >= 1e4 || x.abs() < 1e-2 {
-        format!("{x:.1e}")
-    } else {
-        let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
-        format!("{x:.digits$}")
-    }
-}
-
-impl Image {
-    pub fn filled(width: usize, height: usize, rgb: [u8; 3]) -> Self {
-        Self { width, height, rgb: rgb.iter().copied().cycle().take(width * height * 3).collect() }
+        Ok(())
     }
 
-    /// Sets one pixel; outside the image is a no-op.
-    pub fn set(&mut self, x: usize, y: usize, rgb: [u8; 3]) {
-        if x < self.width && y < self.height {
-            let i = 3 * (y * self.width + x);
-            self.rgb[i..i + 3].copy_from_slice(&rgb);
-        }
-    }
-
-    /// A straight line `thickness` pixels wide (sampled at half-pixel steps).
-    pub fn line(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, rgb: [u8; 3], thickness: usize) {
-        let steps = ((x1 - x0).abs().max((y1 - y0).abs()) * 2.0).ceil().clamp(1.0, 1e5) as usize;
-        for k in 0..=steps {
-            let t = k as f64 / steps as f64;
-            let (x, y) = (x0 + t * (x1 - x0), y0 + t * (y1 - y0));
-            self.square(x, y, thickness, rgb);
-        }
-    }
-
-    /// A filled square of side `size` centred at (x, y).
-    pub fn square(&mut self, x: f64, y: f64, size: usize, rgb: [u8; 3]) {
-        if !(x.is_finite() && y.is_finite()) || x < -1e6 || y < -1e6 {
-            return;
-        }
-        let h = size as f64 / 2.0;
-        let (xs, ys) = ((x - h).round().max(0.0) as usize, (y - h).round().max(0.0) as usize);
-        for dy in 0..size {
-            for dx in 0..size {
-                self.set(xs + dx, ys + dy, rgb);
+    fn draw_legend(&self, area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), RenderError> {
+        let text = TextStyle::from((FONT, 14).into_font()).color(&BLACK);
+        for (i, s) in self.series.iter().enumerate() {
+            let y = 40 + 24 * i as i32;
+            let colour = RGBColor(s.rgb[0], s.rgb[1], s.rgb[2]);
+            if s.line {
+                area.draw(&PathElement::new(vec![(6, y), (34, y)], colour.stroke_width(2))).map_err(plot_err)?;
             }
+            let style = colour.filled();
+            let c = (20, y);
+            match s.marker {
+                Marker::None => {}
+                Marker::Circle => area.draw(&Circle::new(c, 5, style)).map_err(plot_err)?,
+                Marker::Square => area.draw(&Rectangle::new([(15, y - 5), (25, y + 5)], style)).map_err(plot_err)?,
+                Marker::Triangle => area.draw(&TriangleMarker::new(c, 7, style)).map_err(plot_err)?,
+                Marker::Cross => area.draw(&Cross::new(c, 6, colour.stroke_width(3))).map_err(plot_err)?,
+            }
+            area.draw(&Text::new(s.name.clone(), (42, y - 8), text.clone())).map_err(plot_err)?;
         }
+        Ok(())
     }
+}
 
-    pub fn rect_outline(&mut self, x: usize, y: usize, w: usize, h: usize, rgb: [u8; 3]) {
-        let (x0, y0, x1, y1) = (x as f64, y as f64, (x + w) as f64, (y + h) as f64);
-        self.line(x0, y0, x1, y0, rgb, 1);
-        self.line(x1, y0, x1, y1, rgb, 1);
-        self.line(x1, y1, x0, y1, rgb, 1);
-        self.line(x0, y1, x0, y0, rgb, 1);
+/// A tick label with three significant digits.
+fn tick(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
     }
+    let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
 }
 
 #[cfg(test)]
@@ -177,24 +230,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn draws_curves_in_their_colours() {
+    fn draws_curves_markers_and_text() {
         let plot = LinePlot {
             title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            log_x: true,
             log_y: true,
-            series: vec![Series {
-                name: "a".into(),
-                points: vec![(0.0, 1.0), (1.0, 10.0), (2.0, f64::NAN), (3.0, -1.0)],
-                rgb: [255, 0, 0],
-                markers: true,
-            }],
-            ..Default::default()
+            series: (0..12)
+                .map(|i| Series::styled(i, format!("s{i}"), vec![(1.0 + i as f64, 2.0), (10.0, 3.0)], i == 0))
+                .collect(),
         };
-        let img = plot.render(400, 300);
-        assert_eq!(img.rgb.len(), 400 * 300 * 3);
-        let red = img.rgb.chunks(3).filter(|p| p == &[255, 0, 0]).count();
-        assert!(red > 100, "{red} red pixels");
-        assert_eq!(label(2.0, true), "100");
-        assert_eq!(label(0.5, false), "0.500");
-        assert_eq!(label(123.4, false), "123");
+        let img = plot.render(800, 500).expect("renders");
+        assert_eq!(img.rgb.len(), 800 * 500 * 3);
+        // Every palette colour appears (each series drew its marker and legend entry).
+        for c in PALETTE {
+            assert!(img.rgb.chunks_exact(3).any(|p| p == c), "{c:?} missing");
+        }
+        // Text was drawn: some dark grey anti-aliased pixels that are no palette colour.
+        assert!(img.rgb.chunks_exact(3).any(|p| p[0] == p[1] && p[1] == p[2] && p[0] > 40 && p[0] < 200));
+        assert_eq!(tick(31.62), "31.6");
+        assert_eq!(tick(0.004), "0.00400");
     }
 }

@@ -18,6 +18,8 @@ pub enum RenderError {
     Empty,
     #[error("cannot write {path}: {message}")]
     Write { path: String, message: String },
+    #[error("plot: {0}")]
+    Plot(String),
 }
 
 /// Renders `meshes` (each with an RGB colour in 0..1) from each view, side by side; each view is

@@ -5,6 +5,7 @@
 //!
 //! Architecture invariant: no burn, no tensors; geometry in f64.
 
+mod body_description;
 mod body_field;
 mod body_shape;
 mod error;
@@ -16,6 +17,7 @@ mod skeleton;
 mod skinning;
 mod surface_relax;
 
+pub use body_description::{PoseDescription, ShapeDescription, parse_pose, parse_shape};
 pub use body_field::{BodyField, BodyPart, Chain, PartKind, girth_factors};
 pub use body_shape::BodyShape;
 pub use error::SceneError;
@@ -36,4 +38,4 @@ mod scene;
 mod scene_generator;
 pub use fabric::{Fabric, FabricLibrary};
 pub use scene::{BODY_SKIN, BODY_TARGET, BODY_TEMPLATE, BodySkin, GARMENT_TEMPLATE, SCENE_TOML, Scene, SceneConfig};
-pub use scene_generator::{SceneSpec, generate_scene, mannequin_scene, parse_pose, parse_shape};
+pub use scene_generator::{SceneSpec, generate_scene, mannequin_scene};

@@ -1,10 +1,8 @@
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::{
     BodyShape, BodySkin, FabricLibrary, GarmentTemplate, GarmentType, Mannequin, Pose, Scene, SceneConfig, SceneError,
-    build_garment,
+    build_garment, parse_pose, parse_shape,
 };
 
 /// What to generate: a garment of a type and resolution on the rest mannequin (the template
@@ -15,38 +13,12 @@ pub struct SceneSpec {
     pub garment: GarmentType,
     /// Garment resolution, vertices (approximate).
     pub vertices: usize,
-    /// A library pose name, or `random` (seeded).
+    /// A pose description (`crate::body_description`).
     pub pose: String,
-    /// `default`, `random` (seeded), or `girth:FACTOR`.
+    /// A shape description (`crate::body_description`).
     pub shape: String,
     pub fabric: String,
     pub seed: u64,
-}
-
-/// Parses a shape description (`default`, `random`, `girth:1.3`).
-pub fn parse_shape(text: &str, seed: u64) -> Result<BodyShape, SceneError> {
-    let shape = match text {
-        "default" => BodyShape::default(),
-        "random" => BodyShape::random(&mut ChaCha8Rng::seed_from_u64(seed ^ 0x5EED_5A9E)),
-        g if g.starts_with("girth:") => {
-            let f: f64 = g[6..].parse().map_err(|_| SceneError::Invalid(format!("bad girth factor in '{g}'")))?;
-            BodyShape::default().with_girth_scale(f)
-        }
-        other => {
-            return Err(SceneError::Unknown {
-                what: "shape",
-                name: other.into(),
-                known: "default, random, girth:FACTOR".into(),
-            });
-        }
-    };
-    shape.validate()?;
-    Ok(shape)
-}
-
-/// Parses a pose description (a library name or `random`).
-pub fn parse_pose(text: &str, seed: u64) -> Result<Pose, SceneError> {
-    if text == "random" { Ok(Pose::random(seed)) } else { Pose::library(text) }
 }
 
 /// Generates a scene: template = rest mannequin with the garment fitted on it; target = the

@@ -1,6 +1,6 @@
 use std::path::Path;
 
-use gensim_render::{LinePlot, Series, write_png};
+use gensim_render::{LinePlot, Marker, Series};
 
 use crate::TrainError;
 
@@ -32,19 +32,23 @@ pub fn plot_curves(log: &Path, png: &Path) -> Result<(), TrainError> {
             _ => {}
         }
     }
+    let series = [
+        ("train, per step", steps, Marker::None, true),
+        ("train, epoch mean", train, Marker::Circle, true),
+        ("held-out ARAP+PEN", val, Marker::Square, true),
+        ("held-out ARAP alone", arap, Marker::Triangle, true),
+    ];
     let plot = LinePlot {
         title: "PEN training (physics loss)".into(),
         x_label: format!("step ({steps_per_epoch:.0} per epoch)"),
-        y_label: "loss".into(),
+        y_label: "loss (log)".into(),
         log_x: false,
         log_y: true,
-        series: vec![
-            Series { name: "train, per step".into(), points: steps, rgb: [190, 190, 230], markers: false },
-            Series { name: "train, epoch mean".into(), points: train, rgb: [30, 60, 200], markers: true },
-            Series { name: "held-out ARAP+PEN".into(), points: val, rgb: [220, 40, 40], markers: true },
-            Series { name: "held-out ARAP alone".into(), points: arap, rgb: [40, 160, 60], markers: false },
-        ],
+        series: series
+            .into_iter()
+            .enumerate()
+            .map(|(i, (name, points, marker, line))| Series { marker, ..Series::styled(i, name, points, line) })
+            .collect(),
     };
-    write_png(&plot.render(900, 560), png)
-        .map_err(|e| TrainError::Checkpoint { path: png.into(), message: e.to_string() })
+    plot.write_png(png, 900, 560).map_err(|e| TrainError::Checkpoint { path: png.into(), message: e.to_string() })
 }

@@ -21,7 +21,7 @@ pub enum TrainError {
     #[error(transparent)]
     Pen(#[from] gensim_pen::PenError),
     #[error(transparent)]
-    Drape(#[from] gensim_drape::DrapeError),
+    Draw(#[from] gensim_scene_draw::DrawError),
     #[error("checkpoint {path}: {message}")]
     Checkpoint { path: PathBuf, message: String },
     #[error("{count} steps had a NaN or infinite loss (limit {limit}); stopping")]

@@ -1,8 +1,9 @@
 //! Unsupervised training of the physics enforcing network (the `train` binary).
 //!
 //! A run reads a [`TrainConfig`], draws training scenes (tops and skirts) and held-out scenes
-//! (other garment types, unseen shapes and poses) from the scene kit, runs ARAP once per scene
-//! through a disk cache ([`ArapCache`]), and trains with Adam on the physics losses alone.
+//! (other garment types, unseen shapes and poses) from the scene kit (`gensim-scene-draw`),
+//! runs ARAP once per scene through a disk cache ([`ArapCache`]), and trains with Adam on the
+//! physics losses alone.
 //! `out_dir` receives, in order: `config.toml` (first), `log.jsonl` (every step and epoch),
 //! `checkpoint/` (model, optimizer and `state.json` after each epoch, atomically), `best.bpk` (the
 //! epoch with the lowest validation loss), `curves.png` and finally `model.bpk` (the last epoch).
@@ -12,7 +13,6 @@ mod checkpoint;
 mod curve_plot;
 mod dataset;
 mod error;
-mod evaluation;
 mod loss_batch;
 mod train_config;
 mod trainer;
@@ -20,12 +20,8 @@ mod trainer;
 pub use arap_cache::{ArapCache, CacheKey};
 pub use checkpoint::{TrainState, checkpoint_dir, state_path, write_atomic};
 pub use curve_plot::plot_curves;
-pub use dataset::{
-    BodySource, GarmentStore, SampleSpec, SpecGeometry, Split, TrainSample, build_samples, draw_specs, phenotype_of,
-    pose_of, scene_of, shape_of,
-};
+pub use dataset::{TrainSample, build_samples, draw_specs};
 pub use error::TrainError;
-pub use evaluation::{EvalConfig, EvalRow, SceneScore, evaluate_methods, held_out_specs, write_report};
 pub use loss_batch::{LossBatch, RunningMeans, TermValues, evaluate, term_values};
 pub use train_config::{DataConfig, OptimConfig, TrainConfig};
 pub use trainer::{TrainOptions, TrainSummary, train};

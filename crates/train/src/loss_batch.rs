@@ -1,13 +1,18 @@
-use std::collections::BTreeMap;
-
 use burn::tensor::{Device, Tensor};
-use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossTerms, LossWeights, physics_losses, positions, to_vec};
+use gensim_losses::{GarmentGraph, GarmentSpec, LossInputs, LossTerms, LossWeights, Terms, physics_losses};
 use gensim_pen::{PenBatch, PenModel};
+use gensim_tensor::{positions, to_vec};
+use serde::Serialize;
 
 use crate::{TrainError, TrainSample};
 
-/// Loss term values by name (`gravity` … `collision`, and `total` = Σ γ_k L_k).
-pub type TermValues = BTreeMap<String, f64>;
+/// The six term values and their weighted total `Σ γ_k L_k` (one batch, or a mean).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct TermValues {
+    #[serde(flatten)]
+    pub terms: Terms<f64>,
+    pub total: f64,
+}
 
 /// The network's batch and the losses' constant data for a set of samples.
 pub struct LossBatch {
@@ -47,16 +52,14 @@ impl LossBatch {
             None => self.aligned.clone(),
         };
         let terms = physics_losses(&self.graph, x, &self.inputs, weights);
-        let total = terms.total(weights);
+        let total = terms.weighted_sum(&weights.gamma);
         (terms, total)
     }
 }
 
 /// Reads the term values back (one device sync per term).
 pub fn term_values(terms: &LossTerms, total: &Tensor<1>) -> TermValues {
-    let mut v: TermValues = terms.named().iter().map(|(n, t)| (n.to_string(), first(t))).collect();
-    v.insert("total".into(), first(total));
-    v
+    TermValues { terms: terms.as_ref().map(first), total: first(total) }
 }
 
 fn first(t: &Tensor<1>) -> f64 {
@@ -72,19 +75,15 @@ pub struct RunningMeans {
 
 impl RunningMeans {
     pub fn add(&mut self, v: &TermValues) {
-        for (k, x) in v {
-            *self.sums.entry(k.clone()).or_default() += x;
-        }
+        self.sums.terms = self.sums.terms.zip(v.terms).map(|(s, x)| s + x);
+        self.sums.total += v.total;
         self.count += 1;
     }
 
+    /// The means so far (zeros before the first value).
     pub fn means(&self) -> TermValues {
         let n = self.count.max(1) as f64;
-        self.sums.iter().map(|(k, s)| (k.clone(), s / n)).collect()
-    }
-
-    pub fn get(&self, key: &str) -> f64 {
-        self.sums.get(key).copied().unwrap_or(0.0) / self.count.max(1) as f64
+        TermValues { terms: self.sums.terms.map(|s| s / n), total: self.sums.total / n }
     }
 }
 

@@ -3,6 +3,7 @@ use std::path::{Path, PathBuf};
 use gensim_arap::ArapConfig;
 use gensim_losses::LossWeights;
 use gensim_pen::PenConfig;
+use gensim_scene_draw::SceneDraw;
 use serde::{Deserialize, Serialize};
 
 use crate::TrainError;
@@ -35,24 +36,11 @@ pub struct DataConfig {
     /// Training scenes and held-out scenes.
     pub train_samples: usize,
     pub val_samples: usize,
-    /// Garment types of each split (the seed trains on tops and skirts only).
+    /// Garment types of each split (the GenSim paper trains on tops and skirts only).
     pub train_garments: Vec<String>,
     pub val_garments: Vec<String>,
-    /// Garment resolutions (vertices) drawn from.
-    pub resolutions: Vec<usize>,
-    /// Fabrics drawn from (names in `configs/fabrics.toml`).
-    pub fabrics: Vec<String>,
-    /// Share of scenes posed with a library pose; the rest get a seeded random pose.
-    pub library_pose_share: f64,
-    /// Random poses are blended from the rest pose by a factor drawn in this range (1 = the
-    /// sampler's full spread, which reaches the joint limits).
-    pub pose_strength: [f64; 2],
-    /// Share of scenes with a random body shape (the rest keep the default shape).
-    pub random_shape_share: f64,
-    /// Share of scenes on the Anny (MakeHuman) body instead of the mannequin: template = the
-    /// default Anny phenotype, target = a random adult phenotype (or the default) in the pose.
-    /// Needs `scripts/fetch-assets.sh`; 0 keeps everything offline.
-    pub anny_share: f64,
+    /// Resolutions, fabrics and the pose, shape and body mix (`[data.draw]`).
+    pub draw: SceneDraw,
     /// ARAP results are cached here, keyed by a hash of their inputs.
     pub cache_dir: PathBuf,
 }
@@ -96,12 +84,7 @@ impl Default for DataConfig {
             val_samples: 24,
             train_garments: ["top", "skirt-short", "skirt-long", "skirt-flared"].map(String::from).to_vec(),
             val_garments: ["pants", "shorts", "tank", "dress", "t-shirt"].map(String::from).to_vec(),
-            resolutions: vec![1000, 2000],
-            fabrics: ["silk", "cotton", "denim", "leather"].map(String::from).to_vec(),
-            library_pose_share: 0.3,
-            pose_strength: [0.3, 0.8],
-            random_shape_share: 0.7,
-            anny_share: 0.0,
+            draw: SceneDraw::default(),
             cache_dir: PathBuf::from("runs/cache/arap"),
         }
     }
@@ -150,15 +133,12 @@ impl TrainConfig {
         if d.train_samples == 0 || d.val_samples == 0 {
             return Err("data.train_samples and data.val_samples must be at least 1".into());
         }
-        if d.train_garments.is_empty() || d.val_garments.is_empty() || d.resolutions.is_empty() || d.fabrics.is_empty()
-        {
-            return Err("data garment, resolution and fabric lists must not be empty".into());
+        if d.train_garments.is_empty() || d.val_garments.is_empty() {
+            return Err("data.train_garments and data.val_garments must not be empty".into());
         }
+        d.draw.validate().map_err(|e| e.to_string())?;
         for g in d.train_garments.iter().chain(&d.val_garments) {
             gensim_scene::GarmentType::from_name(g).map_err(|e| e.to_string())?;
-        }
-        if !(0.0..=1.0).contains(&d.library_pose_share) || !(0.0..=1.0).contains(&d.random_shape_share) {
-            return Err("data shares must lie in [0, 1]".into());
         }
         let o = &self.optim;
         if o.batch_size == 0 || o.epochs == 0 {

@@ -6,17 +6,19 @@ use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::Device;
-use gensim_losses::cpu_device;
 use gensim_pen::{ModelFormat, load_model, save_model};
 use gensim_scene::FabricLibrary;
+use gensim_tensor::cpu_device;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
+use gensim_scene_draw::Split;
+
 use crate::{
-    LossBatch, RunningMeans, Split, TermValues, TrainConfig, TrainError, TrainSample, TrainState, build_samples,
+    LossBatch, RunningMeans, TermValues, TrainConfig, TrainError, TrainSample, TrainState, build_samples,
     checkpoint_dir, draw_specs, evaluate, plot_curves, term_values, write_atomic,
 };
 
@@ -126,7 +128,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
         },
     };
     let val_arap = evaluate(None, &val_set, o.batch_size, weights, &plain)?;
-    let mut val_pen = TermValues::new();
+    let mut val_pen: Option<TermValues> = None;
     let steps_per_epoch = train_set.len().div_ceil(o.batch_size);
     for epoch in state.epochs_done..o.epochs {
         let te = Instant::now();
@@ -140,7 +142,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
             let batch = LossBatch::new(&refs, &device)?;
             let (terms, total) = batch.losses(Some(&model), weights);
             let values = term_values(&terms, &total);
-            let loss = values["total"];
+            let loss = values.total;
             if !loss.is_finite() {
                 state.bad_steps += 1;
                 writeln_json(
@@ -163,31 +165,31 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
                 &log_path,
                 json!({"kind": "step", "epoch": epoch, "step": state.step, "lr": lr, "terms": values}),
             )?;
+            let m = means.means();
             bar.set_message(format!(
                 "loss {:.4} (restrain {:.3}, collision {:.4})",
-                means.get("total"),
-                means.get("restrain"),
-                means.get("collision")
+                m.total, m.terms.restrain, m.terms.collision
             ));
             bar.inc(1);
         }
         bar.finish_and_clear();
-        val_pen = evaluate(Some(&model.valid()), &val_set, o.batch_size, weights, &plain)?;
+        let val = evaluate(Some(&model.valid()), &val_set, o.batch_size, weights, &plain)?;
+        val_pen = Some(val);
         let train_means = means.means();
         writeln_json(
             &mut log,
             &log_path,
             json!({"kind": "epoch", "epoch": epoch, "step": state.step, "lr": lr, "seconds": te.elapsed().as_secs_f64(),
-                   "train": train_means, "val": val_pen, "val_arap": val_arap}),
+                   "train": train_means, "val": val, "val_arap": val_arap}),
         )?;
         if !opts.quiet {
             eprintln!(
                 "epoch {:>3}/{}: train {:.4}  val {:.4}  (val ARAP alone {:.4})  {:.0} s",
                 epoch + 1,
                 o.epochs,
-                train_means.get("total").copied().unwrap_or(f64::NAN),
-                val_pen["total"],
-                val_arap["total"],
+                train_means.total,
+                val.total,
+                val_arap.total,
                 te.elapsed().as_secs_f64()
             );
         }
@@ -200,7 +202,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
         let bytes =
             optim.into_bytes().map_err(|e| TrainError::Checkpoint { path: ckpt.clone(), message: e.to_string() })?;
         write_atomic(&ckpt.join(&state.optimizer_file), &bytes)?;
-        let val_total = val_pen.get("total").copied().unwrap_or(f64::INFINITY);
+        let val_total = val.total;
         if val_total < state.best_val {
             // Model selection on the validation split; reports use other scenes (`gensim eval`).
             state.best_val = val_total;
@@ -218,9 +220,10 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
     let model_path = out.join("model.bpk");
     let (final_model, _) = load_model(&ckpt.join(&state.model_file), &plain)?;
     save_model(&final_model, &config.model, &model_path, ModelFormat::Burnpack)?;
-    if val_pen.is_empty() {
-        val_pen = evaluate(Some(&final_model), &val_set, o.batch_size, weights, &plain)?;
-    }
+    let val_pen = match val_pen {
+        Some(v) => v,
+        None => evaluate(Some(&final_model), &val_set, o.batch_size, weights, &plain)?,
+    };
     let _ = plot_curves(&log_path, &out.join("curves.png"));
     Ok(TrainSummary {
         epochs_done: state.epochs_done,

@@ -2,7 +2,7 @@
 
 use gensim_drape::pin_targets;
 use gensim_mesh::{BodyQuery, Vec3};
-use gensim_metrics::{BodyContact, LossWeights, physics_terms};
+use gensim_physics::{BodyContact, EnergyInput, LossWeights, physics_terms};
 use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
 
 /// A scene of `garment` (1,200 vertices) on the mannequin in `pose`, in `fabric`.
@@ -24,7 +24,7 @@ pub fn score_with(scene: &Scene, x: &[Vec3], body: &BodyQuery, w: &LossWeights) 
     let cps = body.closest_many(x).expect("finite");
     let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
     let targets = pin_targets(scene).expect("pins");
-    let e = physics_terms(&scene.garment, x, &scene.fabric, &scene.pins, &targets, &contacts, w.collision_margin_m)
-        .total(w);
+    let input = EnergyInput { x, pins: &scene.pins, pin_targets: &targets, contacts: &contacts, weights: w };
+    let e = physics_terms(&scene.garment, &scene.fabric, &input).weighted_sum(&w.gamma);
     (cps.iter().filter(|c| c.signed_distance < 0.0).count(), e)
 }

@@ -1,0 +1,21 @@
+//! How good and how fast the drape is: the benchmarks (`gensim bench`), the demo
+//! (`gensim demo`), the stability suite and the error-against-run-time report (`gensim eval`);
+//! the outside cloth check (an independent XPBD simulation) is `examples/xpbd_check.rs`.
+//!
+//! Architecture invariant: measures the pipeline through the public API of `gensim-drape` and
+//! the stage crates; nothing here is part of a drape.
+
+mod bench;
+mod demo;
+mod error;
+mod evaluation;
+mod stability;
+
+pub use bench::{BenchRow, bench_arap, bench_losses, bench_pen, bench_query, bench_refine, median, walk_skirt_scene};
+pub use demo::{DemoGarment, run_demo, stages_file_name};
+pub use error::EvalError;
+pub use evaluation::{
+    EvalConfig, EvalRow, SceneScore, error_vs_time_plot, eval_table, evaluate_methods, held_out_specs, read_rows,
+    write_report,
+};
+pub use stability::{Expect, StabilityRow, stability_suite, stability_table};

@@ -1,0 +1,87 @@
+use gensim_mesh::{Topology, TriMesh, Vec3};
+use gensim_scene::Fabric;
+
+use crate::{EnergyInput, GarmentPhysics, Terms};
+
+/// Gravity, m/s² (y up).
+pub const GRAVITY: f64 = 9.81;
+/// Length scale of the pin term: a pin 1 cm off its target costs 1.
+pub const PIN_SCALE_M: f64 = 0.01;
+/// Floor of |n0|·|n1| (m⁴, two faces of about 5e-9 m² each) in dihedral angles: below it a hinge
+/// counts as degenerate (cos = sin ≈ 0) instead of dividing by zero. Its square is still a normal
+/// f32, so the backward pass of the tensor version cannot overflow.
+pub const NORMAL_PRODUCT_FLOOR: f64 = 1e-16;
+
+/// The six physics terms of one garment at `input` (unweighted), in plain f64: the reference
+/// the tensor losses are tested against, and the energy parts of `drape --json`. Definitions
+/// (per garment):
+///
+/// - `gravity` = Σ_i m_i g (y_i − ŷ_i), J (ŷ: template heights, so the template scores 0).
+/// - `restrain` = mean_e relu(|φ_e − μ| − σ)² / σ², φ_e = (l_e − l̂_e)/l̂_e: stretch within one σ
+///   of the fabric's rest stretch μ is free, beyond it the cost is quadratic in units of σ.
+/// - `pin` = mean_p |x_p − t_p|² / (1 cm)² (0 without pins).
+/// - `bending` = Σ_h k_h · 2(1 − cos(θ_h − θ̂_h)), k_h = 3B|ê_h|²/(Â_0 + Â_1) (discrete shells,
+///   Grinspun et al. 2003, with 2(1 − cos Δθ) ≈ Δθ² that stays smooth at folds θ ≈ π), J.
+/// - `smoothing` = Σ_{i interior} A_i |Δx_i|² / Σ A_i, Δx_i = (1/2A_i) Σ_j (cot α + cot β)(x_j − x_i)
+///   with rest weights and areas (the GenSim paper's Eq. 7, normalised by area so resolution does not
+///   matter), m⁻².
+/// - `collision` = mean_i relu(ε − d_i)² / ε², d_i = (x_i − c_i)·n_i against the closest body
+///   point c_i and its outward normal n_i.
+/// Closest body point and outward normal per garment vertex (computed outside autodiff).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyContact {
+    pub point: Vec3,
+    pub normal: Vec3,
+}
+
+/// Hinges whose two faces together have less area than this times the squared hinge length are
+/// treated as if they had that area (slivers from surface extraction would otherwise weigh
+/// billions of times more than a regular hinge).
+pub const HINGE_AREA_FLOOR: f64 = 0.1;
+
+/// Discrete-shells hinge stiffness k = 3 k_b |e|² / A, with A = the two faces' rest area floored
+/// at [`HINGE_AREA_FLOOR`] · |e|²: at most 30 k_b.
+pub fn hinge_stiffness(bending_stiffness_nm: f64, edge_len_sq: f64, area: f64) -> f64 {
+    3.0 * bending_stiffness_nm * edge_len_sq / area.max(HINGE_AREA_FLOOR * edge_len_sq).max(1e-18)
+}
+
+///
+/// Evaluating many deformations of one garment: [`GarmentPhysics`] keeps the rest-state parts.
+pub fn physics_terms(rest: &TriMesh, fabric: &Fabric, input: &EnergyInput<'_>) -> Terms<f64> {
+    GarmentPhysics::new(rest, fabric).terms(input)
+}
+
+/// cos θ and sin θ of a hinge (a, b) with opposite vertices c (face a,b,c) and d (face b,a,d),
+/// θ the signed angle between the face normals about a→b; zero-area faces give (0, 0).
+pub fn hinge_cos_sin(a: Vec3, b: Vec3, c: Vec3, d: Vec3) -> (f64, f64) {
+    let n0 = (b - a).cross(&(c - a));
+    let n1 = (a - b).cross(&(d - b));
+    let l = (n0.norm() * n1.norm()).max(NORMAL_PRODUCT_FLOOR);
+    let e = (b - a) / (b - a).norm().max(1e-12);
+    (n0.dot(&n1) / l, n0.cross(&n1).dot(&e) / l)
+}
+
+/// Vertices on a boundary edge.
+pub fn boundary_vertices(mesh: &TriMesh, topo: &Topology) -> Vec<bool> {
+    let mut b = vec![false; mesh.n_vertices()];
+    for e in topo.boundary_edges() {
+        for v in topo.edges[e] {
+            b[v as usize] = true;
+        }
+    }
+    b
+}
+
+#[cfg(test)]
+mod hinge_tests {
+    use super::*;
+
+    #[test]
+    fn sliver_hinges_are_floored() {
+        let regular = hinge_stiffness(1e-5, 1e-4, 0.87e-4);
+        assert!((regular - 3.0 * 1e-5 / 0.87).abs() < 1e-12);
+        let sliver = hinge_stiffness(1e-5, 1e-4, 1e-13);
+        assert!((sliver - 30.0 * 1e-5).abs() < 1e-12 && sliver.is_finite());
+        assert!(hinge_stiffness(1e-5, 0.0, 0.0).is_finite());
+    }
+}

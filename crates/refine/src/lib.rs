@@ -1,0 +1,14 @@
+//! Test-time refinement: minimises the garment's physics energy (`gensim-physics`) over its
+//! positions, by L-BFGS preconditioned with an approximate Hessian factored once, or by Adam,
+//! keeping vertices in front of the body.
+//!
+//! Architecture invariant: no burn; the energy and its gradient come from `gensim-physics`.
+
+mod error;
+mod lbfgs;
+mod preconditioner;
+mod refine;
+
+pub use error::RefineError;
+pub use preconditioner::Preconditioner;
+pub use refine::{RefineConfig, RefineMethod, refine, refinement_weights};

@@ -1,0 +1,426 @@
+use gensim_mesh::{BodyQuery, Vec3};
+use gensim_physics::{BodyContact, EnergyInput, GarmentPhysics, LossWeights};
+use gensim_scene::Scene;
+
+use crate::RefineError;
+use crate::lbfgs::{Lbfgs, dot};
+use crate::preconditioner::Preconditioner;
+
+/// How refinement minimises the energy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RefineMethod {
+    /// Adam with the fixed step `step_m`, as in training.
+    Adam,
+    /// L-BFGS preconditioned by a fixed approximate Hessian
+    /// ([`GarmentPhysics::hessian_triplets`], factored once), with a backtracking line search
+    /// and no vertex moving more than `max_move_m` a step.
+    Lbfgs,
+}
+
+impl RefineMethod {
+    /// `adam` or `lbfgs`.
+    pub fn parse(name: &str) -> Result<Self, RefineError> {
+        match name {
+            "adam" => Ok(Self::Adam),
+            "lbfgs" => Ok(Self::Lbfgs),
+            other => Err(RefineError::UnknownMethod(other.into())),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Adam => "adam",
+            Self::Lbfgs => "lbfgs",
+        }
+    }
+}
+
+/// Settings of test-time refinement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefineConfig {
+    /// K, the number of iterations (Adam: one gradient each; L-BFGS: one step each, its line
+    /// search's rejected trials included in no count).
+    pub iterations: usize,
+    pub method: RefineMethod,
+    /// Adam step size (metres per iteration, roughly the largest move of one vertex).
+    pub step_m: f64,
+    /// L-BFGS: the largest move of any vertex in one step, metres.
+    pub max_move_m: f64,
+    /// L-BFGS: remembered steps.
+    pub memory: usize,
+    /// The closest body points (collision and contact constants) are recomputed this often.
+    pub contact_every: usize,
+    /// Each step keeps every vertex that has been in front of its collision plane (the tangent
+    /// plane at its closest body point) at a refresh at least a third of the collision margin in
+    /// front of it: the energy's collision term is a soft penalty that gravity and smoothing
+    /// outweigh where cloth wraps a limb. What has been inside the body since refinement began
+    /// is left to that term (pushing it out at once would tear a stiff garment that the body
+    /// passes through).
+    pub project_out: bool,
+    /// The energy's weights: [`refinement_weights`] by default, not quite the training energy's.
+    pub weights: LossWeights,
+}
+
+/// The weights of the energy refinement minimises: the training energy's
+/// ([`LossWeights::default`]) with the stretch penalty beyond the fabric's band ten times
+/// stiffer, which brings the drape closer to an independent XPBD cloth simulation
+/// (`cargo run --release -p gensim-eval --example xpbd_check`; docs/measurements/refinement.md).
+/// The network's training and the reported energy keep the defaults.
+pub fn refinement_weights() -> LossWeights {
+    let w = LossWeights::default();
+    LossWeights { gamma: gensim_physics::Terms { restrain: 10.0 * w.gamma.restrain, ..w.gamma }, ..w }
+}
+
+impl Default for RefineConfig {
+    fn default() -> Self {
+        Self {
+            iterations: 100,
+            method: RefineMethod::Lbfgs,
+            step_m: 5e-4,
+            max_move_m: 5e-3,
+            memory: 10,
+            contact_every: 10,
+            project_out: true,
+            weights: refinement_weights(),
+        }
+    }
+}
+
+/// Test-time refinement: minimises the physics energy the network is trained on (the six terms
+/// with `cfg.weights`, in plain f64 through [`GarmentPhysics::total_and_gradient`]) directly
+/// over the garment positions for K iterations from `start`, by preconditioned L-BFGS (the
+/// default) or Adam; with `project_out`, no step carries a vertex from in front of its
+/// collision plane to behind it. The closest body points (the collision term's planes)
+/// are constants between refreshes, every `contact_every` iterations. With large K (L-BFGS
+/// stops early once no step lowers the energy) this is the project's converged reference.
+pub fn refine(
+    scene: &Scene,
+    start: &[Vec3],
+    pin_targets: &[Vec3],
+    body: &BodyQuery,
+    cfg: &RefineConfig,
+) -> Result<Vec<Vec3>, RefineError> {
+    if start.len() != scene.garment.n_vertices() || pin_targets.len() != scene.pins.len() {
+        return Err(RefineError::Invalid(format!(
+            "refinement got {} positions and {} pin targets for a garment of {} vertices and {} pins",
+            start.len(),
+            pin_targets.len(),
+            scene.garment.n_vertices(),
+            scene.pins.len()
+        )));
+    }
+    let physics = GarmentPhysics::new(&scene.garment, &scene.fabric);
+    let problem = Problem { physics: &physics, pins: &scene.pins, pin_targets, body, weights: &cfg.weights };
+    let out = match cfg.method {
+        RefineMethod::Adam => refine_adam(&problem, start, cfg)?,
+        RefineMethod::Lbfgs => refine_lbfgs(&problem, start, cfg)?,
+    };
+    if out.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
+        return Err(RefineError::Invalid("refinement diverged (non-finite positions)".into()));
+    }
+    Ok(out)
+}
+
+/// What refinement minimises.
+struct Problem<'a> {
+    physics: &'a GarmentPhysics,
+    pins: &'a [u32],
+    pin_targets: &'a [Vec3],
+    body: &'a BodyQuery,
+    weights: &'a LossWeights,
+}
+
+/// Last looks with fresh planes after the iterations (each a query of the body).
+const FINAL_PASSES: usize = 3;
+
+/// How far below a vertex the collision plane of a vertex beyond reach lies: no move before the
+/// next refresh brings it within the margin, so its collision term stays zero, as it would
+/// against its closest body point.
+const FAR_PLANE_M: f64 = 1e3;
+
+impl Problem<'_> {
+    /// The closest body point and outward normal of each vertex within `reach` of the body (the
+    /// collision term's planes); a plane [`FAR_PLANE_M`] below each other vertex. Searching
+    /// only within reach costs a fraction of a full query for a loose garment.
+    fn contacts(&self, x: &[Vec3], reach: f64) -> Result<Vec<BodyContact>, RefineError> {
+        let near = self.body.closest_many_within(x, reach)?;
+        Ok(near
+            .into_iter()
+            .zip(x)
+            .map(|(c, p)| match c {
+                Some(c) => BodyContact { point: c.point, normal: c.normal },
+                None => BodyContact { point: p - Vec3::y() * FAR_PLANE_M, normal: Vec3::y() },
+            })
+            .collect())
+    }
+
+    /// Per vertex, the least height in front of its collision plane the projection keeps: the
+    /// clearance for a vertex that has been in front of its plane at this or an earlier refresh
+    /// (`outside`, updated here: once out, it stays out); `None` for one that has been behind
+    /// its plane since refinement began (inside the body from the start), which the soft
+    /// collision term alone pushes out.
+    fn floors(x: &[Vec3], contacts: &[BodyContact], clearance: f64, outside: &mut [bool]) -> Vec<Option<f64>> {
+        x.iter()
+            .zip(contacts)
+            .zip(outside.iter_mut())
+            .map(|((x, c), out)| {
+                *out |= (*x - c.point).dot(&c.normal) >= 0.0;
+                out.then_some(clearance)
+            })
+            .collect()
+    }
+
+    /// The vertices resting on their floors (within 1e-9 m) whose gradient `g` (flat, 3 per
+    /// vertex) points out of their planes, so that a descent step would push them in; with
+    /// their planes' normals.
+    fn resting(x: &[Vec3], g: &[f64], contacts: &[BodyContact], floors: &[Option<f64>]) -> Vec<(usize, Vec3)> {
+        x.iter()
+            .zip(contacts)
+            .zip(floors)
+            .zip(g.chunks_exact(3))
+            .enumerate()
+            .filter_map(|(i, (((x, c), floor), g))| {
+                let floor = (*floor)?;
+                let pushes_in = Vec3::new(g[0], g[1], g[2]).dot(&c.normal) > 0.0;
+                (pushes_in && (*x - c.point).dot(&c.normal) <= floor + 1e-9).then_some((i, c.normal))
+            })
+            .collect()
+    }
+
+    /// Lifts each vertex below its floor onto it, along its plane's normal.
+    fn project(x: &mut [Vec3], contacts: &[BodyContact], floors: &[Option<f64>]) {
+        for ((x, c), floor) in x.iter_mut().zip(contacts).zip(floors) {
+            if let Some(floor) = *floor {
+                let height = (*x - c.point).dot(&c.normal);
+                if height < floor {
+                    *x += c.normal * (floor - height);
+                }
+            }
+        }
+    }
+
+    /// After the iterations: the planes of the last refresh miss where the body is concave (a
+    /// vertex sliding along one can enter a thigh), so [`FINAL_PASSES`] looks with fresh planes
+    /// put back what went in.
+    fn last_looks(&self, x: &mut [Vec3], reach: f64, clearance: f64, outside: &mut [bool]) -> Result<(), RefineError> {
+        for _ in 0..FINAL_PASSES {
+            let contacts = self.contacts(x, reach)?;
+            let floors = Problem::floors(x, &contacts, clearance, outside);
+            Problem::project(x, &contacts, &floors);
+        }
+        Ok(())
+    }
+
+    /// Energy and gradient at x with the collision planes of `contacts`.
+    fn energy(&self, x: &[Vec3], contacts: &[BodyContact]) -> (f64, Vec<Vec3>) {
+        self.physics.total_and_gradient(&EnergyInput {
+            x,
+            pins: self.pins,
+            pin_targets: self.pin_targets,
+            contacts,
+            weights: self.weights,
+        })
+    }
+}
+
+/// Adam (β = 0.9, 0.999) with the fixed step `step_m`, per coordinate, as in training.
+fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Result<Vec<Vec3>, RefineError> {
+    let (b1, b2, eps) = (0.9f64, 0.999f64, 1e-12f64);
+    let mut x = start.to_vec();
+    let mut m = vec![Vec3::zeros(); x.len()];
+    let mut v = vec![Vec3::zeros(); x.len()];
+    let every = cfg.contact_every.max(1);
+    // An Adam step moves a coordinate by at most about step_m·(1 − β1)/√(1 − β2) ≈ 3.2 step_m;
+    // a vertex by √3 times that. Doubled for safety, over the iterations between refreshes, plus
+    // the collision margin.
+    let reach = 2.0 * 3.2 * 3f64.sqrt() * cfg.step_m.abs() * every as f64 + problem.weights.collision_margin_m.max(0.0);
+    // Where the projection puts a vertex: a third of the collision margin in front of its plane
+    // (on the plane itself a vertex lies inside the body wherever the surface is concave).
+    let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
+    let (mut contacts, mut floors) = (Vec::new(), Vec::new());
+    let mut outside = vec![false; start.len()];
+    for it in 0..cfg.iterations {
+        if it % every == 0 {
+            contacts = problem.contacts(&x, reach)?;
+            floors = Problem::floors(&x, &contacts, clearance, &mut outside);
+        }
+        let (_, g) = problem.energy(&x, &contacts);
+        let t = (it + 1) as i32;
+        let (c1, c2) = (1.0 - b1.powi(t), 1.0 - b2.powi(t));
+        for ((x, g), (m, v)) in x.iter_mut().zip(&g).zip(m.iter_mut().zip(v.iter_mut())) {
+            *m = *m * b1 + g * (1.0 - b1);
+            *v = *v * b2 + g.component_mul(g) * (1.0 - b2);
+            for k in 0..3 {
+                x[k] -= cfg.step_m * (m[k] / c1) / ((v[k] / c2).sqrt() + eps);
+            }
+        }
+        if cfg.project_out {
+            Problem::project(&mut x, &contacts, &floors);
+        }
+    }
+    if cfg.project_out && cfg.iterations > 0 {
+        problem.last_looks(&mut x, reach, clearance, &mut outside)?;
+    }
+    Ok(x)
+}
+
+/// L-BFGS with H0 = (H + δI)⁻¹, H the approximate Hessian at the start (a
+/// [`Preconditioner`]). Each step tries the quasi-Newton step with each vertex's move bounded
+/// by `max_move_m` (or, when that is no descent direction, the whole step shortened to it), and
+/// halves it until the energy decreases enough (Armijo, c = 1e-4). After 12 halvings the memory
+/// is cleared and the step tried again from H0 alone; when that fails too, H is factored again
+/// at the current positions (once per stall), and when even that fails the energy is converged
+/// to its rounding and refinement stops. With `project_out` the search is projected: each
+/// trial's vertices below their floors ([`Problem::floors`]) are lifted onto them, and the
+/// lifted step must lower the energy (the vertices are lifted at each refresh too, the one
+/// place the energy may rise).
+fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Result<Vec<Vec3>, RefineError> {
+    let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
+    let every = cfg.contact_every.max(1);
+    let reach = 2.0 * max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
+    let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
+    let mut solve = Preconditioner::new(problem.physics, start, problem.pins, problem.weights)?;
+    // Whether the preconditioner was built at the current positions (after a stall it is built
+    // again there once before refinement gives up).
+    let mut fresh = true;
+    let flat = |p: &[Vec3]| p.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>();
+    let mut x = start.to_vec();
+    let mut memory = Lbfgs::new(cfg.memory);
+    let (mut contacts, mut floors) = (Vec::new(), Vec::new());
+    let mut outside = vec![false; start.len()];
+    let (mut f, mut g) = (0.0, Vec::new());
+    for it in 0..cfg.iterations {
+        if it % every == 0 {
+            contacts = problem.contacts(&x, reach)?;
+            floors = Problem::floors(&x, &contacts, clearance, &mut outside);
+            if cfg.project_out {
+                Problem::project(&mut x, &contacts, &floors);
+            }
+            let (fx, gx) = problem.energy(&x, &contacts);
+            (f, g) = (fx, flat(&gx));
+        }
+        // A vertex resting on its floor that the gradient pushes into it moves along its plane:
+        // the direction is taken for the gradient with those normal parts removed, and has them
+        // removed too (P d for P g, P the projection per vertex: still a descent direction,
+        // its slope −(Pg)ᵀ B (Pg) for the positive definite L-BFGS operator B). Without it the
+        // projection undid part of every step, and the search failed at every length where a
+        // stiff stretch term pulled cloth against a leg.
+        let resting = if cfg.project_out { Problem::resting(&x, &g, &contacts, &floors) } else { Vec::new() };
+        let pg = along_planes(&g, &resting);
+        let mut d = along_planes(&memory.direction(&pg, |q| solve.solve(q)), &resting);
+        let mut slope = dot(&g, &d);
+        // (Written out for NaN: a NaN slope is no descent direction either.)
+        if slope.is_nan() || slope >= 0.0 {
+            memory.clear();
+            d = along_planes(&solve.solve(&pg).iter().map(|v| -v).collect::<Vec<_>>(), &resting);
+            slope = dot(&g, &d);
+            if slope.is_nan() || slope >= 0.0 {
+                break;
+            }
+        }
+        let largest = d.chunks_exact(3).map(|c| (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()).fold(0.0, f64::max);
+        if !(largest > 0.0 && largest.is_finite()) {
+            break;
+        }
+        // Each vertex's move bounded by itself, so that a few stiff vertices (slivers, a
+        // garment far from its rest shape) do not shorten every other vertex's step; the
+        // whole direction scaled instead when the bounded one is no descent direction.
+        let bounded: Vec<f64> = d
+            .chunks_exact(3)
+            .flat_map(|c| {
+                let len = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+                let k = if len > max_move { max_move / len } else { 1.0 };
+                [c[0] * k, c[1] * k, c[2] * k]
+            })
+            .collect();
+        let bounded_slope = dot(&g, &bounded);
+        let mut t = if bounded_slope < 0.0 {
+            (d, slope) = (bounded, bounded_slope);
+            1.0
+        } else {
+            1.0f64.min(max_move / largest)
+        };
+        let mut accepted = None;
+        for _ in 0..12 {
+            let mut xn: Vec<Vec3> =
+                x.iter().zip(d.chunks_exact(3)).map(|(p, d)| p + Vec3::new(d[0], d[1], d[2]) * t).collect();
+            // A projected search: the step taken is the projected one, and it must lower the
+            // energy enough along itself (never raise it).
+            let along = if cfg.project_out {
+                Problem::project(&mut xn, &contacts, &floors);
+                xn.iter()
+                    .zip(&x)
+                    .zip(g.chunks_exact(3))
+                    .map(|((a, b), g)| (a - b).dot(&Vec3::new(g[0], g[1], g[2])))
+                    .sum()
+            } else {
+                t * slope
+            };
+            let (fnew, gnew) = problem.energy(&xn, &contacts);
+            if fnew <= f + 1e-4 * along.min(0.0) {
+                accepted = Some((xn, fnew, gnew));
+                break;
+            }
+            t *= 0.5;
+        }
+        let Some((xn, fnew, gnew)) = accepted else {
+            if !memory.is_empty() {
+                memory.clear();
+            } else if !fresh {
+                // The curvature moved away from the start's (a fold, a face nearly collapsed):
+                // the approximate Hessian again, here.
+                solve.factor(problem.physics, &x, problem.weights)?;
+                fresh = true;
+            } else {
+                break;
+            }
+            continue;
+        };
+        fresh = false;
+        let gnew = flat(&gnew);
+        let s = xn.iter().zip(&x).flat_map(|(a, b)| <[f64; 3]>::from(a - b)).collect();
+        let y = gnew.iter().zip(&g).map(|(a, b)| a - b).collect();
+        memory.remember(s, y);
+        (x, f, g) = (xn, fnew, gnew);
+    }
+    if cfg.project_out && cfg.iterations > 0 {
+        problem.last_looks(&mut x, reach, clearance, &mut outside)?;
+    }
+    Ok(x)
+}
+
+/// `v` (flat, 3 per vertex) with the part along each listed vertex's normal removed.
+fn along_planes(v: &[f64], planes: &[(usize, Vec3)]) -> Vec<f64> {
+    let mut out = v.to_vec();
+    for &(i, n) in planes {
+        let c = &mut out[3 * i..3 * i + 3];
+        let into = c[0] * n.x + c[1] * n.y + c[2] * n.z;
+        for (c, n) in c.iter_mut().zip([n.x, n.y, n.z]) {
+            *c -= into * n;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resting_vertices_pushed_in_lose_their_normal_part_only() {
+        let n = Vec3::new(0.0, 1.0, 0.0);
+        let contacts = vec![BodyContact { point: Vec3::zeros(), normal: n }; 3];
+        let floors = vec![Some(0.001), Some(0.001), None];
+        // Vertex 0 rests on its floor and the gradient pushes it in; vertex 1 rests but the
+        // gradient lifts it; vertex 2 has no floor.
+        let x = vec![Vec3::new(0.0, 0.001, 0.0), Vec3::new(1.0, 0.001, 0.0), Vec3::new(2.0, -0.5, 0.0)];
+        let g = vec![0.3, 2.0, -0.1, 0.0, -1.0, 0.0, 0.0, 5.0, 0.0];
+        let resting = Problem::resting(&x, &g, &contacts, &floors);
+        assert_eq!(resting.iter().map(|r| r.0).collect::<Vec<_>>(), vec![0]);
+        let pg = along_planes(&g, &resting);
+        assert_eq!(pg, vec![0.3, 0.0, -0.1, 0.0, -1.0, 0.0, 0.0, 5.0, 0.0]);
+        // A descent direction for P g stays one for g.
+        let d: Vec<f64> = pg.iter().map(|v| -v).collect();
+        assert!(dot(&g, &along_planes(&d, &resting)) < 0.0);
+    }
+}

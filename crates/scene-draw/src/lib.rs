@@ -1,0 +1,16 @@
+//! Seeded draws of scenes from the scene kit, shared by training (its two splits) and
+//! evaluation (held-out scenes): a [`SceneDraw`] says what to draw from, a [`SampleSpec`] is
+//! one drawn scene as text (a body description in the grammar of
+//! `gensim_scene::body_description`), and [`SampleSpec::scene`] builds it.
+//!
+//! Architecture invariant: no burn; the same seed and draw give the same scenes.
+
+mod error;
+mod garment_store;
+mod sample_spec;
+mod scene_draw;
+
+pub use error::DrawError;
+pub use garment_store::{GarmentStore, SpecGeometry};
+pub use sample_spec::{BodySource, SampleSpec};
+pub use scene_draw::{SceneDraw, Split};
