@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The must-show on several held-out draws: for each seed, `gensim eval` of configs/eval.toml
+# The network-against-baselines comparison on several held-out draws: for each seed, `gensim eval` of configs/eval.toml
 # with that seed, SCENES scenes (15), only the rows lbs+pen, arap, arap+pen and their unguarded
 # twins (no refinement rows, one run), then one line per seed: the four halves (energy < ARAP,
 # collision < ARAP, energy < LBS + PEN, collision < LBS + PEN) with and without the PEN guard.

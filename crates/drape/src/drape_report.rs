@@ -21,3 +21,18 @@ pub struct DrapeReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pen_guard: Option<PenGuardReport>,
 }
+
+impl DrapeReport {
+    /// One line for a person: stages, size, time, edge error and vertices inside the body.
+    pub fn summary(&self) -> String {
+        format!(
+            "{}: {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, {:.2}% inside the body",
+            self.stages,
+            self.n_vertices,
+            self.n_handles,
+            self.stage_ms.get("total").copied().unwrap_or(0.0),
+            self.metrics.edge_error_mm,
+            self.metrics.collision_pct
+        )
+    }
+}

@@ -21,5 +21,5 @@ pub use gensim_refine::{RefineConfig, RefineMethod, refinement_weights};
 pub use pen_guard::{
     GUARD_BISECTIONS, GUARD_LOCAL_RINGS, GUARD_SCALES, GuardCandidate, PenGuardReport, SurfaceContact, guard_correction,
 };
-pub use pen_runtime::{PenRuntime, resolve_model};
+pub use pen_runtime::{PenRuntime, export_model, resolve_model};
 pub use stages::{Alignment, Stages};

@@ -110,3 +110,12 @@ pub fn resolve_model(path: &Path) -> Result<std::path::PathBuf, DrapeError> {
     }
     Err(DrapeError::Invalid(format!("{} is a folder without a checkpoint (no state.json)", path.display())))
 }
+
+/// Converts the model at `checkpoint` (a model file, a training run folder or its checkpoint
+/// folder) to a model file `out` in `format`; returns its number of parameters.
+pub fn export_model(checkpoint: &Path, out: &Path, format: gensim_pen::ModelFormat) -> Result<usize, DrapeError> {
+    let device = gensim_tensor::cpu_device();
+    let (model, config) = load_model(&resolve_model(checkpoint)?, &device)?;
+    gensim_pen::save_model(&model, &config, out, format)?;
+    Ok(model.n_parameters())
+}

@@ -20,6 +20,25 @@ pub struct DemoGarment {
     pub metrics: DrapeMetrics,
 }
 
+impl DemoGarment {
+    /// One line for a person: garment, stages, size, time and metrics.
+    pub fn summary(&self) -> String {
+        let m = &self.metrics;
+        format!(
+            "{:<10} {:<9} {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, stretch p99 {:.3}, {:.2}% inside the body, energy {:.3}",
+            self.garment,
+            self.stages,
+            self.n_vertices,
+            self.n_handles,
+            self.drape_ms,
+            m.edge_error_mm,
+            m.stretch_p99,
+            m.collision_pct,
+            m.energy_total
+        )
+    }
+}
+
 /// File-name form of a pipeline (`arap+pen` → `arap_pen`).
 pub fn stages_file_name(stages: Stages) -> String {
     stages.name().replace('+', "_")

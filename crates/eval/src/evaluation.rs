@@ -71,6 +71,17 @@ impl Default for EvalConfig {
 }
 
 impl EvalConfig {
+    /// The network this evaluation runs (`checkpoint` or the shipped model) on `device`, with
+    /// `output_smoothing` applied.
+    pub fn pen(&self, device: &str) -> Result<PenRuntime, EvalError> {
+        let mut pen = PenRuntime::open(self.checkpoint.as_deref(), device)?;
+        if let Some(k) = self.output_smoothing {
+            pen.model.output_smoothing = k;
+            pen.config.output_smoothing = k;
+        }
+        Ok(pen)
+    }
+
     pub fn load(path: &Path) -> Result<Self, EvalError> {
         let text = std::fs::read_to_string(path).map_err(|source| EvalError::Io { path: path.into(), source })?;
         let c: Self =

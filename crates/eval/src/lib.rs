@@ -18,4 +18,4 @@ pub use evaluation::{
     EvalConfig, EvalRow, SceneScore, error_vs_time_plot, eval_table, evaluate_methods, held_out_specs, read_rows,
     write_report,
 };
-pub use stability::{Expect, StabilityRow, stability_suite, stability_table};
+pub use stability::{Expect, STABILITY_K, StabilityRow, stability_report, stability_suite, stability_table};

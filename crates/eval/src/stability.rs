@@ -208,6 +208,19 @@ fn row_without_metrics(case: &str, outcome: String, ms: f64) -> StabilityRow {
     }
 }
 
+/// K of the suite's refinement: the default drape's.
+pub const STABILITY_K: usize = 100;
+
+/// `gensim eval --suite stability`: the full suite with the default drape, its table written
+/// to `out_dir/stability.md`.
+pub fn stability_report(pen: &PenRuntime, out_dir: &std::path::Path) -> Result<Vec<StabilityRow>, EvalError> {
+    let rows = stability_suite(pen, false, STABILITY_K)?;
+    std::fs::create_dir_all(out_dir).map_err(|source| EvalError::Io { path: out_dir.into(), source })?;
+    let path = out_dir.join("stability.md");
+    std::fs::write(&path, stability_table(&rows, STABILITY_K)).map_err(|source| EvalError::Io { path, source })?;
+    Ok(rows)
+}
+
 /// The suite's table (`stability.md`): each case, its bound and whether it met it.
 pub fn stability_table(rows: &[StabilityRow], refine_iters: usize) -> String {
     let mut md = format!(

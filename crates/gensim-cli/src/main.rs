@@ -1,7 +1,7 @@
 //! `gensim`: thin command line over the library crates. Parses arguments, calls one library
 //! function per subcommand, prints results. Errors exit non-zero with a readable message.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
@@ -262,12 +262,14 @@ enum BenchWhat {
     },
 }
 
-fn load_arap_config(path: Option<&std::path::Path>) -> Result<gensim_arap::ArapConfig> {
+fn load_arap_config(path: Option<&Path>) -> Result<gensim_arap::ArapConfig> {
     Ok(path.map(gensim_arap::ArapConfig::load).transpose()?.unwrap_or_default())
 }
 
-/// K of the stability suite's refinement: the default drape's.
-const STABILITY_K: usize = 100;
+/// The network when `needed`, from `--checkpoint` or the shipped one, on `--device`.
+fn pen_if(needed: bool, checkpoint: Option<&Path>, device: &str) -> Result<Option<gensim_drape::PenRuntime>> {
+    Ok(if needed { Some(gensim_drape::PenRuntime::open(checkpoint, device)?) } else { None })
+}
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
@@ -281,30 +283,7 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Demo { out, stages, checkpoint, device } => {
-            let stages = stages.iter().map(|s| gensim_drape::Stages::parse(s)).collect::<Result<Vec<_>, _>>()?;
-            let pen = if stages.iter().any(|s| s.pen) {
-                Some(gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?)
-            } else {
-                None
-            };
-            let rows = gensim_eval::run_demo(&out, &stages, pen.as_ref())?;
-            for r in &rows {
-                println!(
-                    "{:<10} {:<9} {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, stretch p99 {:.3}, {:.2}% inside the body, energy {:.3}",
-                    r.garment,
-                    r.stages,
-                    r.n_vertices,
-                    r.n_handles,
-                    r.drape_ms,
-                    r.metrics.edge_error_mm,
-                    r.metrics.stretch_p99,
-                    r.metrics.collision_pct,
-                    r.metrics.energy_total
-                );
-            }
-            println!("wrote OBJs and pictures to {}", out.display());
-        }
+        Command::Demo { out, stages, checkpoint, device } => demo(&out, &stages, checkpoint.as_deref(), &device),
         Command::Drape {
             scene,
             garment,
@@ -325,39 +304,27 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let input = match (scene, garment, body_template, body_target) {
                 (Some(dir), None, None, None) => gensim_drape::DrapeInput::SceneDir(dir),
-                (None, Some(garment), Some(body_template), Some(body_target)) => gensim_drape::DrapeInput::Files {
-                    garment,
-                    body_template,
-                    body_target,
-                    fabric,
-                    garment_type: gensim_scene::GarmentType::from_name(&garment_type)?,
-                    pins,
-                },
+                (None, Some(garment), Some(body_template), Some(body_target)) => {
+                    let garment_type = gensim_scene::GarmentType::from_name(&garment_type)?;
+                    gensim_drape::DrapeInput::Files { garment, body_template, body_target, fabric, garment_type, pins }
+                }
                 _ => anyhow::bail!("give either --scene DIR or --garment, --body-template and --body-target"),
             };
             let stages = gensim_drape::Stages::parse(&stages)?;
-            let pen =
-                if stages.pen { Some(gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?) } else { None };
+            let pen = pen_if(stages.pen, checkpoint.as_deref(), &device)?;
             let mut opts = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
             opts.arap = load_arap_config(arap_config.as_deref())?;
             opts.refine.iterations = refine_iters;
             opts.refine.method = gensim_refine::RefineMethod::parse(&refine_method)?;
             opts.pen_guard = !no_pen_guard;
-            let fabrics = gensim_scene::FabricLibrary::embedded();
-            let (report, _) = gensim_drape::drape(&input, &fabrics, &opts, out.as_deref())?;
+            let (report, _) =
+                gensim_drape::drape(&input, &gensim_scene::FabricLibrary::embedded(), &opts, out.as_deref())?;
             if json {
                 println!("{}", serde_json::to_string(&report)?);
             } else {
-                println!(
-                    "{}: {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, {:.2}% inside the body",
-                    report.stages,
-                    report.n_vertices,
-                    report.n_handles,
-                    report.stage_ms.get("total").copied().unwrap_or(0.0),
-                    report.metrics.edge_error_mm,
-                    report.metrics.collision_pct
-                );
+                println!("{}", report.summary());
             }
+            Ok(())
         }
         Command::Bench { what } => {
             let rows = match what {
@@ -377,28 +344,97 @@ fn run(cli: Cli) -> Result<()> {
                 }
             };
             println!("{}", serde_json::to_string_pretty(&rows)?);
+            Ok(())
         }
         Command::Eval { config, out, device, suite, from_json } => {
-            let mut cfg = gensim_eval::EvalConfig::load(&config)?;
-            if let Some(out) = out {
-                cfg.out_dir = out;
-            }
-            let mut pen = gensim_drape::PenRuntime::open(cfg.checkpoint.as_deref(), &device)?;
-            if let Some(k) = cfg.output_smoothing {
-                pen.model.output_smoothing = k;
-                pen.config.output_smoothing = k;
-            }
-            if suite == "stability" {
-                let rows = gensim_eval::stability_suite(&pen, false, STABILITY_K)?;
-                std::fs::create_dir_all(&cfg.out_dir)?;
-                std::fs::write(cfg.out_dir.join("stability.md"), gensim_eval::stability_table(&rows, STABILITY_K))?;
-                println!("{}", serde_json::to_string_pretty(&rows)?);
-                let missed: Vec<&str> = rows.iter().filter(|r| !r.passed()).map(|r| r.case.as_str()).collect();
-                anyhow::ensure!(missed.is_empty(), "stability cases missed their bounds: {}", missed.join("; "));
+            eval(&config, out, &device, &suite, from_json.as_deref())
+        }
+        Command::Export { checkpoint, format, out } => {
+            let format = gensim_pen::ModelFormat::parse(&format)
+                .with_context(|| format!("unknown format '{format}' (safetensors or burnpack)"))?;
+            let n = gensim_drape::export_model(&checkpoint, &out, format)?;
+            println!("wrote {} ({n} parameters)", out.display());
+            Ok(())
+        }
+        Command::Scene { garment, vertices, pose, shape, fabric, seed, body, motion, frame, fabrics, out, list } => {
+            let fabrics = match fabrics {
+                Some(p) => gensim_scene::FabricLibrary::load(&p)?,
+                None => gensim_scene::FabricLibrary::embedded(),
+            };
+            if list {
+                print_scene_kit(&fabrics);
                 return Ok(());
             }
-            anyhow::ensure!(suite == "methods", "unknown suite '{suite}' (methods or stability)");
-            let rows = match &from_json {
+            let out = out.context("--out is required")?;
+            let request = gensim_scene_draw::SceneRequest {
+                body: gensim_scene_draw::BodySource::from_name(&body)?,
+                spec: gensim_scene::SceneSpec {
+                    garment: gensim_scene::GarmentType::from_name(&garment)?,
+                    vertices,
+                    pose,
+                    shape,
+                    fabric,
+                    seed,
+                },
+                motion: motion.map(|m| (m, frame)),
+            };
+            let scene = request.build(&fabrics)?;
+            scene.write(&out)?;
+            let (n, pins, body) = (scene.garment.n_vertices(), scene.pins.len(), scene.body_target.n_vertices());
+            println!("wrote scene {} (garment {n} vertices, {pins} pins; body {body} vertices)", out.display());
+            Ok(())
+        }
+        Command::Body { pose, shape, seed, out } => {
+            let m = gensim_scene::Mannequin::standard()?;
+            let body = m.body(&gensim_scene::parse_shape(&shape, seed)?, &gensim_scene::parse_pose(&pose, seed)?)?;
+            gensim_mesh::write_obj(&body, &out)?;
+            println!("wrote {} ({} vertices)", out.display(), body.n_vertices());
+            Ok(())
+        }
+        Command::Garment { garment, vertices, out } => {
+            let m = gensim_scene::Mannequin::standard()?;
+            let kind = gensim_scene::GarmentType::from_name(&garment)?;
+            let g = gensim_scene::build_garment(kind, vertices, &m.shape, &m.mesh)?;
+            gensim_mesh::write_obj(&g.mesh, &out)?;
+            println!("wrote {} ({} vertices, {} pins)", out.display(), g.mesh.n_vertices(), g.pins.len());
+            Ok(())
+        }
+        Command::Render { garment, body, out, size } => {
+            let g = gensim_mesh::read_obj(&garment)?;
+            let b = body.as_deref().map(gensim_mesh::read_obj).transpose()?;
+            gensim_render::render_files(&g, b.as_ref(), size, &out)
+                .with_context(|| format!("writing {}", out.display()))?;
+            println!("wrote {}", out.display());
+            Ok(())
+        }
+    }
+}
+
+fn demo(out: &Path, stages: &[String], checkpoint: Option<&Path>, device: &str) -> Result<()> {
+    let stages = stages.iter().map(|s| gensim_drape::Stages::parse(s)).collect::<Result<Vec<_>, _>>()?;
+    let pen = pen_if(stages.iter().any(|s| s.pen), checkpoint, device)?;
+    for row in gensim_eval::run_demo(out, &stages, pen.as_ref())? {
+        println!("{}", row.summary());
+    }
+    println!("wrote OBJs and pictures to {}", out.display());
+    Ok(())
+}
+
+fn eval(config: &Path, out: Option<PathBuf>, device: &str, suite: &str, from_json: Option<&Path>) -> Result<()> {
+    let mut cfg = gensim_eval::EvalConfig::load(config)?;
+    if let Some(out) = out {
+        cfg.out_dir = out;
+    }
+    let pen = cfg.pen(device)?;
+    match suite {
+        "stability" => {
+            let rows = gensim_eval::stability_report(&pen, &cfg.out_dir)?;
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+            let missed: Vec<&str> = rows.iter().filter(|r| !r.passed()).map(|r| r.case.as_str()).collect();
+            anyhow::ensure!(missed.is_empty(), "stability cases missed their bounds: {}", missed.join("; "));
+        }
+        "methods" => {
+            let rows = match from_json {
                 Some(path) => gensim_eval::read_rows(path)?,
                 None => gensim_eval::evaluate_methods(&cfg, &pen, &|msg| eprintln!("{msg}"))?,
             };
@@ -407,103 +443,15 @@ fn run(cli: Cli) -> Result<()> {
             println!("{}", serde_json::to_string_pretty(&rows)?);
             println!("wrote {}/eval.md, eval.json, error_vs_time.png", cfg.out_dir.display());
         }
-        Command::Export { checkpoint, format, out } => {
-            let format = gensim_pen::ModelFormat::parse(&format)
-                .with_context(|| format!("unknown format '{format}' (safetensors or burnpack)"))?;
-            let device = gensim_tensor::pick_device("cpu")?;
-            let (model, config) = gensim_pen::load_model(&gensim_drape::resolve_model(&checkpoint)?, &device)?;
-            gensim_pen::save_model(&model, &config, &out, format)?;
-            println!("wrote {} ({} parameters)", out.display(), model.n_parameters());
-        }
-        Command::Scene { garment, vertices, pose, shape, fabric, seed, body, motion, frame, fabrics, out, list } => {
-            let fabrics = match fabrics {
-                Some(p) => gensim_scene::FabricLibrary::load(&p)?,
-                None => gensim_scene::FabricLibrary::embedded(),
-            };
-            if list {
-                println!("garment types: {}", gensim_scene::GarmentType::ALL.map(|g| g.name()).join(", "));
-                println!("poses: {}, random, random:SEED, random:SEED@STRENGTH", gensim_scene::POSE_NAMES.join(", "));
-                println!("shapes: default, random, random:SEED, girth:FACTOR (girth: mannequin only)");
-                println!("bodies: mannequin, anny (scripts/fetch-assets.sh; --motion CLIP.bvh --frame N)");
-                println!("fabrics: {}", fabrics.names().join(", "));
-                return Ok(());
-            }
-            let out = out.context("--out is required")?;
-            let kind = gensim_scene::GarmentType::from_name(&garment)?;
-            let scene = match body.as_str() {
-                "mannequin" => {
-                    if motion.is_some() {
-                        anyhow::bail!("--motion needs --body anny (the mannequin takes library or random poses)");
-                    }
-                    let spec = gensim_scene::SceneSpec { garment: kind, vertices, pose, shape, fabric, seed };
-                    gensim_scene::generate_scene(&spec, &fabrics)?
-                }
-                "anny" => {
-                    let generated_by = format!(
-                        "gensim scene --body anny --garment {garment} --vertices {vertices} {} --shape {shape} --fabric {fabric} --seed {seed}",
-                        match &motion {
-                            Some(m) => format!("--motion {} --frame {frame}", m.display()),
-                            None => format!("--pose {pose}"),
-                        }
-                    );
-                    let motion = match &motion {
-                        Some(path) => gensim_import::AnnyMotion::from_bvh_file(path, frame)?,
-                        None => gensim_import::AnnyMotion::Pose(gensim_scene::parse_pose(&pose, seed)?),
-                    };
-                    let target_shape =
-                        gensim_import::Phenotype::of(&gensim_scene::ShapeDescription::parse(&shape, seed)?)?;
-                    gensim_import::generate_anny_scene(
-                        kind,
-                        vertices,
-                        &target_shape,
-                        &motion,
-                        &fabric,
-                        &fabrics,
-                        Some(generated_by),
-                    )?
-                }
-                other => anyhow::bail!("unknown body '{other}' (known: mannequin, anny)"),
-            };
-            scene.write(&out)?;
-            println!(
-                "wrote scene {} (garment {} vertices, {} pins; body {} vertices)",
-                out.display(),
-                scene.garment.n_vertices(),
-                scene.pins.len(),
-                scene.body_target.n_vertices()
-            );
-        }
-        Command::Body { pose, shape, seed, out } => {
-            let m = gensim_scene::Mannequin::standard()?;
-            let shape = gensim_scene::parse_shape(&shape, seed)?;
-            let body = m.body(&shape, &gensim_scene::parse_pose(&pose, seed)?)?;
-            gensim_mesh::write_obj(&body, &out)?;
-            println!("wrote {} ({} vertices)", out.display(), body.n_vertices());
-        }
-        Command::Garment { garment, vertices, out } => {
-            let m = gensim_scene::Mannequin::standard()?;
-            let kind = gensim_scene::GarmentType::from_name(&garment)?;
-            let g = gensim_scene::build_garment(kind, vertices, &m.shape, &m.mesh)?;
-            gensim_mesh::write_obj(&g.mesh, &out)?;
-            println!("wrote {} ({} vertices, {} pins)", out.display(), g.mesh.n_vertices(), g.pins.len());
-        }
-        Command::Render { garment, body, out, size } => {
-            let g = gensim_mesh::read_obj(&garment)?;
-            let b = body.as_deref().map(gensim_mesh::read_obj).transpose()?;
-            let mut meshes = vec![(&g, if b.is_some() { gensim_render::GARMENT_RGB } else { gensim_render::BODY_RGB })];
-            if let Some(b) = &b {
-                meshes.push((b, gensim_render::BODY_RGB));
-            }
-            let views = [
-                gensim_render::View::FRONT,
-                gensim_render::View::THREE_QUARTER,
-                gensim_render::View::SIDE,
-                gensim_render::View::BACK,
-            ];
-            let img = gensim_render::render_views(&meshes, &views, size)?;
-            gensim_render::write_png(&img, &out).with_context(|| format!("writing {}", out.display()))?;
-            println!("wrote {}", out.display());
-        }
+        other => anyhow::bail!("unknown suite '{other}' (methods or stability)"),
     }
     Ok(())
+}
+
+fn print_scene_kit(fabrics: &gensim_scene::FabricLibrary) {
+    println!("garment types: {}", gensim_scene::GarmentType::ALL.map(|g| g.name()).join(", "));
+    println!("poses: {}, random, random:SEED, random:SEED@STRENGTH", gensim_scene::POSE_NAMES.join(", "));
+    println!("shapes: default, random, random:SEED, girth:FACTOR (girth: mannequin only)");
+    println!("bodies: mannequin, anny (scripts/fetch-assets.sh; --motion CLIP.bvh --frame N)");
+    println!("fabrics: {}", fabrics.names().join(", "));
 }

@@ -98,7 +98,7 @@ impl FaceBounds {
     ///
     /// A chunk's bounds are all computed before any of its faces is visited: free of branches,
     /// so they overlap in the pipeline, and one loop over the chunk's candidates replaces a
-    /// branch per block (what that gained: README, body queries, the fourth session).
+    /// branch per block (what that gained: docs/measurements/body-query.md).
     #[inline]
     pub(crate) fn scan(
         &self,

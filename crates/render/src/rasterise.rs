@@ -22,6 +22,17 @@ pub enum RenderError {
     Plot(String),
 }
 
+/// `gensim render`: a garment in the garment colour over a body in the body colour (a lone
+/// mesh in the body colour), from the front, three-quarter, side and back, written to `out`.
+pub fn render_files(garment: &TriMesh, body: Option<&TriMesh>, size: usize, out: &Path) -> Result<(), RenderError> {
+    let mut meshes = vec![(garment, if body.is_some() { crate::GARMENT_RGB } else { crate::BODY_RGB })];
+    if let Some(b) = body {
+        meshes.push((b, crate::BODY_RGB));
+    }
+    let views = [crate::View::FRONT, crate::View::THREE_QUARTER, crate::View::SIDE, crate::View::BACK];
+    write_png(&render_views(&meshes, &views, size)?, out)
+}
+
 /// Renders `meshes` (each with an RGB colour in 0..1) from each view, side by side; each view is
 /// `size` pixels high. All views share one scale so sizes compare.
 pub fn render_views(meshes: &[(&TriMesh, [f64; 3])], views: &[View], size: usize) -> Result<Image, RenderError> {

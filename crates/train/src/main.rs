@@ -1,4 +1,5 @@
-//! `train --config configs/train.toml [--resume]`: trains the physics enforcing network.
+//! `train --config configs/train.toml [--resume]`: trains the physics enforcing network;
+//! `train --plot RUN_DIR` redraws a run's curves.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -21,11 +22,19 @@ struct Args {
     /// No progress bars.
     #[arg(long)]
     quiet: bool,
+    /// Only redraw RUN_DIR/curves.png from RUN_DIR/log.jsonl (no training).
+    #[arg(long, value_name = "RUN_DIR")]
+    plot: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
     let run = || -> anyhow::Result<()> {
+        if let Some(dir) = &args.plot {
+            gensim_train::plot_curves(&dir.join("log.jsonl"), &dir.join("curves.png"))?;
+            println!("wrote {}", dir.join("curves.png").display());
+            return Ok(());
+        }
         let mut config = TrainConfig::load(&args.config)?;
         if let Some(out) = &args.out {
             config.out_dir = out.clone();
