@@ -73,10 +73,11 @@ type SceneMaker = Box<dyn Fn() -> Result<Scene, EvalError>>;
 /// The stability suite: extreme fabrics, poses and bodies, broken garments, a very large
 /// garment and NaN input, each draped by `arap+pen+refine` (K refinement iterations). Every
 /// case states the bound it must reach ([`Expect`]); a panic is recorded, not propagated.
-/// `quick` uses small garments and leaves out the 100k-vertex case (for the test suite).
+/// `quick` leaves out the 100k-vertex case (for the test suite).
 pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Result<Vec<StabilityRow>, EvalError> {
     let fabrics = FabricLibrary::embedded();
-    let n = if quick { 1000 } else { 3000 };
+    // The bounds are for the default resolution, so the quick form keeps it.
+    let n = 3000;
     let mut cases: Vec<(String, Expect, SceneMaker)> = Vec::new();
     // Bounds a user may expect of a drape; the hip flexion's is looser (a known limit: the
     // skirt is caught between thigh and belly) and the self-intersecting body's too (the body
@@ -260,4 +261,22 @@ fn scene(
     let mut g = build_garment(kind, n, &m.shape, &m.mesh)?;
     edit(&mut g.mesh);
     Ok(mannequin_scene(&g, &m.shape, pose, fabric, fabrics, None)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_case_fails_when_it_misses_its_bound() {
+        let drape = Expect::Drape { max_inside_pct: 0.5, max_edge_error_mm: 1.0 };
+        assert!(drape.check("ok", Some(0.4), Some(0.9)).is_none());
+        assert!(drape.check("ok", Some(1.6), Some(0.9)).is_some(), "too much inside");
+        assert!(drape.check("ok", Some(0.0), Some(1.3)).is_some(), "too much stretch");
+        assert!(drape.check("error: boom", None, None).is_some(), "an error where a drape was due");
+        let error = Expect::Error("non-finite coordinate");
+        assert!(error.check("error: vertex 7 has a non-finite coordinate (..)", None, None).is_none());
+        assert!(error.check("ok", Some(0.0), Some(0.1)).is_some(), "a drape where an error was due");
+        assert!(error.check("PANIC: index out of bounds", None, None).is_some());
+    }
 }

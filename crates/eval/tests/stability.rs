@@ -1,4 +1,4 @@
-//! The stability suite in its quick form (1,000-vertex garments, the default K = 100): every
+//! The stability suite in its quick form (no 100k-vertex case; the default K = 100): every
 //! case meets the bound it states, and NaN input is an error that names the problem.
 
 use gensim_drape::PenRuntime;
@@ -12,7 +12,7 @@ fn every_case_meets_its_bound() {
         eprintln!("{:<50} {:>8.0} ms  {:<40} {:?} {:?}", r.case, r.ms, r.outcome, r.collision_pct, r.edge_error_mm);
     }
     let failed: Vec<String> =
-        rows.iter().filter(|r| !r.passed()).map(|r| format!("{}: {} ({})", r.case, r.bound, r.outcome)).collect();
+        rows.iter().filter(|r| !r.passed()).map(|r| format!("{}: {} ({:?})", r.case, r.bound, r.failure)).collect();
     assert!(failed.is_empty(), "cases that missed their bound: {failed:#?}");
     assert!(rows.iter().any(|r| r.case.contains("NaN")), "the NaN case ran");
 }

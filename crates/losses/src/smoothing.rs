@@ -4,7 +4,7 @@ use crate::GarmentGraph;
 
 /// Smoothing: `Σ_{i interior} A_i |Δx_i|² / Σ_interior A_i` per garment (m⁻²), with
 /// Δx_i = (1/2A_i) Σ_j (cot α_ij + cot β_ij)(x_j − x_i) the cotangent Laplacian of the
-/// positions (seed's Eq. 7) under rest weights and areas. Dividing by the area makes it a mean
+/// positions (the GenSim paper's Eq. 7) under rest weights and areas. Dividing by the area makes it a mean
 /// squared curvature density, independent of the mesh resolution. Boundary vertices, whose
 /// Laplacian is dominated by the missing neighbours, are left out.
 ///

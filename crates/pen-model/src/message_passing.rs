@@ -4,7 +4,7 @@ use burn::tensor::{Device, IndexingUpdateOp, Int, Tensor, activation::relu};
 
 use crate::Mlp;
 
-/// One message-passing step (the seed's Algorithm 1), with residuals:
+/// One message-passing step (the GenSim paper's Algorithm 1), with residuals:
 /// - edge update π'_ij = π_ij + W_o relu(W_π π_ij + A η_i + A η_j + max(B η_i, B η_j) + b), a
 ///   two-layer MLP of (π_ij, η_i, η_j) that is symmetric in i and j, so an undirected edge needs
 ///   no orientation;

@@ -10,7 +10,7 @@ use crate::{PenError, PenModel};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PenConfig {
-    /// Width of the node and edge latents (the seed: 64).
+    /// Width of the node and edge latents (the GenSim paper's: 64).
     pub latent: usize,
     /// Message-passing steps L.
     pub message_steps: usize,
