@@ -1,6 +1,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
+use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -76,6 +77,8 @@ pub struct LinePlot {
 
 const FONT: &str = "sans-serif";
 
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
 /// Registers the embedded font with plotters once (no system font is needed).
 fn register_font() -> Result<(), RenderError> {
     static DONE: OnceLock<bool> = OnceLock::new();
@@ -119,57 +122,79 @@ impl LinePlot {
         (longest * 8 + 56).clamp(120, 360)
     }
 
-    fn transformed(&self) -> Vec<Vec<(f64, f64)>> {
-        let tx = |v: f64, log: bool| if log { if v > 0.0 { v.log10() } else { f64::NAN } } else { v };
-        self.series
+    /// The drawable points of each series (non-finite ones, and non-positive ones on a log
+    /// axis, left out) and their range, padded.
+    fn points_and_range(&self) -> (Vec<Vec<(f64, f64)>>, [f64; 4]) {
+        let keep = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
+        let pts: Vec<Vec<(f64, f64)>> = self
+            .series
             .iter()
-            .map(|s| {
-                s.points
-                    .iter()
-                    .map(|&(x, y)| (tx(x, self.log_x), tx(y, self.log_y)))
-                    .filter(|(x, y)| x.is_finite() && y.is_finite())
-                    .collect()
-            })
-            .collect()
-    }
-
-    fn draw_chart(&self, area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), RenderError> {
-        let pts = self.transformed();
+            .map(|s| s.points.iter().copied().filter(|&(x, y)| keep(x, self.log_x) && keep(y, self.log_y)).collect())
+            .collect();
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
         for &(x, y) in pts.iter().flatten() {
             (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
         }
         if !x0.is_finite() {
-            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+            (x0, x1, y0, y1) = (1.0, 10.0, 1.0, 10.0);
         }
-        let pad = |a: f64, b: f64| {
-            let d = (b - a).abs().max(1e-9) * 0.06;
-            (a - d, b + d)
+        // 6 % of the span on each side (a factor on a log axis).
+        let pad = |a: f64, b: f64, log: bool| {
+            if log {
+                let f = (b / a).max(1.0 + 1e-9).powf(0.06).max(1.05);
+                (a / f, b * f)
+            } else {
+                let d = (b - a).abs().max(1e-9) * 0.06;
+                (a - d, b + d)
+            }
         };
-        let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
+        let ((x0, x1), (y0, y1)) = (pad(x0, x1, self.log_x), pad(y0, y1, self.log_y));
+        (pts, [x0, x1, y0, y1])
+    }
+
+    fn draw_chart(&self, area: &Area<'_>) -> Result<(), RenderError> {
+        let (pts, [x0, x1, y0, y1]) = self.points_and_range();
+        match (self.log_x, self.log_y) {
+            (false, false) => self.draw_axes(area, &pts, x0..x1, y0..y1),
+            (true, false) => self.draw_axes(area, &pts, (x0..x1).log_scale(), y0..y1),
+            (false, true) => self.draw_axes(area, &pts, x0..x1, (y0..y1).log_scale()),
+            (true, true) => self.draw_axes(area, &pts, (x0..x1).log_scale(), (y0..y1).log_scale()),
+        }
+    }
+
+    fn draw_axes<X, Y>(&self, area: &Area<'_>, pts: &[Vec<(f64, f64)>], x: X, y: Y) -> Result<(), RenderError>
+    where
+        X: AsRangedCoord<Value = f64>,
+        Y: AsRangedCoord<Value = f64>,
+        X::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+        Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    {
         let mut chart = ChartBuilder::on(area)
             .margin(12)
             .x_label_area_size(44)
             .y_label_area_size(64)
-            .build_cartesian_2d(x0..x1, y0..y1)
+            .build_cartesian_2d(x, y)
             .map_err(plot_err)?;
-        let label = |log: bool| move |v: &f64| if log { tick(10f64.powf(*v)) } else { tick(*v) };
-        let (fx, fy) = (label(self.log_x), label(self.log_y));
+        let fmt = |v: &f64| tick(*v);
         chart
             .configure_mesh()
             .x_desc(self.x_label.as_str())
             .y_desc(self.y_label.as_str())
-            .x_label_formatter(&fx)
-            .y_label_formatter(&fy)
+            .x_labels(12)
+            .y_labels(12)
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt)
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 16))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(plot_err)?;
-        for (s, p) in self.series.iter().zip(&pts) {
+        for (s, p) in self.series.iter().zip(pts) {
             let colour = RGBColor(s.rgb[0], s.rgb[1], s.rgb[2]);
             if s.line && p.len() > 1 {
-                chart.draw_series(LineSeries::new(p.iter().copied(), colour.stroke_width(2))).map_err(plot_err)?;
+                // Thick polylines get spiky mitre joins at sharp turns: dense curves are thin.
+                let width = if p.len() > 50 { 1 } else { 2 };
+                chart.draw_series(LineSeries::new(p.iter().copied(), colour.stroke_width(width))).map_err(plot_err)?;
             }
             let style = colour.filled();
             match s.marker {
@@ -193,7 +218,7 @@ impl LinePlot {
         Ok(())
     }
 
-    fn draw_legend(&self, area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), RenderError> {
+    fn draw_legend(&self, area: &Area<'_>) -> Result<(), RenderError> {
         let text = TextStyle::from((FONT, 14).into_font()).color(&BLACK);
         for (i, s) in self.series.iter().enumerate() {
             let y = 40 + 24 * i as i32;
@@ -216,13 +241,14 @@ impl LinePlot {
     }
 }
 
-/// A tick label with three significant digits.
+/// A tick label: at most three significant digits, no trailing zeros.
 fn tick(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }
     let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
-    format!("{v:.digits$}")
+    let text = format!("{v:.digits$}");
+    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
 }
 
 #[cfg(test)]
@@ -250,6 +276,7 @@ mod tests {
         // Text was drawn: some dark grey anti-aliased pixels that are no palette colour.
         assert!(img.rgb.chunks_exact(3).any(|p| p[0] == p[1] && p[1] == p[2] && p[0] > 40 && p[0] < 200));
         assert_eq!(tick(31.62), "31.6");
-        assert_eq!(tick(0.004), "0.00400");
+        assert_eq!(tick(0.004), "0.004");
+        assert_eq!(tick(200.0), "200");
     }
 }

@@ -48,6 +48,7 @@ pub fn plot_curves(log: &Path, png: &Path) -> Result<(), TrainError> {
             .into_iter()
             .enumerate()
             .map(|(i, (name, points, marker, line))| Series { marker, ..Series::styled(i, name, points, line) })
+            .map(|s| if s.marker == Marker::None { Series { rgb: [175, 185, 225], ..s } } else { s })
             .collect(),
     };
     plot.write_png(png, 900, 560).map_err(|e| TrainError::Checkpoint { path: png.into(), message: e.to_string() })
