@@ -53,14 +53,7 @@ impl SceneRequest {
                     ),
                     None => (AnnyMotion::Pose(pose.pose()?), format!("--pose {}", spec.pose)),
                 };
-                let generated_by = format!(
-                    "gensim scene --body anny --garment {} --vertices {} {posed_by} --shape {} --fabric {} --seed {}",
-                    spec.garment.name(),
-                    spec.vertices,
-                    spec.shape,
-                    spec.fabric,
-                    spec.seed
-                );
+                let generated_by = spec.command("--body anny", &posed_by);
                 Ok(generate_anny_scene(
                     spec.garment,
                     spec.vertices,

@@ -21,6 +21,22 @@ pub struct SceneSpec {
     pub seed: u64,
 }
 
+impl SceneSpec {
+    /// The `gensim scene` command that makes this scene again: `body` is its `--body` flag
+    /// (empty for the mannequin), `posed_by` what poses the target (`--pose NAME`, or a motion).
+    pub fn command(&self, body: &str, posed_by: &str) -> String {
+        let body = if body.is_empty() { String::new() } else { format!("{body} ") };
+        format!(
+            "gensim scene {body}--garment {} --vertices {} {posed_by} --shape {} --fabric {} --seed {}",
+            self.garment.name(),
+            self.vertices,
+            self.shape,
+            self.fabric,
+            self.seed
+        )
+    }
+}
+
 /// Generates a scene: template = rest mannequin with the garment fitted on it; target = the
 /// mannequin in the requested shape and pose.
 pub fn generate_scene(spec: &SceneSpec, fabrics: &FabricLibrary) -> Result<Scene, SceneError> {
@@ -28,15 +44,7 @@ pub fn generate_scene(spec: &SceneSpec, fabrics: &FabricLibrary) -> Result<Scene
     let shape = parse_shape(&spec.shape, spec.seed)?;
     let pose = parse_pose(&spec.pose, spec.seed)?;
     let garment = build_garment(spec.garment, spec.vertices, &m.shape, &m.mesh)?;
-    let generated_by = format!(
-        "gensim scene --garment {} --vertices {} --pose {} --shape {} --fabric {} --seed {}",
-        spec.garment.name(),
-        spec.vertices,
-        spec.pose,
-        spec.shape,
-        spec.fabric,
-        spec.seed
-    );
+    let generated_by = spec.command("", &format!("--pose {}", spec.pose));
     mannequin_scene(&garment, &shape, &pose, &spec.fabric, fabrics, Some(generated_by))
 }
 
