@@ -37,32 +37,41 @@ impl StabilityRow {
 #[derive(Debug, Clone, Copy)]
 pub enum Expect {
     /// Finite output with at most this share of vertices inside the body (%) and this edge
-    /// error (mm).
-    Drape { max_inside_pct: f64, max_edge_error_mm: f64 },
-    /// An error whose message contains this text.
-    Error(&'static str),
+    /// error (mm), within `max_s` seconds (a guard against hangs, far above the case's time).
+    Drape { max_inside_pct: f64, max_edge_error_mm: f64, max_s: f64 },
+    /// An error whose message contains this text, within `max_s` seconds.
+    Error { names: &'static str, max_s: f64 },
 }
 
 impl Expect {
     fn describe(self) -> String {
         match self {
-            Self::Drape { max_inside_pct, max_edge_error_mm } => {
-                format!("finite, ≤ {max_inside_pct} % inside, edge error ≤ {max_edge_error_mm} mm")
+            Self::Drape { max_inside_pct, max_edge_error_mm, max_s } => {
+                format!("finite, ≤ {max_inside_pct} % inside, edge error ≤ {max_edge_error_mm} mm, ≤ {max_s} s")
             }
-            Self::Error(text) => format!("an error naming \"{text}\""),
+            Self::Error { names, max_s } => format!("an error naming \"{names}\", ≤ {max_s} s"),
         }
     }
 
-    /// Why `outcome` misses the bound (`None`: it meets it).
-    fn check(self, outcome: &str, inside_pct: Option<f64>, edge_error_mm: Option<f64>) -> Option<String> {
+    fn max_s(self) -> f64 {
         match self {
-            Self::Drape { max_inside_pct, max_edge_error_mm } => match (inside_pct, edge_error_mm) {
+            Self::Drape { max_s, .. } | Self::Error { max_s, .. } => max_s,
+        }
+    }
+
+    /// Why a case that took `seconds` misses the bound (`None`: it meets it).
+    fn check(self, outcome: &str, inside_pct: Option<f64>, edge_error_mm: Option<f64>, seconds: f64) -> Option<String> {
+        if seconds > self.max_s() {
+            return Some(format!("took {seconds:.1} s"));
+        }
+        match self {
+            Self::Drape { max_inside_pct, max_edge_error_mm, .. } => match (inside_pct, edge_error_mm) {
                 (Some(c), Some(e)) if c <= max_inside_pct && e <= max_edge_error_mm => None,
                 (Some(c), Some(e)) => Some(format!("{c:.2} % inside, edge error {e:.3} mm")),
                 _ => Some(outcome.to_string()),
             },
-            Self::Error(text) if outcome.starts_with("error") && outcome.contains(text) => None,
-            Self::Error(_) => Some(outcome.to_string()),
+            Self::Error { names, .. } if outcome.starts_with("error") && outcome.contains(names) => None,
+            Self::Error { .. } => Some(outcome.to_string()),
         }
     }
 }
@@ -82,7 +91,9 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
     // Bounds a user may expect of a drape; the hip flexion's is looser (a known limit: the
     // skirt is caught between thigh and belly) and the self-intersecting body's too (the body
     // itself has no outside there).
-    let drape = |max_inside_pct: f64, max_edge_error_mm: f64| Expect::Drape { max_inside_pct, max_edge_error_mm };
+    // Each 3,000-vertex case takes about a second; 20 s is a hang guard, not a benchmark.
+    let drape =
+        |max_inside_pct: f64, max_edge_error_mm: f64| Expect::Drape { max_inside_pct, max_edge_error_mm, max_s: 20.0 };
     let fab = fabrics.clone();
     cases.push((
         "leather, x100 stiffness".into(),
@@ -140,14 +151,14 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
         let fab = fabrics.clone();
         cases.push((
             "100k-vertex garment".into(),
-            drape(0.5, 1.0),
+            Expect::Drape { max_inside_pct: 0.5, max_edge_error_mm: 1.0, max_s: 300.0 },
             Box::new(move || scene(GarmentType::Dress, 100_000, &Pose::library("walk")?, "cotton", &fab, |_| {})),
         ));
     }
     let fab = fabrics.clone();
     cases.push((
         "NaN in the input".into(),
-        Expect::Error("non-finite coordinate"),
+        Expect::Error { names: "non-finite coordinate", max_s: 20.0 },
         Box::new(move || {
             scene(GarmentType::SkirtShort, n, &Pose::library("walk")?, "cotton", &fab, |g| {
                 g.positions[7].y = f64::NAN;
@@ -189,7 +200,7 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
             }
         };
         row.bound = expect.describe();
-        row.failure = expect.check(&row.outcome, row.collision_pct, row.edge_error_mm);
+        row.failure = expect.check(&row.outcome, row.collision_pct, row.edge_error_mm, ms / 1e3);
         rows.push(row);
     }
     Ok(rows)
@@ -269,14 +280,15 @@ mod tests {
 
     #[test]
     fn a_case_fails_when_it_misses_its_bound() {
-        let drape = Expect::Drape { max_inside_pct: 0.5, max_edge_error_mm: 1.0 };
-        assert!(drape.check("ok", Some(0.4), Some(0.9)).is_none());
-        assert!(drape.check("ok", Some(1.6), Some(0.9)).is_some(), "too much inside");
-        assert!(drape.check("ok", Some(0.0), Some(1.3)).is_some(), "too much stretch");
-        assert!(drape.check("error: boom", None, None).is_some(), "an error where a drape was due");
-        let error = Expect::Error("non-finite coordinate");
-        assert!(error.check("error: vertex 7 has a non-finite coordinate (..)", None, None).is_none());
-        assert!(error.check("ok", Some(0.0), Some(0.1)).is_some(), "a drape where an error was due");
-        assert!(error.check("PANIC: index out of bounds", None, None).is_some());
+        let drape = Expect::Drape { max_inside_pct: 0.5, max_edge_error_mm: 1.0, max_s: 20.0 };
+        assert!(drape.check("ok", Some(0.4), Some(0.9), 1.0).is_none());
+        assert!(drape.check("ok", Some(1.6), Some(0.9), 1.0).is_some(), "too much inside");
+        assert!(drape.check("ok", Some(0.0), Some(1.3), 1.0).is_some(), "too much stretch");
+        assert!(drape.check("ok", Some(0.0), Some(0.1), 25.0).is_some(), "too slow: a hang");
+        assert!(drape.check("error: boom", None, None, 1.0).is_some(), "an error where a drape was due");
+        let error = Expect::Error { names: "non-finite coordinate", max_s: 20.0 };
+        assert!(error.check("error: vertex 7 has a non-finite coordinate (..)", None, None, 0.1).is_none());
+        assert!(error.check("ok", Some(0.0), Some(0.1), 0.1).is_some(), "a drape where an error was due");
+        assert!(error.check("PANIC: index out of bounds", None, None, 0.1).is_some());
     }
 }
