@@ -7,6 +7,8 @@ use crate::DrapeError;
 
 /// Where a drape's inputs come from.
 #[derive(Debug, Clone)]
+// Made once per drape and read once, so the size of the in-memory variant does not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum DrapeInput {
     /// A scene folder (see the scene kit).
     SceneDir(PathBuf),

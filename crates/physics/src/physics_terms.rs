@@ -12,21 +12,6 @@ pub const PIN_SCALE_M: f64 = 0.01;
 /// f32, so the backward pass of the tensor version cannot overflow.
 pub const NORMAL_PRODUCT_FLOOR: f64 = 1e-16;
 
-/// The six physics terms of one garment at `input` (unweighted), in plain f64: the reference
-/// the tensor losses are tested against, and the energy parts of `drape --json`. Definitions
-/// (per garment):
-///
-/// - `gravity` = Σ_i m_i g (y_i − ŷ_i), J (ŷ: template heights, so the template scores 0).
-/// - `restrain` = mean_e relu(|φ_e − μ| − σ)² / σ², φ_e = (l_e − l̂_e)/l̂_e: stretch within one σ
-///   of the fabric's rest stretch μ is free, beyond it the cost is quadratic in units of σ.
-/// - `pin` = mean_p |x_p − t_p|² / (1 cm)² (0 without pins).
-/// - `bending` = Σ_h k_h · 2(1 − cos(θ_h − θ̂_h)), k_h = 3B|ê_h|²/(Â_0 + Â_1) (discrete shells,
-///   Grinspun et al. 2003, with 2(1 − cos Δθ) ≈ Δθ² that stays smooth at folds θ ≈ π), J.
-/// - `smoothing` = Σ_{i interior} A_i |Δx_i|² / Σ A_i, Δx_i = (1/2A_i) Σ_j (cot α + cot β)(x_j − x_i)
-///   with rest weights and areas (the GenSim paper's Eq. 7, normalised by area so resolution does not
-///   matter), m⁻².
-/// - `collision` = mean_i relu(ε − d_i)² / ε², d_i = (x_i − c_i)·n_i against the closest body
-///   point c_i and its outward normal n_i.
 /// Closest body point and outward normal per garment vertex (computed outside autodiff).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyContact {
@@ -45,6 +30,21 @@ pub fn hinge_stiffness(bending_stiffness_nm: f64, edge_len_sq: f64, area: f64) -
     3.0 * bending_stiffness_nm * edge_len_sq / area.max(HINGE_AREA_FLOOR * edge_len_sq).max(1e-18)
 }
 
+/// The six physics terms of one garment at `input` (unweighted), in plain f64: the reference
+/// the tensor losses are tested against, and the energy parts of `drape --json`. Definitions
+/// (per garment):
+///
+/// - `gravity` = Σ_i m_i g (y_i − ŷ_i), J (ŷ: template heights, so the template scores 0).
+/// - `restrain` = mean_e relu(|φ_e − μ| − σ)² / σ², φ_e = (l_e − l̂_e)/l̂_e: stretch within one σ
+///   of the fabric's rest stretch μ is free, beyond it the cost is quadratic in units of σ.
+/// - `pin` = mean_p |x_p − t_p|² / (1 cm)² (0 without pins).
+/// - `bending` = Σ_h k_h · 2(1 − cos(θ_h − θ̂_h)), k_h = 3B|ê_h|²/(Â_0 + Â_1) (discrete shells,
+///   Grinspun et al. 2003, with 2(1 − cos Δθ) ≈ Δθ² that stays smooth at folds θ ≈ π), J.
+/// - `smoothing` = Σ_{i interior} A_i |Δx_i|² / Σ A_i, Δx_i = (1/2A_i) Σ_j (cot α + cot β)(x_j − x_i)
+///   with rest weights and areas (the GenSim paper's Eq. 7, normalised by area so resolution
+///   does not matter), m⁻².
+/// - `collision` = mean_i relu(ε − d_i)² / ε², d_i = (x_i − c_i)·n_i against the closest body
+///   point c_i and its outward normal n_i.
 ///
 /// Evaluating many deformations of one garment: [`GarmentPhysics`] keeps the rest-state parts.
 pub fn physics_terms(rest: &TriMesh, fabric: &Fabric, input: &EnergyInput<'_>) -> Terms<f64> {
