@@ -82,12 +82,7 @@ fn skirt_case() -> Case {
     let m = Mannequin::standard().expect("mannequin");
     let g = build_garment(GarmentType::SkirtShort, 600, &m.shape, &m.mesh).expect("skirt");
     let q = BodyQuery::new(&m.mesh).expect("body");
-    let contacts = q
-        .closest_many(&g.mesh.positions)
-        .expect("finite")
-        .iter()
-        .map(|c| BodyContact { point: c.point, normal: c.normal })
-        .collect();
+    let contacts = q.closest_many(&g.mesh.positions).expect("finite").iter().map(BodyContact::from).collect();
     let pins = find_pins(GarmentType::SkirtShort, &g.mesh);
     let targets = pins.iter().map(|&p| g.mesh.positions[p as usize] + Vec3::new(0.0, 0.01, 0.0)).collect();
     Case { rest: g.mesh, fabric: fabric("denim"), pins, targets, contacts }

@@ -45,7 +45,7 @@ pub fn drape_metrics(
     // One body query serves both the collision metrics and the collision term.
     let closest = body.closest_many(deformed)?;
     let c = collision_metrics(&closest);
-    let contacts: Vec<BodyContact> = closest.iter().map(|k| BodyContact { point: k.point, normal: k.normal }).collect();
+    let contacts: Vec<BodyContact> = closest.iter().map(BodyContact::from).collect();
     let w = LossWeights::default();
     let physics = GarmentPhysics::new(rest, ctx.fabric);
     let input =

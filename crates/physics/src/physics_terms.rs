@@ -19,6 +19,12 @@ pub struct BodyContact {
     pub normal: Vec3,
 }
 
+impl From<&gensim_mesh::ClosestPoint> for BodyContact {
+    fn from(c: &gensim_mesh::ClosestPoint) -> Self {
+        Self { point: c.point, normal: c.normal }
+    }
+}
+
 /// Hinges whose two faces together have less area than this times the squared hinge length are
 /// treated as if they had that area (slivers from surface extraction would otherwise weigh
 /// billions of times more than a regular hinge).

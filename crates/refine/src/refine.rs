@@ -148,7 +148,7 @@ impl Problem<'_> {
             .into_iter()
             .zip(x)
             .map(|(c, p)| match c {
-                Some(c) => BodyContact { point: c.point, normal: c.normal },
+                Some(c) => BodyContact::from(&c),
                 None => BodyContact { point: p - Vec3::y() * FAR_PLANE_M, normal: Vec3::y() },
             })
             .collect())

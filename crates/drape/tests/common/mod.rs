@@ -22,7 +22,7 @@ pub fn score(scene: &Scene, x: &[Vec3], body: &BodyQuery) -> (usize, f64) {
 /// [`score`] with the energy weighted by `w`.
 pub fn score_with(scene: &Scene, x: &[Vec3], body: &BodyQuery, w: &LossWeights) -> (usize, f64) {
     let cps = body.closest_many(x).expect("finite");
-    let contacts: Vec<BodyContact> = cps.iter().map(|c| BodyContact { point: c.point, normal: c.normal }).collect();
+    let contacts: Vec<BodyContact> = cps.iter().map(BodyContact::from).collect();
     let targets = pin_targets(scene).expect("pins");
     let input = EnergyInput { x, pins: &scene.pins, pin_targets: &targets, contacts: &contacts, weights: w };
     let e = physics_terms(&scene.garment, &scene.fabric, &input).weighted_sum(&w.gamma);
