@@ -1,5 +1,5 @@
 use burn::tensor::{Device, Int, Tensor};
-use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
+use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, edge_areas, face_areas, interior_edges, vertex_areas};
 use gensim_physics::{boundary_vertices, hinge_cos_sin, hinge_stiffness};
 use gensim_scene::Fabric;
 
@@ -122,15 +122,15 @@ impl GarmentGraph {
             let vertex_area = vertex_areas(m);
             rest.extend_from_slice(&m.positions);
             gw.extend(vertex_area.iter().map(|a| g.fabric.density_kg_m2 * a * crate::gravity::GRAVITY * g_inv));
-            let ne = topo.edges.len().max(1) as f64;
             let s = g.fabric.stretch_std;
-            for &[a, b] in &topo.edges {
+            let edge_area = edge_areas(&topo, &areas);
+            for (&[a, b], area) in topo.edges.iter().zip(&edge_area) {
                 ea.push(a + off);
                 eb.push(b + off);
                 l0.push((m.positions[a as usize] - m.positions[b as usize]).norm().max(1e-9));
                 mu.push(g.fabric.stretch_mean);
                 sigma.push(s);
-                rw.push(g_inv / (ne * s * s));
+                rw.push(g_inv * 0.5 * g.fabric.stretch_stiffness_n_m * area);
             }
             // Laplacian weights per unique edge, from the face corners.
             let cot = cotan_weights(m);

@@ -165,7 +165,8 @@ fn losses_vanish_where_they_should() {
     case.targets = case.pins.iter().map(|&p| case.rest.positions[p as usize]).collect();
     let (graph, inputs, xt) = tensors(&case, &case.rest.positions.clone(), &device);
     let t = values(&physics_losses(&graph, xt, &inputs, &w));
-    assert!(t[0].abs() < 1e-9 && t[1].abs() < 1e-9 && t[2].abs() < 1e-9, "{t:?}");
+    // Restrain in joules of f32 edge lengths: a 1 % stretch of this skirt costs about 0.05 J.
+    assert!(t[0].abs() < 1e-9 && t[1].abs() < 1e-6 && t[2].abs() < 1e-9, "{t:?}");
     assert!(t[3].abs() < 1e-6 * case.fabric.bending_stiffness_nm.max(1.0), "bending {}", t[3]);
     // A vertex 1 cm outside the body costs nothing; on the surface it costs.
     let sheet = sheet_case("silk");

@@ -37,7 +37,7 @@ pub use obj::{parse_obj, read_obj, write_obj, write_obj_to};
 pub use rotation_between::rotation_between;
 pub use topology::Topology;
 pub use tri_mesh::{TriMesh, bounding_box};
-pub use vertex_mass::{vertex_areas, vertex_masses};
+pub use vertex_mass::{edge_areas, vertex_areas, vertex_masses};
 pub use winding_number::winding_number;
 
 /// Positions are f64 3-vectors throughout the geometry crates.

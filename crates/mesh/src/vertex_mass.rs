@@ -1,4 +1,4 @@
-use crate::{TriMesh, face_areas};
+use crate::{Topology, TriMesh, face_areas};
 
 /// Barycentric vertex areas in m² (#V): a third of the area of each incident face.
 pub fn vertex_areas(mesh: &TriMesh) -> Vec<f64> {
@@ -15,6 +15,17 @@ pub fn vertex_areas(mesh: &TriMesh) -> Vec<f64> {
 /// proportional to the area around a vertex.
 pub fn vertex_masses(mesh: &TriMesh, density_kg_m2: f64) -> Vec<f64> {
     vertex_areas(mesh).into_iter().map(|a| density_kg_m2 * a).collect()
+}
+
+/// Per edge of `topo`: a third of the summed area of its faces (`face_area`: one per face of the mesh).
+pub fn edge_areas(topo: &Topology, face_area: &[f64]) -> Vec<f64> {
+    let mut a = vec![0.0; topo.edges.len()];
+    for (f, edges) in topo.face_edges.iter().enumerate() {
+        for &e in edges {
+            a[e as usize] += face_area[f] / 3.0;
+        }
+    }
+    a
 }
 
 #[cfg(test)]

@@ -1,7 +1,9 @@
-use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, face_areas, interior_edges, vertex_areas};
+use gensim_mesh::{Topology, TriMesh, Vec3, cotan_weights, edge_areas, face_areas, interior_edges, vertex_areas};
 use gensim_scene::Fabric;
 
-use crate::{EnergyInput, GRAVITY, PIN_SCALE_M, Terms, boundary_vertices, hinge_cos_sin, hinge_stiffness};
+use crate::{
+    EnergyInput, GRAVITY, PIN_SCALE_M, Terms, boundary_vertices, hinge_cos_sin, hinge_stiffness, stretch_cost,
+};
 
 /// The rest-state parts of the six physics terms of one garment in one fabric (topology, rest
 /// lengths, hinge angles and stiffnesses, cotangent weights, areas), computed once, so that many
@@ -17,6 +19,9 @@ pub struct GarmentPhysics {
     pub(crate) vertex_area: Vec<f64>,
     pub(crate) edges: Vec<[u32; 2]>,
     pub(crate) rest_length: Vec<f64>,
+    /// Per edge: ½ k_s a_e (J), k_s the fabric's membrane stiffness, a_e a third of the rest
+    /// area of the edge's faces (so the edges share out the garment's area).
+    pub(crate) stretch_weight: Vec<f64>,
     pub(crate) stretch_mean: f64,
     pub(crate) stretch_std: f64,
     /// Per interior edge: the edge, the opposite vertices, rest (cos, sin) and stiffness.
@@ -47,6 +52,7 @@ impl GarmentPhysics {
         let vertex_area = vertex_areas(rest);
         let weight_n = vertex_area.iter().map(|&a| fabric.density_kg_m2 * a * GRAVITY).collect();
         let rest_length = topo.edges.iter().map(|&[a, b]| (r[a as usize] - r[b as usize]).norm().max(1e-9)).collect();
+        let stretch_weight = edge_areas(topo, &areas).iter().map(|a| 0.5 * fabric.stretch_stiffness_n_m * a).collect();
         let hinges = interior_edges(rest, topo)
             .iter()
             .map(|h| {
@@ -67,6 +73,7 @@ impl GarmentPhysics {
             vertex_area,
             edges: topo.edges.clone(),
             rest_length,
+            stretch_weight,
             stretch_mean: fabric.stretch_mean,
             stretch_std: fabric.stretch_std,
             hinges,
@@ -91,13 +98,12 @@ impl GarmentPhysics {
         let restrain = self
             .edges
             .iter()
-            .zip(&self.rest_length)
-            .map(|(&[a, b], &l0)| {
+            .zip(self.rest_length.iter().zip(&self.stretch_weight))
+            .map(|(&[a, b], (&l0, &w))| {
                 let phi = ((x[a as usize] - x[b as usize]).norm() - l0) / l0;
-                ((phi - mu).abs() - sigma).max(0.0).powi(2) / (sigma * sigma)
+                w * stretch_cost(phi, mu, sigma)
             })
-            .sum::<f64>()
-            / self.edges.len().max(1) as f64;
+            .sum::<f64>();
         let pin = if pins.is_empty() {
             0.0
         } else {

@@ -13,6 +13,7 @@ mod loss_weights;
 mod physics_gradient;
 mod physics_hessian;
 mod physics_terms;
+mod stretch_cost;
 mod terms;
 
 pub use energy_input::EnergyInput;
@@ -22,4 +23,5 @@ pub use physics_terms::{
     BodyContact, GRAVITY, HINGE_AREA_FLOOR, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, boundary_vertices, hinge_cos_sin,
     hinge_stiffness, physics_terms,
 };
+pub use stretch_cost::{STRAIN_LIMIT_STIFFENING, stretch_cost, stretch_cost_slope};
 pub use terms::Terms;

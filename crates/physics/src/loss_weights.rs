@@ -7,11 +7,12 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use crate::Terms;
 
 /// The energy's weights (`[loss]` of a training config): γ1..γ6 of the six terms, keyed by the
-/// terms' names, and the collision margin ε_coll. The defaults are the GenSim paper's
-/// (γ1 = γ3 = γ4 = γ6 = 1e2, γ2 = γ5 = 1) with ε_coll = 3 mm. The terms are defined so that
-/// these weights balance: restrain, pin and collision are dimensionless (1 = one σ past the
-/// band, 1 cm off a pin, on the body surface), gravity and bending are in joules of a garment of
-/// about 0.1 kg, smoothing in m⁻². Unknown keys are an error.
+/// terms' names, and the collision margin ε_coll. The terms are physical, so the defaults are
+/// too: gravity, restrain and bending are joules of the garment and weigh 1; pin and collision
+/// are stiff penalties (1 = 1 cm off every pin, every vertex on the body surface); smoothing
+/// (m⁻²) is a weak regulariser of mesh-scale noise that leaves the shape to the physics; and
+/// cloth rests ε_coll = 4 mm off the skin, the contact distance of the reference cloth
+/// simulator (`tools/reference/`). Unknown keys are an error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LossWeights {
     pub gamma: Terms<f64>,
@@ -25,8 +26,8 @@ const KEYS: [&str; 7] = ["gravity", "restrain", "pin", "bending", "smoothing", "
 impl Default for LossWeights {
     fn default() -> Self {
         Self {
-            gamma: Terms { gravity: 1e2, restrain: 1.0, pin: 1e2, bending: 1e2, smoothing: 1.0, collision: 1e2 },
-            collision_margin_m: 0.003,
+            gamma: Terms { gravity: 1.0, restrain: 1.0, pin: 10.0, bending: 1.0, smoothing: 1e-7, collision: 10.0 },
+            collision_margin_m: 0.004,
         }
     }
 }

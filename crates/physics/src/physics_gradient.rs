@@ -1,7 +1,7 @@
 use gensim_mesh::Vec3;
 
 use crate::hinge_frame::HingeFrame;
-use crate::{EnergyInput, GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M};
+use crate::{EnergyInput, GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, stretch_cost, stretch_cost_slope};
 
 impl GarmentPhysics {
     /// The weighted total `Σ γ_k L_k` of [`GarmentPhysics::terms`] and its exact gradient with
@@ -37,22 +37,19 @@ impl GarmentPhysics {
             grad[i].y += gamma.gravity * self.weight_n[i];
         }
 
-        // Restrain: mean_e relu(|φ − μ| − σ)² / σ².
+        // Restrain: Σ_e ½ k_s a_e c(φ_e), c = stretch_cost.
         let (mu, sigma) = (self.stretch_mean, self.stretch_std);
-        let per_edge = gamma.restrain / (self.edges.len().max(1) as f64 * sigma * sigma);
-        for (&[a, b], &l0) in self.edges.iter().zip(&self.rest_length) {
+        for (&[a, b], (&l0, &w)) in self.edges.iter().zip(self.rest_length.iter().zip(&self.stretch_weight)) {
             let (a, b) = (a as usize, b as usize);
             let e = x[a] - x[b];
             let l = e.norm();
             let phi = (l - l0) / l0;
-            let excess = ((phi - mu).abs() - sigma).max(0.0);
-            if excess > 0.0 {
-                total += per_edge * excess * excess;
-                if l > 0.0 {
-                    let g = e * (per_edge * 2.0 * excess * (phi - mu).signum() / (l0 * l));
-                    grad[a] += g;
-                    grad[b] -= g;
-                }
+            let w = gamma.restrain * w;
+            total += w * stretch_cost(phi, mu, sigma);
+            if l > 0.0 {
+                let g = e * (w * stretch_cost_slope(phi, mu, sigma) / (l0 * l));
+                grad[a] += g;
+                grad[b] -= g;
             }
         }
 

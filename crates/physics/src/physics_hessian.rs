@@ -11,8 +11,8 @@ impl GarmentPhysics {
     /// [`GarmentPhysics::bending_hessian_diagonal`] on the diagonal, a preconditioner for
     /// second-order refinement. Its parts:
     /// - smoothing, exact: 2 Lᵀ C L (the term is quadratic in x);
-    /// - restrain: a spring of stiffness 2 γ2 / (E σ² l̂²) on every edge (the term's curvature
-    ///   along the edge outside its free band; inside the band it is zero);
+    /// - restrain: a spring of stiffness 2 γ2 w_e / l̂² on every edge (w_e = ½ k_s a_e: the
+    ///   term's curvature along the edge inside the fabric's band);
     /// - pins: 2 γ3 / (P ℓ²) on each pinned vertex's diagonal.
     ///
     /// Gravity is linear and the collision term is left out (it changes with the contacts).
@@ -58,10 +58,8 @@ impl GarmentPhysics {
             }
         }
         // Restrain springs.
-        let sigma = self.stretch_std;
-        let per_edge = weights.gamma.restrain / (self.edges.len().max(1) as f64 * sigma * sigma);
-        for (&[a, b], &l0) in self.edges.iter().zip(&self.rest_length) {
-            let k = 2.0 * per_edge / (l0 * l0);
+        for (&[a, b], (&l0, &w)) in self.edges.iter().zip(self.rest_length.iter().zip(&self.stretch_weight)) {
+            let k = 2.0 * weights.gamma.restrain * w / (l0 * l0);
             t.extend([(a, a, k), (b, b, k), (a.max(b), a.min(b), -k)]);
         }
         // Pins.

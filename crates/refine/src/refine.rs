@@ -61,14 +61,9 @@ pub struct RefineConfig {
     pub weights: LossWeights,
 }
 
-/// The weights of the energy refinement minimises: the training energy's
-/// ([`LossWeights::default`]) with the stretch penalty beyond the fabric's band ten times
-/// stiffer, which brings the drape closer to an independent XPBD cloth simulation
-/// (`cargo run --release -p gensim-eval --example xpbd_check`; docs/measurements/refinement.md).
-/// The network's training and the reported energy keep the defaults.
+/// The weights of the energy refinement minimises: the training energy's, [`LossWeights::default`].
 pub fn refinement_weights() -> LossWeights {
-    let w = LossWeights::default();
-    LossWeights { gamma: gensim_physics::Terms { restrain: 10.0 * w.gamma.restrain, ..w.gamma }, ..w }
+    LossWeights::default()
 }
 
 impl Default for RefineConfig {

@@ -15,6 +15,8 @@ pub struct Fabric {
     pub stretch_mean: f64,
     /// σ of φ.
     pub stretch_std: f64,
+    /// In-plane (membrane) stiffness per unit width, N/m.
+    pub stretch_stiffness_n_m: f64,
     /// Bending rigidity per unit width, N·m.
     pub bending_stiffness_nm: f64,
 }
@@ -48,8 +50,9 @@ impl FabricLibrary {
             let ok = f.density_kg_m2 > 0.0
                 && f.stretch_std > 0.0
                 && f.bending_stiffness_nm > 0.0
+                && f.stretch_stiffness_n_m > 0.0
                 && f.stretch_mean >= 0.0
-                && [f.density_kg_m2, f.stretch_mean, f.stretch_std, f.bending_stiffness_nm]
+                && [f.density_kg_m2, f.stretch_mean, f.stretch_std, f.stretch_stiffness_n_m, f.bending_stiffness_nm]
                     .iter()
                     .all(|x| x.is_finite());
             if !ok {
@@ -93,11 +96,11 @@ mod tests {
         assert!(FabricLibrary::parse("[silk]\ndensity_kg_m2 = 0.1\n", p).is_err()); // missing keys
         assert!(
             FabricLibrary::parse(
-                "[silk]\ndensity_kg_m2 = -1\nstretch_mean = 0\nstretch_std = 0.1\nbending_stiffness_nm = 1e-6\n",
+                "[silk]\ndensity_kg_m2 = -1\nstretch_mean = 0\nstretch_std = 0.1\nstretch_stiffness_n_m = 1e3\nbending_stiffness_nm = 1e-6\n",
                 p
             )
             .is_err()
         );
-        assert!(FabricLibrary::parse("[silk]\ndensity_kg_m2 = 0.1\nstretch_mean = 0\nstretch_std = 0.1\nbending_stiffness_nm = 1e-6\ncolour = 3\n", p).is_err());
+        assert!(FabricLibrary::parse("[silk]\ndensity_kg_m2 = 0.1\nstretch_mean = 0\nstretch_std = 0.1\nstretch_stiffness_n_m = 1e3\nbending_stiffness_nm = 1e-6\ncolour = 3\n", p).is_err());
     }
 }

@@ -1,0 +1,126 @@
+"""Drapes every scene of the reference set with gensim and scores each stage against the
+simulator: writes docs/results/reference.md, reference.json and a picture per scene (the
+default drape beside the simulator's rest state).
+
+    python tools/reference/report.py [--set DIR] [--gensim BIN] [--out docs/results]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from sceneio import REPO, read_obj  # noqa: E402
+
+STAGES = ["arap", "arap+pen", "arap+pen+refine"]
+LABEL = {"arap": "arap", "arap+pen": "arap+pen", "arap+pen+refine": "default drape"}
+
+
+def scene_names(set_dir: Path) -> list[str]:
+    names = []
+    for line in (Path(__file__).parent / "scenes.txt").read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            name = line.split()[0]
+            if (set_dir / name / "settle.json").is_file():
+                names.append(name)
+    return names
+
+
+def run(cmd: list[str]) -> str:
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed: {p.stderr.strip()}")
+    return p.stdout
+
+
+def main() -> None:
+    import warp as wp
+
+    wp.config.quiet = True
+    from score import score
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    default_bin = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target")) / "release" / "gensim"
+    ap.add_argument("--set", type=Path, default=Path(os.environ.get("GENSIM_REFERENCE_DIR", Path.home() / ".cache/gensim-rs/reference")))
+    ap.add_argument("--gensim", type=Path, default=default_bin)
+    ap.add_argument("--out", type=Path, default=REPO / "docs" / "results")
+    ap.add_argument("--no-pictures", action="store_true")
+    a = ap.parse_args()
+    names = scene_names(a.set)
+    if not names:
+        raise SystemExit(f"no simulated scenes in {a.set} (tools/reference/build_set.sh)")
+    pictures = a.out / "reference"
+    pictures.mkdir(parents=True, exist_ok=True)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in names:
+            scene = a.set / name
+            settle = json.loads((scene / "settle.json").read_text())
+            reference, _ = read_obj(scene / "reference.obj")
+            for stages in STAGES:
+                out = Path(tmp) / f"{name}-{stages}.obj"
+                report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), "--stages", stages, "-o", str(out), "--json"]))
+                draped, _ = read_obj(out)
+                s = score(scene, draped, reference)
+                s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"])
+                rows.append(s)
+                print(f"{name:28s} {stages:16s} err {s['vertex_error_mm']:6.1f} mm  chamfer {s['chamfer_mm']:5.1f} mm  "
+                      f"inside {s['inside_pct']:.2f} %  {s['ms']:.0f} ms", file=sys.stderr)
+                if stages == STAGES[-1] and not a.no_pictures:
+                    run([str(a.gensim), "render", str(out), str(scene / "body_target.obj"), "-o", str(pictures / f"{name}_gensim.png"), "--size", "160"])
+            if not a.no_pictures:
+                run([str(a.gensim), "render", str(scene / "reference.obj"), str(scene / "body_target.obj"), "-o", str(pictures / f"{name}_simulator.png"), "--size", "160"])
+    (a.out / "reference.json").write_text(json.dumps(rows, indent=1) + "\n")
+    write_markdown(a.out / "reference.md", rows, names)
+
+
+def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
+    def mean(stages, key):
+        return statistics.fmean(r[key] for r in rows if r["stages"] == stages)
+
+    def median(stages, key):
+        return statistics.median(r[key] for r in rows if r["stages"] == stages)
+
+    lines = [
+        "# Drapes against a cloth simulator",
+        "",
+        f"{len(names)} scenes of `tools/reference/scenes.txt`, each draped by Newton's Style3D solver",
+        "(`tools/reference/simulate.py`: the body moves from the template to the target in 1 s, then the",
+        "cloth settles) and by gensim. Error: mean vertex distance to the simulator's rest state;",
+        "chamfer: symmetric mean vertex-to-surface distance; inside: vertices inside the body by",
+        "winding number; strain: mean |stretch| of the free edges; hem: mean height of the free",
+        "boundary minus the simulator's. Times on this project's 2-core CPU machine (gensim: the whole",
+        "`gensim drape` run; the simulator: its wall time). Reproduce: `tools/reference/build_set.sh`,",
+        "then `python tools/reference/report.py`.",
+        "",
+        "| stages | mean error mm | mean chamfer mm | worst inside % | mean free-edge strain | median ms |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for st in STAGES:
+        worst = max(r["inside_pct"] for r in rows if r["stages"] == st)
+        lines.append(f"| {LABEL[st]} | {mean(st, 'vertex_error_mm'):.1f} | {mean(st, 'chamfer_mm'):.1f} | {worst:.2f} | "
+                     f"{mean(st, 'free_edge_strain'):.4f} | {median(st, 'ms'):.0f} |")
+    sim = statistics.median(r["sim_s"] for r in rows if r["stages"] == STAGES[0])
+    ref_strain = statistics.fmean(r["reference_free_edge_strain"] for r in rows if r["stages"] == STAGES[0])
+    lines += [f"| simulator | 0 | 0 | | {ref_strain:.4f} | {1e3 * sim:.0f} |", "", "## Every scene", "",
+              "| scene | stages | error mm | chamfer mm | inside % | strain | hem mm | ms |", "|---|---|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['scene']} | {LABEL[r['stages']]} | {r['vertex_error_mm']:.1f} | {r['chamfer_mm']:.1f} | "
+                     f"{r['inside_pct']:.2f} | {r['free_edge_strain']:.4f} | {r['hem_height_diff_mm']:+.1f} | {r['ms']:.0f} |")
+    lines += ["", "## Pictures: the default drape (left) and the simulator (right)", ""]
+    for n in names:
+        lines.append(f"**{n}**  ")
+        lines.append(f"![gensim](reference/{n}_gensim.png) ![simulator](reference/{n}_simulator.png)")
+        lines.append("")
+    path.write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
