@@ -1,7 +1,7 @@
 use std::path::{Path, PathBuf};
 
 use gensim_mesh::{TriMesh, read_obj};
-use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneConfig};
+use gensim_scene::{BODY_TARGET, FabricLibrary, GARMENT_TEMPLATE, GarmentType, Scene, SceneConfig, SceneError};
 
 use crate::DrapeError;
 
@@ -43,11 +43,23 @@ impl DrapeInput {
                 let config =
                     SceneConfig { garment_type: *garment_type, fabric: fabric.clone(), pins, generated_by: None };
                 // The three files are independent: parse them in parallel.
+                let garment_path = garment;
                 let ((template, target), garment) = rayon::join(
                     || rayon::join(|| read_obj(body_template), || read_obj(body_target)),
-                    || read_obj(garment),
+                    || read_obj(garment_path),
                 );
-                Ok(Scene::new(config, template?, target?, garment?, fabrics, None)?)
+                // Range errors name the user's own files, not a scene folder's names.
+                Scene::new(config, template?, target?, garment?, fabrics, None).map_err(|e| match e {
+                    SceneError::OutOfRange { file, reason } => {
+                        let path = match file.to_str() {
+                            Some(BODY_TARGET) => body_target,
+                            Some(GARMENT_TEMPLATE) => garment_path,
+                            _ => body_template,
+                        };
+                        DrapeError::Scene(SceneError::OutOfRange { file: path.clone(), reason })
+                    }
+                    other => DrapeError::Scene(other),
+                })
             }
             DrapeInput::Meshes { garment, body_template, body_target, fabric, garment_type, pins } => {
                 let config = SceneConfig {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 pub enum EvalError {
     #[error("{path}: {message}")]
     Config { path: PathBuf, message: String },
-    #[error("I/O on {path}: {source}")]
+    #[error("I/O on {path}")]
     Io { path: PathBuf, source: std::io::Error },
     #[error(transparent)]
     Mesh(#[from] gensim_mesh::MeshError),

@@ -1,6 +1,7 @@
 //! How good and how fast the drape is: the benchmarks (`gensim bench`), the demo
 //! (`gensim demo`), the stability suite and the error-against-run-time report (`gensim eval`);
-//! the outside cloth check (an independent XPBD simulation) is `examples/xpbd_check.rs`.
+//! `examples/fit_energy.rs` fits refinement against an outside cloth simulator's drapes
+//! (`tools/reference/`).
 //!
 //! Architecture invariant: measures the pipeline through the public API of `gensim-drape` and
 //! the stage crates; nothing here is part of a drape.

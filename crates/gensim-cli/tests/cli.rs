@@ -164,7 +164,8 @@ fn bad_input_gives_a_message_and_a_non_zero_exit() {
     .expect("write");
     fails_with(&drape("ok.obj", "mm.obj", "mm.obj"), "metres");
     std::fs::write(dir.join("away.obj"), "v 9 0 0\nv 10 0 0\nv 9 1 0\nf 1 2 3\n").expect("write");
-    fails_with(&drape("away.obj", "ok.obj", "ok.obj"), "does not rest on the template body");
+    fails_with(&drape("away.obj", "ok.obj", "ok.obj"), "m from the template body");
+    fails_with(&drape("away.obj", "ok.obj", "ok.obj"), "away.obj");
     fails_with(&drape("other.obj", "ok.obj", "other.obj"), "do not correspond");
     fails_with(&gensim(&["drape", "--scene", &d("x"), "--stages", "magic"]), "unknown stages");
     fails_with(&gensim(&["drape", "--scene", &d("x"), "--refine-method", "newton"]), "unknown refinement method");
@@ -254,4 +255,26 @@ fn anny_scene_from_a_cmu_frame_drapes() {
         gensim(&["scene", "--motion", clip.to_str().expect("path"), "--out", dir.join("bad2").to_str().expect("path")]);
     fails_with(&bad, "--body anny");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn hostile_files_name_the_file_the_line_and_the_reason_once() {
+    let dir = tmp("hostile");
+    let d = |f: &str| dir.join(f).to_str().expect("utf-8").to_string();
+    std::fs::write(dir.join("ok.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+        .expect("write");
+    let drape = |g: &str| gensim(&["drape", "--garment", &d(g), "--body-template", &d("ok.obj"), "--body-target", &d("ok.obj")]);
+    // Random bytes: the line of the first byte that is not text, counted from 1.
+    let mut bytes = b"v 0 0 0\nv 1 0 0\n".to_vec();
+    bytes.extend([0xff, 0xfe, 0x00, 0x9c, b'\n', 0x80]);
+    std::fs::write(dir.join("random.obj"), &bytes).expect("write");
+    fails_with(&drape("random.obj"), "line 3: not UTF-8");
+    // A missing file: the OS reason once, not twice.
+    let out = drape("missing.obj");
+    fails_with(&out, "missing.obj");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
+    // Coordinates beyond any body's scale: an input error naming the file, before any stage.
+    std::fs::write(dir.join("huge.obj"), "v 1e308 0.5 0.5\nv 0.5 0.5 0.5\nv 0.5 0.6 0.5\nf 1 2 3\n").expect("write");
+    fails_with(&drape("huge.obj"), "huge.obj: a garment vertex is 1.000e308 m from the template body");
 }

@@ -3,7 +3,7 @@ use std::path::PathBuf;
 /// Errors of the importers.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read {path}")]
     Io { path: PathBuf, source: std::io::Error },
     #[error(
         "{path} is missing: run `scripts/fetch-assets.sh` to download the Anny wheel and the CMU BVH clips into assets/ (or point GENSIM_ASSETS at the folder that holds them)"

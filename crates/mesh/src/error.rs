@@ -3,7 +3,7 @@ use std::path::PathBuf;
 /// Everything that can be wrong with a mesh handed to us by a user.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read {path}")]
     Io { path: PathBuf, source: std::io::Error },
     #[error("malformed OBJ{}: {reason}", path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
     MalformedObj { path: Option<PathBuf>, reason: String },

@@ -26,8 +26,14 @@ pub fn parse_obj(reader: &mut impl BufRead) -> Result<TriMesh, MeshError> {
         |line: usize, reason: String| MeshError::MalformedObj { path: None, reason: format!("line {line}: {reason}") };
     let mut mesh = TriMesh { positions: Vec::new(), faces: Vec::new(), uvs: Vec::new(), uv_faces: Vec::new() };
     let mut face_uvs: Vec<Option<[u32; 3]>> = Vec::new();
-    let mut text = String::new();
-    reader.read_to_string(&mut text).map_err(|e| bad(0, e.to_string()))?;
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes).map_err(|e| MeshError::MalformedObj { path: None, reason: e.to_string() })?;
+    // Not text: name the line (counted from 1) where the first invalid byte sits.
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
+        bad(line, "not UTF-8 text (a binary file?)".into())
+    })?;
     for (n, raw) in text.lines().enumerate() {
         let line_no = n + 1;
         let line = raw.split('#').next().unwrap_or("").trim();

@@ -20,6 +20,6 @@ pub enum PenError {
     Checkpoint { path: PathBuf, message: String },
     #[error("checkpoint {path} does not exist")]
     MissingCheckpoint { path: PathBuf },
-    #[error("I/O on {path}: {source}")]
+    #[error("I/O on {path}")]
     Io { path: PathBuf, source: std::io::Error },
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 pub enum SceneError {
     #[error(transparent)]
     Mesh(#[from] gensim_mesh::MeshError),
-    #[error("cannot access {path}: {source}")]
+    #[error("cannot access {path}")]
     Io { path: PathBuf, source: std::io::Error },
     #[error("bad TOML in {path}: {message}")]
     Toml { path: PathBuf, message: String },
@@ -17,6 +17,9 @@ pub enum SceneError {
         "body meshes do not correspond: template has {template} vertices / {template_faces} faces, target has {target} / {target_faces}"
     )]
     TopologyMismatch { template: usize, target: usize, template_faces: usize, target_faces: usize },
+    /// A mesh of the scene lies beyond the scale of a body (named by its file).
+    #[error("{file}: {reason}")]
+    OutOfRange { file: PathBuf, reason: String },
     #[error("surface extraction failed: {0}")]
     Extraction(String),
 }

@@ -67,6 +67,7 @@ impl Scene {
             });
         }
         check_upright_metres(&body_template)?;
+        check_within_reach(&body_template, &body_target, &garment)?;
         let fabric = fabrics.get(&config.fabric)?;
         let pins = match &config.pins {
             Some(p) => {
@@ -165,6 +166,76 @@ fn check_upright_metres(body: &TriMesh) -> Result<(), SceneError> {
         )));
     }
     Ok(())
+}
+
+/// How far outside the template body's bounding box a garment vertex may lie, m.
+pub const GARMENT_REACH_M: f64 = 2.0;
+/// How far outside it a target body vertex may lie, m (a body may step away from the spot).
+pub const TARGET_REACH_M: f64 = 10.0;
+
+/// Range checks at the door, each naming the mesh's file in a scene folder: the target body is
+/// a body's size and near the template's spot; the garment lies within [`GARMENT_REACH_M`] of
+/// the template body and its bounding box meets the body's (within 5 cm). Coordinates such as
+/// 1e308 would otherwise pass as finite and only fail deep inside a stage.
+fn check_within_reach(template: &TriMesh, target: &TriMesh, garment: &TriMesh) -> Result<(), SceneError> {
+    let (lo, hi) = template.bounding_box();
+    // Per axis, so that 1e308 does not overflow to infinity.
+    let outside = |p: &gensim_mesh::Vec3| (lo - p).sup(&(p - hi)).max().max(0.0);
+    let farthest = |m: &TriMesh| m.positions.iter().map(&outside).fold(0.0, f64::max);
+    let err = |file: &str, reason: String| SceneError::OutOfRange { file: file.into(), reason };
+    let (tlo, thi) = target.bounding_box();
+    let size = (thi - tlo).max();
+    if !(0.2..=4.0).contains(&size) {
+        return Err(err(BODY_TARGET, format!("the target body is {size:.3e} units across; a body in metres is 0.2–4 m")));
+    }
+    let t = farthest(target);
+    if t > TARGET_REACH_M {
+        return Err(err(BODY_TARGET, format!("a vertex of the target body is {t:.3e} m from the template body (at most {TARGET_REACH_M} m)")));
+    }
+    let g = farthest(garment);
+    if g > GARMENT_REACH_M {
+        return Err(err(
+            GARMENT_TEMPLATE,
+            format!("a garment vertex is {g:.3e} m from the template body (at most {GARMENT_REACH_M} m: is it in metres, on this body?)"),
+        ));
+    }
+    let (glo, ghi) = garment.bounding_box();
+    let margin = 0.05;
+    let apart = (0..3).any(|k| glo[k] > hi[k] + margin || ghi[k] < lo[k] - margin);
+    if apart {
+        return Err(err(GARMENT_TEMPLATE, "the garment's bounding box does not meet the template body's".into()));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod reach_tests {
+    use super::*;
+    use gensim_mesh::Vec3;
+
+    fn body() -> TriMesh {
+        crate::Mannequin::build(0.05).expect("mannequin").mesh
+    }
+
+    #[test]
+    fn far_off_meshes_are_refused_naming_their_file() {
+        let b = body();
+        let garment = TriMesh::new(
+            vec![Vec3::new(0.0, 1.0, 0.2), Vec3::new(0.1, 1.0, 0.2), Vec3::new(0.0, 1.1, 0.2)],
+            vec![[0, 1, 2]],
+        )
+        .expect("valid");
+        assert!(check_within_reach(&b, &b, &garment).is_ok());
+        let huge = garment.with_positions(vec![Vec3::new(1e308, 1.0, 0.2), Vec3::new(0.1, 1.0, 0.2), Vec3::new(0.0, 1.1, 0.2)]);
+        let e = check_within_reach(&b, &b, &huge.expect("finite")).expect_err("1e308").to_string();
+        assert!(e.starts_with(GARMENT_TEMPLATE) && e.contains("1.000e308"), "{e}");
+        let away = garment.with_positions(garment.positions.iter().map(|p| p + Vec3::new(1.5, 0.0, 0.0)).collect());
+        let e = check_within_reach(&b, &b, &away.expect("finite")).expect_err("apart").to_string();
+        assert!(e.contains("does not meet"), "{e}");
+        let moved = b.with_positions(b.positions.iter().map(|p| p + Vec3::new(50.0, 0.0, 0.0)).collect());
+        let e = check_within_reach(&b, &moved.expect("finite"), &garment).expect_err("far target").to_string();
+        assert!(e.starts_with(BODY_TARGET), "{e}");
+    }
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ use thiserror::Error;
 pub enum TrainError {
     #[error("training config {path}: {message}")]
     Config { path: PathBuf, message: String },
-    #[error("I/O on {path}: {source}")]
+    #[error("I/O on {path}")]
     Io { path: PathBuf, source: std::io::Error },
     #[error(transparent)]
     Scene(#[from] gensim_scene::SceneError),
