@@ -69,7 +69,9 @@ def main() -> None:
                 report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), "--stages", stages, "-o", str(out), "--json"]))
                 draped, _ = read_obj(out)
                 s = score(scene, draped, reference)
-                s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"])
+                s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"],
+                         sim_settled=settle["settled"], sim_drift_mm=settle["drift_mm_last_0p25s"],
+                         sim_inside_pct=settle["inside_pct"])
                 rows.append(s)
                 print(f"{name:28s} {stages:16s} err {s['vertex_error_mm']:6.1f} mm  chamfer {s['chamfer_mm']:5.1f} mm  "
                       f"inside {s['inside_pct']:.2f} %  {s['ms']:.0f} ms", file=sys.stderr)
@@ -112,6 +114,10 @@ def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
     lines += [f"| simulator | 0 | 0 | | {ref_strain:.4f} | {1e3 * sim:.0f} |", "", "## Every scene", "",
               "| scene | stages | error mm | chamfer mm | inside % | strain | hem mm | ms |", "|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
+        if r["stages"] == STAGES[0]:
+            how = "settled" if r["sim_settled"] else "still creeping at 5 s"
+            lines.append(f"| {r['scene']} | simulator ({how}, {r['sim_drift_mm']:.1f} mm in its last 0.25 s) | | | "
+                         f"{r['sim_inside_pct']:.2f} | {r['reference_free_edge_strain']:.4f} | | {1e3 * r['sim_s']:.0f} |")
         lines.append(f"| {r['scene']} | {LABEL[r['stages']]} | {r['vertex_error_mm']:.1f} | {r['chamfer_mm']:.1f} | "
                      f"{r['inside_pct']:.2f} | {r['free_edge_strain']:.4f} | {r['hem_height_diff_mm']:+.1f} | {r['ms']:.0f} |")
     lines += ["", "## Pictures: the default drape (left) and the simulator (right)", ""]

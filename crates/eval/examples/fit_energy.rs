@@ -1,7 +1,8 @@
 //! Fits refinement to the outside reference: drapes each scene of a reference set
 //! (`tools/reference/`, the simulator's `reference.obj` beside each scene) from one `arap+pen`
 //! start with several refinement variants, and prints each variant's mean vertex error and
-//! chamfer distance to the simulator's rest state, and its mean refinement time.
+//! chamfer distance to the simulator's rest state, its mean refinement time and the largest
+//! share of vertices inside the body.
 //!
 //! `cargo run --release -p gensim-eval --example fit_energy -- SET_DIR VARIANT...`
 //!
@@ -59,6 +60,7 @@ fn main() -> anyhow::Result<()> {
     dirs.retain(|d| d.join("reference.obj").is_file());
     dirs.sort();
     let mut sums = vec![(0.0, 0.0, 0.0); variants.len() + 1];
+    let mut worst = vec![0.0f64; variants.len()];
     for dir in &dirs {
         let scene = Scene::load(dir, &fabrics)?;
         let reference = read_obj(&dir.join("reference.obj"))?;
@@ -91,18 +93,26 @@ fn main() -> anyhow::Result<()> {
             };
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let (e, c) = scores(&x, &reference, &scene.garment.faces)?;
+            let inside = gensim_metrics::collision_metrics(&body.closest_many(&x)?).collision_pct;
             sums[k + 1].0 += e;
             sums[k + 1].1 += c;
             sums[k + 1].2 += ms;
-            line.push_str(&format!("  {label} {e:5.1}/{c:4.1}"));
+            worst[k] = f64::max(worst[k], inside);
+            line.push_str(&format!("  {label} {e:5.1}/{c:4.1}/{inside:.2}%"));
         }
         println!("{line}");
     }
     let n = dirs.len().max(1) as f64;
-    println!("mean over {} scenes (vertex error / chamfer, mm; refine ms):", dirs.len());
+    println!("mean over {} scenes (vertex error / chamfer, mm; refine ms; worst inside %):", dirs.len());
     println!("  arap+pen {:.2} / {:.2}", sums[0].0 / n, sums[0].1 / n);
     for (k, (label, _)) in variants.iter().enumerate() {
-        println!("  {label} {:.2} / {:.2}  {:.0} ms", sums[k + 1].0 / n, sums[k + 1].1 / n, sums[k + 1].2 / n);
+        println!(
+            "  {label} {:.2} / {:.2}  {:.0} ms  {:.2} %",
+            sums[k + 1].0 / n,
+            sums[k + 1].1 / n,
+            sums[k + 1].2 / n,
+            worst[k]
+        );
     }
     Ok(())
 }

@@ -58,7 +58,7 @@ impl Default for EvalConfig {
             methods: ["lbs", "arap", "lbs+pen", "arap+pen"].map(String::from).to_vec(),
             pen_guard: true,
             unguarded: vec!["arap+pen".to_string()],
-            refine_iters: vec![10, 30, 100, 300],
+            refine_iters: vec![10, 30, 75, 300],
             adam_iters: vec![100, 1000],
             reference_iters: 2000,
             runs: 3,
@@ -99,7 +99,7 @@ mod tests {
     fn shipped_eval_config_parses_and_typos_fail() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/eval.toml");
         let c = EvalConfig::load(&path).expect("configs/eval.toml");
-        assert_eq!(c.refine_iters, vec![10, 30, 100, 300]);
+        assert_eq!(c.refine_iters, vec![10, 30, 75, 300]);
         assert_eq!(c.adam_iters, vec![100, 1000]);
         assert!(toml::from_str::<EvalConfig>("scenez = 3").is_err());
     }

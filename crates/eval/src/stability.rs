@@ -221,7 +221,7 @@ fn row_without_metrics(case: &str, outcome: String, ms: f64) -> StabilityRow {
 }
 
 /// K of the suite's refinement: the default drape's.
-pub const STABILITY_K: usize = 100;
+pub const STABILITY_K: usize = gensim_refine::DEFAULT_ITERATIONS;
 
 /// `gensim eval --suite stability`: the full suite with the default drape, its table written
 /// to `out_dir/stability.md`.

@@ -1,4 +1,4 @@
-//! The stability suite in its quick form (no 100k-vertex case; the default K = 100): every
+//! The stability suite in its quick form (no 100k-vertex case; the default K): every
 //! case meets the bound it states, and NaN input is an error that names the problem.
 
 use gensim_drape::PenRuntime;

@@ -63,12 +63,12 @@ enum Command {
         pins: Option<PathBuf>,
         /// Pipeline: lbs or arap, then optionally +pen, then optionally +refine
         /// (lbs, arap, lbs+pen, arap+pen, arap+pen+refine, arap+refine, ...). The default ends
-        /// with refinement (about 0.2 s for 3k vertices here); `arap+pen` is the network's
+        /// with refinement (a few tenths of a second for 3k vertices here); `arap+pen` is the network's
         /// one-pass drape.
         #[arg(long, default_value = "arap+pen+refine")]
         stages: String,
         /// Iterations K of +refine (test-time minimisation of the physics energy).
-        #[arg(long, default_value_t = 100)]
+        #[arg(long, default_value_t = gensim_refine::DEFAULT_ITERATIONS)]
         refine_iters: usize,
         /// Optimiser of +refine: lbfgs (preconditioned, the default) or adam.
         #[arg(long, default_value = "lbfgs")]
@@ -242,7 +242,7 @@ enum BenchWhat {
         #[arg(long, value_delimiter = ',', default_value = "3000")]
         vertices: Vec<usize>,
         /// Refinement iterations K.
-        #[arg(long, default_value_t = 100)]
+        #[arg(long, default_value_t = gensim_refine::DEFAULT_ITERATIONS)]
         iters: usize,
         #[arg(long, default_value_t = 9)]
         runs: usize,

@@ -263,7 +263,9 @@ fn hostile_files_name_the_file_the_line_and_the_reason_once() {
     let d = |f: &str| dir.join(f).to_str().expect("utf-8").to_string();
     std::fs::write(dir.join("ok.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
         .expect("write");
-    let drape = |g: &str| gensim(&["drape", "--garment", &d(g), "--body-template", &d("ok.obj"), "--body-target", &d("ok.obj")]);
+    let drape = |g: &str| {
+        gensim(&["drape", "--garment", &d(g), "--body-template", &d("ok.obj"), "--body-target", &d("ok.obj")])
+    };
     // Random bytes: the line of the first byte that is not text, counted from 1.
     let mut bytes = b"v 0 0 0\nv 1 0 0\n".to_vec();
     bytes.extend([0xff, 0xfe, 0x00, 0x9c, b'\n', 0x80]);

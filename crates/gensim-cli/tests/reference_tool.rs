@@ -8,7 +8,8 @@ use std::process::Command;
 #[test]
 fn reference_tool_simulates_and_scores_a_small_scene() {
     let python = std::env::var("GENSIM_REFERENCE_PYTHON").unwrap_or_else(|_| "python3".into());
-    let has_newton = Command::new(&python).args(["-c", "import newton, warp"]).output().is_ok_and(|o| o.status.success());
+    let has_newton =
+        Command::new(&python).args(["-c", "import newton, warp"]).output().is_ok_and(|o| o.status.success());
     if !has_newton {
         eprintln!("skipped: no Python with the `newton` package ({python}; set GENSIM_REFERENCE_PYTHON)");
         return;
@@ -23,7 +24,13 @@ fn reference_tool_simulates_and_scores_a_small_scene() {
         assert!(out.status.success(), "{what} failed: {}", String::from_utf8_lossy(&out.stderr));
         out
     };
-    ok(Command::new(gensim).args(["scene", "--garment", "skirt-short", "--vertices", "400", "--out", s]).output().expect("runs"), "gensim scene");
+    ok(
+        Command::new(gensim)
+            .args(["scene", "--garment", "skirt-short", "--vertices", "400", "--out", s])
+            .output()
+            .expect("runs"),
+        "gensim scene",
+    );
     let sim = ok(
         Command::new(&python)
             .arg(tools.join("simulate.py"))
@@ -35,8 +42,18 @@ fn reference_tool_simulates_and_scores_a_small_scene() {
     let stats = String::from_utf8_lossy(&sim.stdout);
     assert!(stats.contains("\"finite\": true") && scene.join("reference.obj").is_file(), "{stats}");
     let draped = dir.join("draped.obj");
-    ok(Command::new(gensim).args(["drape", "--scene", s, "--stages", "arap", "-o"]).arg(&draped).output().expect("runs"), "gensim drape");
-    let score = ok(Command::new(&python).arg(tools.join("score.py")).arg(&scene).arg(&draped).output().expect("runs"), "score.py");
+    ok(
+        Command::new(gensim)
+            .args(["drape", "--scene", s, "--stages", "arap", "-o"])
+            .arg(&draped)
+            .output()
+            .expect("runs"),
+        "gensim drape",
+    );
+    let score = ok(
+        Command::new(&python).arg(tools.join("score.py")).arg(&scene).arg(&draped).output().expect("runs"),
+        "score.py",
+    );
     let text = String::from_utf8_lossy(&score.stdout);
     let chamfer: f64 = text
         .split("\"chamfer_mm\": ")

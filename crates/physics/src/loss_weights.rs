@@ -26,7 +26,7 @@ const KEYS: [&str; 7] = ["gravity", "restrain", "pin", "bending", "smoothing", "
 impl Default for LossWeights {
     fn default() -> Self {
         Self {
-            gamma: Terms { gravity: 1.0, restrain: 1.0, pin: 10.0, bending: 1.0, smoothing: 1e-7, collision: 10.0 },
+            gamma: Terms { gravity: 1.0, restrain: 1.0, pin: 10.0, bending: 1.0, smoothing: 1e-7, collision: 30.0 },
             collision_margin_m: 0.004,
         }
     }

@@ -1,7 +1,9 @@
 use gensim_mesh::Vec3;
 
 use crate::hinge_frame::HingeFrame;
-use crate::{EnergyInput, GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, stretch_cost, stretch_cost_slope};
+use crate::{
+    EnergyInput, GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, stretch_cost, stretch_cost_slope,
+};
 
 impl GarmentPhysics {
     /// The weighted total `Σ γ_k L_k` of [`GarmentPhysics::terms`] and its exact gradient with

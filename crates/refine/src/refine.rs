@@ -61,6 +61,10 @@ pub struct RefineConfig {
     pub weights: LossWeights,
 }
 
+/// The default K: fitted on the reference set (`docs/measurements/reference.md`) where a
+/// drape costs no more than with the energy before it became physical.
+pub const DEFAULT_ITERATIONS: usize = 75;
+
 /// The weights of the energy refinement minimises: the training energy's, [`LossWeights::default`].
 pub fn refinement_weights() -> LossWeights {
     LossWeights::default()
@@ -69,7 +73,7 @@ pub fn refinement_weights() -> LossWeights {
 impl Default for RefineConfig {
     fn default() -> Self {
         Self {
-            iterations: 100,
+            iterations: DEFAULT_ITERATIONS,
             method: RefineMethod::Lbfgs,
             step_m: 5e-4,
             max_move_m: 5e-3,

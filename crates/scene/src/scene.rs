@@ -186,17 +186,25 @@ fn check_within_reach(template: &TriMesh, target: &TriMesh, garment: &TriMesh) -
     let (tlo, thi) = target.bounding_box();
     let size = (thi - tlo).max();
     if !(0.2..=4.0).contains(&size) {
-        return Err(err(BODY_TARGET, format!("the target body is {size:.3e} units across; a body in metres is 0.2–4 m")));
+        return Err(err(
+            BODY_TARGET,
+            format!("the target body is {size:.3e} units across; a body in metres is 0.2–4 m"),
+        ));
     }
     let t = farthest(target);
     if t > TARGET_REACH_M {
-        return Err(err(BODY_TARGET, format!("a vertex of the target body is {t:.3e} m from the template body (at most {TARGET_REACH_M} m)")));
+        return Err(err(
+            BODY_TARGET,
+            format!("a vertex of the target body is {t:.3e} m from the template body (at most {TARGET_REACH_M} m)"),
+        ));
     }
     let g = farthest(garment);
     if g > GARMENT_REACH_M {
         return Err(err(
             GARMENT_TEMPLATE,
-            format!("a garment vertex is {g:.3e} m from the template body (at most {GARMENT_REACH_M} m: is it in metres, on this body?)"),
+            format!(
+                "a garment vertex is {g:.3e} m from the template body (at most {GARMENT_REACH_M} m: is it in metres, on this body?)"
+            ),
         ));
     }
     let (glo, ghi) = garment.bounding_box();
@@ -221,12 +229,16 @@ mod reach_tests {
     fn far_off_meshes_are_refused_naming_their_file() {
         let b = body();
         let garment = TriMesh::new(
-            vec![Vec3::new(0.0, 1.0, 0.2), Vec3::new(0.1, 1.0, 0.2), Vec3::new(0.0, 1.1, 0.2)],
+            vec![Vec3::new(0.0, 1.0, 0.05), Vec3::new(0.1, 1.0, 0.05), Vec3::new(0.0, 1.1, 0.05)],
             vec![[0, 1, 2]],
         )
         .expect("valid");
-        assert!(check_within_reach(&b, &b, &garment).is_ok());
-        let huge = garment.with_positions(vec![Vec3::new(1e308, 1.0, 0.2), Vec3::new(0.1, 1.0, 0.2), Vec3::new(0.0, 1.1, 0.2)]);
+        check_within_reach(&b, &b, &garment).expect("a garment on the body");
+        let huge = garment.with_positions(vec![
+            Vec3::new(1e308, 1.0, 0.05),
+            Vec3::new(0.1, 1.0, 0.05),
+            Vec3::new(0.0, 1.1, 0.05),
+        ]);
         let e = check_within_reach(&b, &b, &huge.expect("finite")).expect_err("1e308").to_string();
         assert!(e.starts_with(GARMENT_TEMPLATE) && e.contains("1.000e308"), "{e}");
         let away = garment.with_positions(garment.positions.iter().map(|p| p + Vec3::new(1.5, 0.0, 0.0)).collect());
