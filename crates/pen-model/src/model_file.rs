@@ -35,8 +35,9 @@ impl ModelFormat {
     }
 }
 
-/// Writes the model (weights + config) atomically: to a temporary file beside `path`, then a
-/// rename, so a crash never leaves a half-written model under the final name.
+/// Writes the model (weights + config) atomically and durably: to a temporary file beside
+/// `path`, synced to disk, then a rename and a sync of the folder, so a crash never leaves a
+/// half-written model under the final name.
 pub fn save_model(model: &PenModel, config: &PenConfig, path: &Path, format: ModelFormat) -> Result<(), PenError> {
     let tmp = temp_path(path);
     let err = |message: String| PenError::Checkpoint { path: path.into(), message };
@@ -54,7 +55,14 @@ pub fn save_model(model: &PenModel, config: &PenConfig, path: &Path, format: Mod
             model.save_into(&mut store).map_err(|e| err(e.to_string()))?;
         }
     }
-    std::fs::rename(&tmp, path).map_err(|source| PenError::Io { path: path.into(), source })
+    let io = |source| PenError::Io { path: path.into(), source };
+    std::fs::OpenOptions::new().write(true).open(&tmp).and_then(|f| f.sync_all()).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)?;
+    match path.parent().filter(|d| !d.as_os_str().is_empty()).map(std::fs::File::open) {
+        Some(Ok(dir)) => dir.sync_all().map_err(io),
+        // Folders cannot be opened on every platform (Windows): the rename stands.
+        _ => Ok(()),
+    }
 }
 
 /// Reads a model file written by [`save_model`] (either format, recognised by its content).

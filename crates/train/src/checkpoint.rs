@@ -38,12 +38,29 @@ pub fn state_path(out: &Path) -> PathBuf {
     checkpoint_dir(out).join("state.json")
 }
 
-/// Writes bytes atomically (temp file + rename).
+/// Writes bytes atomically and durably: a temporary file synced to disk, renamed over `path`,
+/// then the folder synced, so that a crash leaves either the old file or the whole new one.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), TrainError> {
+    use std::io::Write;
     let tmp = gensim_pen::temp_path(path);
     let io = |source| TrainError::Io { path: path.into(), source };
-    std::fs::write(&tmp, bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    let mut file = std::fs::File::create(&tmp).map_err(io)?;
+    file.write_all(bytes).map_err(io)?;
+    file.sync_all().map_err(io)?;
+    drop(file);
+    std::fs::rename(&tmp, path).map_err(io)?;
+    sync_folder(path).map_err(io)
+}
+
+/// Syncs the folder holding `path`, so that a rename into it survives a crash (a no-op where
+/// folders cannot be opened, as on Windows).
+pub fn sync_folder(path: &Path) -> std::io::Result<()> {
+    let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) else { return Ok(()) };
+    match std::fs::File::open(dir) {
+        Ok(d) => d.sync_all(),
+        Err(_) if cfg!(windows) => Ok(()),
+        Err(e) => Err(e),
+    }
 }
 
 impl TrainState {
@@ -61,5 +78,24 @@ impl TrainState {
     pub fn save(&self, out: &Path) -> Result<(), TrainError> {
         let text = serde_json::to_string_pretty(self).unwrap_or_default();
         write_atomic(&state_path(out), text.as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_writes_replace_the_whole_file_and_leave_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("gensim-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let path = dir.join("state.json");
+        write_atomic(&path, b"first").expect("writes");
+        write_atomic(&path, b"second, longer").expect("overwrites");
+        assert_eq!(std::fs::read(&path).expect("reads"), b"second, longer");
+        assert!(!gensim_pen::temp_path(&path).exists());
+        let missing = dir.join("no-such-folder").join("x");
+        assert!(write_atomic(&missing, b"x").is_err());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
