@@ -24,7 +24,7 @@ pub enum TrainError {
     Draw(#[from] gensim_scene_draw::DrawError),
     #[error("checkpoint {path}: {message}")]
     Checkpoint { path: PathBuf, message: String },
-    #[error("{count} steps had a NaN or infinite loss (limit {limit}); stopping")]
+    #[error("{count} steps had a NaN or infinite loss or gradient (limit {limit}); stopping")]
     TooManyBadSteps { count: usize, limit: usize },
     #[error("--resume: no checkpoint in {0}")]
     NothingToResume(PathBuf),

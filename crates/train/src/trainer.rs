@@ -19,8 +19,11 @@ use gensim_scene_draw::Split;
 
 use crate::{
     LossBatch, RunningMeans, TermValues, TrainConfig, TrainError, TrainSample, TrainState, build_samples,
-    checkpoint_dir, draw_specs, evaluate, plot_curves, term_values, write_atomic,
+    checkpoint_dir, draw_specs, evaluate, gradients_are_finite, plot_curves, term_values, write_atomic,
 };
+
+/// Mixed into the seed of each epoch's random draws (a stream apart from the initial weights').
+const EPOCH_SEED_STREAM: u64 = 0x5eed_e90c_0000_0000;
 
 /// How to run.
 #[derive(Debug, Clone, Default)]
@@ -90,6 +93,9 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
 
     let plain: Device = cpu_device();
     let device = plain.clone().autodiff();
+    // The network's initial weights come from the config's seed, and every epoch's random draws
+    // from (seed, epoch), so that a resumed run repeats an uninterrupted one to the bit.
+    device.seed(config.seed);
     let weights = &config.loss;
     let o = &config.optim;
     let mut adam = AdamConfig::new();
@@ -133,6 +139,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
     for epoch in state.epochs_done..o.epochs {
         let te = Instant::now();
         let lr = o.learning_rate_at(epoch);
+        device.seed(config.seed ^ EPOCH_SEED_STREAM ^ epoch as u64);
         let mut order: Vec<usize> = (0..train_set.len()).collect();
         order.shuffle(&mut ChaCha8Rng::seed_from_u64(config.seed.wrapping_add(1000 + epoch as u64)));
         let bar = progress(steps_per_epoch, &format!("epoch {}/{}", epoch + 1, o.epochs), opts.quiet);
@@ -157,6 +164,19 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
                 continue;
             }
             let grads = GradientsParams::from_grads(total.backward(), &model);
+            if !gradients_are_finite(&model, &grads) {
+                state.bad_steps += 1;
+                writeln_json(
+                    &mut log,
+                    &log_path,
+                    json!({"kind": "bad_step", "epoch": epoch, "step": state.step, "loss": loss, "gradient": "non-finite"}),
+                )?;
+                if state.bad_steps > o.max_bad_steps {
+                    return Err(TrainError::TooManyBadSteps { count: state.bad_steps, limit: o.max_bad_steps });
+                }
+                bar.inc(1);
+                continue;
+            }
             model = optim.step(lr, model, grads);
             state.step += 1;
             means.add(&values);
