@@ -56,6 +56,12 @@ class MeshQuery:
         return sign.numpy() < 0.0
 
 
+def mesh_edges(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The unique edges (E×2, sorted pairs) of triangles F×3 and how many faces hold each."""
+    e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
+    return np.unique(e, axis=0, return_counts=True)
+
+
 def face_frames(tri: np.ndarray) -> np.ndarray:
     """Orthonormal frames (F×3×3, columns: first edge, in-plane normal, face normal) of triangles F×3×3."""
     e1 = tri[:, 1] - tri[:, 0]

@@ -17,7 +17,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from sceneio import REPO, read_obj  # noqa: E402
+from sceneio import REPO, read_obj, read_scene  # noqa: E402
 
 STAGES = ["arap", "arap+pen", "arap+pen+refine"]
 LABEL = {"arap": "arap", "arap+pen": "arap+pen", "arap+pen+refine": "default drape"}
@@ -44,6 +44,7 @@ def main() -> None:
     import warp as wp
 
     wp.config.quiet = True
+    from geometry import MeshQuery
     from score import score
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -64,11 +65,13 @@ def main() -> None:
             scene = a.set / name
             settle = json.loads((scene / "settle.json").read_text())
             reference, _ = read_obj(scene / "reference.obj")
+            sc = read_scene(scene)
+            body = MeshQuery(sc.body_target, sc.body_faces)
             for stages in STAGES:
                 out = Path(tmp) / f"{name}-{stages}.obj"
                 report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), "--stages", stages, "-o", str(out), "--json"]))
                 draped, _ = read_obj(out)
-                s = score(scene, draped, reference)
+                s = score(scene, draped, reference, sc, body)
                 s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"],
                          sim_settled=settle["settled"], sim_drift_mm=settle["drift_mm_last_0p25s"],
                          sim_inside_pct=settle["inside_pct"])

@@ -21,19 +21,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from sceneio import read_obj, read_scene  # noqa: E402
 
 
-def boundary_edges(faces: np.ndarray) -> np.ndarray:
-    e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
-    u, count = np.unique(e, axis=0, return_counts=True)
-    return u[count == 1]
-
-
-def score(scene_dir: Path, draped: np.ndarray, reference: np.ndarray, body_query=None) -> dict:
+def score(scene_dir: Path, draped: np.ndarray, reference: np.ndarray, scene=None, body_query=None) -> dict:
+    """Scores `draped` against `reference`; `scene` (`read_scene(scene_dir)`) and `body_query`
+    (a `MeshQuery` of its target body) are read or built here unless given, for a caller that
+    scores several drapes of one scene."""
     import warp as wp
 
     wp.config.quiet = True
-    from geometry import MeshQuery
+    from geometry import MeshQuery, mesh_edges
 
-    sc = read_scene(scene_dir)
+    sc = scene or read_scene(scene_dir)
     f = sc.garment_faces
     if draped.shape != reference.shape or draped.shape != sc.garment.shape:
         raise SystemExit(f"{scene_dir}: the drape, the reference and the garment differ in vertex count")
@@ -47,7 +44,8 @@ def score(scene_dir: Path, draped: np.ndarray, reference: np.ndarray, body_query
     inside = body.inside(d)
     pinned = np.zeros(len(d), dtype=bool)
     pinned[sc.pins] = True
-    be = boundary_edges(f)
+    edges, faces_per_edge = mesh_edges(f)
+    be = edges[faces_per_edge == 1]
     free_e = be[~(pinned[be[:, 0]] | pinned[be[:, 1]])]
     l0 = np.linalg.norm(sc.garment[free_e[:, 0]] - sc.garment[free_e[:, 1]], axis=1)
 

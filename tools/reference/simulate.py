@@ -44,11 +44,6 @@ def smoothstep(t: float) -> float:
     return t * t * (3.0 - 2.0 * t)
 
 
-def edge_list(faces: np.ndarray) -> np.ndarray:
-    e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
-    return np.unique(e, axis=0)
-
-
 def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool = False) -> dict:
     import warp as wp
 
@@ -61,7 +56,7 @@ def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool =
     import newton
     from newton.solvers import SolverStyle3D, style3d
 
-    from geometry import Binding, MeshQuery, flat_triangles
+    from geometry import Binding, MeshQuery, flat_triangles, mesh_edges
 
     sc = read_scene(scene_dir)
     g, gf = sc.garment, sc.garment_faces
@@ -171,7 +166,7 @@ def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool =
     out_dir.mkdir(parents=True, exist_ok=True)
     write_obj(out_dir / "reference.obj", x, gf)
 
-    e = edge_list(gf)
+    e, _ = mesh_edges(gf)
     l0 = np.linalg.norm(g[e[:, 0]] - g[e[:, 1]], axis=1)
     strain = np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1) / np.maximum(l0, 1e-12) - 1.0
     body_q = MeshQuery(sc.body_target, sc.body_faces)

@@ -1,7 +1,7 @@
 use std::path::{Path, PathBuf};
 
 use gensim_mesh::{TriMesh, read_obj};
-use gensim_scene::{BODY_TARGET, FabricLibrary, GARMENT_TEMPLATE, GarmentType, Scene, SceneConfig, SceneError};
+use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneConfig, SceneError, SceneMesh};
 
 use crate::DrapeError;
 
@@ -50,13 +50,13 @@ impl DrapeInput {
                 );
                 // Range errors name the user's own files, not a scene folder's names.
                 Scene::new(config, template?, target?, garment?, fabrics, None).map_err(|e| match e {
-                    SceneError::OutOfRange { file, reason } => {
-                        let path = match file.to_str() {
-                            Some(BODY_TARGET) => body_target,
-                            Some(GARMENT_TEMPLATE) => garment_path,
-                            _ => body_template,
+                    SceneError::OutOfRange { mesh, reason, .. } => {
+                        let file = match mesh {
+                            SceneMesh::BodyTemplate => body_template,
+                            SceneMesh::BodyTarget => body_target,
+                            SceneMesh::Garment => garment_path,
                         };
-                        DrapeError::Scene(SceneError::OutOfRange { file: path.clone(), reason })
+                        DrapeError::Scene(SceneError::OutOfRange { mesh, file: file.clone(), reason })
                     }
                     other => DrapeError::Scene(other),
                 })

@@ -37,15 +37,15 @@ fn variant(spec: &str) -> anyhow::Result<(RefineConfig, f64)> {
     Ok((RefineConfig { iterations: k.parse()?, weights: w, ..RefineConfig::default() }, stick))
 }
 
-/// (mean vertex error, symmetric chamfer), mm.
-fn scores(x: &[Vec3], reference: &TriMesh, faces: &[[u32; 3]]) -> anyhow::Result<(f64, f64)> {
+/// (mean vertex error, symmetric chamfer), mm, of `x` against the reference (`to_reference`:
+/// its query, built once per scene).
+fn scores(x: &[Vec3], reference: &TriMesh, to_reference: &BodyQuery) -> anyhow::Result<(f64, f64)> {
     let err = x.iter().zip(&reference.positions).map(|(a, b)| (a - b).norm()).sum::<f64>() / x.len() as f64;
-    let drape = TriMesh::new(x.to_vec(), faces.to_vec())?;
-    let one_way = |from: &[Vec3], to: &TriMesh| -> anyhow::Result<f64> {
-        let q = BodyQuery::new(to)?;
+    let mean_gap = |from: &[Vec3], q: &BodyQuery| -> anyhow::Result<f64> {
         Ok(q.closest_many(from)?.iter().zip(from).map(|(c, p)| (c.point - p).norm()).sum::<f64>() / from.len() as f64)
     };
-    let chamfer = 0.5 * (one_way(x, reference)? + one_way(&reference.positions, &drape)?);
+    let to_drape = BodyQuery::new(&reference.with_positions(x.to_vec())?)?;
+    let chamfer = 0.5 * (mean_gap(x, to_reference)? + mean_gap(&reference.positions, &to_drape)?);
     Ok((1e3 * err, 1e3 * chamfer))
 }
 
@@ -64,10 +64,11 @@ fn main() -> anyhow::Result<()> {
     for dir in &dirs {
         let scene = Scene::load(dir, &fabrics)?;
         let reference = read_obj(&dir.join("reference.obj"))?;
+        let to_reference = BodyQuery::new(&reference)?;
         let start = run_stages(&scene, &DrapeOptions::new(Stages::ARAP_PEN, Some(&pen)))?.positions;
         let body = BodyQuery::new(&scene.body_target)?;
         let targets = pin_targets(&scene)?;
-        let (e, c) = scores(&start, &reference, &scene.garment.faces)?;
+        let (e, c) = scores(&start, &reference, &to_reference)?;
         let name = dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
         let mut line = format!("{name:<28} arap+pen {e:5.1}/{c:4.1}");
         sums[0].0 += e;
@@ -92,7 +93,7 @@ fn main() -> anyhow::Result<()> {
                 refine(&scene, &start, &targets, &body, cfg)?
             };
             let ms = t.elapsed().as_secs_f64() * 1e3;
-            let (e, c) = scores(&x, &reference, &scene.garment.faces)?;
+            let (e, c) = scores(&x, &reference, &to_reference)?;
             let inside = gensim_metrics::collision_metrics(&body.closest_many(&x)?).collision_pct;
             sums[k + 1].0 += e;
             sums[k + 1].1 += c;

@@ -12,6 +12,7 @@
 //! [`save_model`] / [`load_model`] write and read a model file (burnpack or safetensors) that
 //! carries its own config.
 
+mod atomic_file;
 mod displacement;
 mod error;
 mod message_passing;
@@ -24,11 +25,12 @@ mod point_net;
 mod point_sampling;
 mod sample_features;
 
+pub use atomic_file::{replace_durably, temp_path};
 pub use displacement::{Displacement, displacement};
 pub use error::PenError;
 pub use message_passing::MessagePassing;
 pub use mlp::Mlp;
-pub use model_file::{CONFIG_KEY, ModelFormat, load_model, load_model_static, save_model, temp_path};
+pub use model_file::{CONFIG_KEY, ModelFormat, load_model, load_model_static, save_model};
 pub use pen_batch::{GroupTensors, PenBatch};
 pub use pen_config::PenConfig;
 pub use pen_model::{PenModel, PenOutput};

@@ -1,8 +1,9 @@
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use burn::store::{BurnpackStore, ModuleSnapshot, SafetensorsStore, burn_pack::Reader};
 use burn::tensor::Device;
 
+use crate::atomic_file::{replace_durably, temp_path};
 use crate::{PenConfig, PenError, PenModel};
 
 /// Metadata key that carries the model's [`PenConfig`] (TOML) inside a model file, so a file
@@ -55,14 +56,7 @@ pub fn save_model(model: &PenModel, config: &PenConfig, path: &Path, format: Mod
             model.save_into(&mut store).map_err(|e| err(e.to_string()))?;
         }
     }
-    let io = |source| PenError::Io { path: path.into(), source };
-    std::fs::OpenOptions::new().write(true).open(&tmp).and_then(|f| f.sync_all()).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)?;
-    match path.parent().filter(|d| !d.as_os_str().is_empty()).map(std::fs::File::open) {
-        Some(Ok(dir)) => dir.sync_all().map_err(io),
-        // Folders cannot be opened on every platform (Windows): the rename stands.
-        _ => Ok(()),
-    }
+    replace_durably(&tmp, path).map_err(|source| PenError::Io { path: path.into(), source })
 }
 
 /// Reads a model file written by [`save_model`] (either format, recognised by its content).
@@ -122,11 +116,4 @@ fn safetensors_metadata(path: &Path) -> Result<Option<String>, PenError> {
     let header = bytes.get(8..8usize.saturating_add(len)).ok_or_else(bad)?;
     let json: serde_json::Value = serde_json::from_slice(header).map_err(|_| bad())?;
     Ok(json.get("__metadata__").and_then(|m| m.get(CONFIG_KEY)).and_then(|v| v.as_str()).map(String::from))
-}
-
-/// `path` with `.tmp` appended (same directory, so the rename is atomic).
-pub fn temp_path(path: &Path) -> PathBuf {
-    let mut s = path.as_os_str().to_owned();
-    s.push(".tmp");
-    PathBuf::from(s)
 }

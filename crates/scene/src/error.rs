@@ -17,9 +17,10 @@ pub enum SceneError {
         "body meshes do not correspond: template has {template} vertices / {template_faces} faces, target has {target} / {target_faces}"
     )]
     TopologyMismatch { template: usize, target: usize, template_faces: usize, target_faces: usize },
-    /// A mesh of the scene lies beyond the scale of a body (named by its file).
+    /// A mesh of the scene lies beyond the scale of a body; `file` names it (a scene folder's
+    /// file name unless the caller knows the user's path).
     #[error("{file}: {reason}")]
-    OutOfRange { file: PathBuf, reason: String },
+    OutOfRange { mesh: crate::SceneMesh, file: PathBuf, reason: String },
     #[error("surface extraction failed: {0}")]
     Extraction(String),
 }

@@ -37,5 +37,7 @@ mod fabric;
 mod scene;
 mod scene_generator;
 pub use fabric::{Fabric, FabricLibrary};
-pub use scene::{BODY_SKIN, BODY_TARGET, BODY_TEMPLATE, BodySkin, GARMENT_TEMPLATE, SCENE_TOML, Scene, SceneConfig};
+pub use scene::{
+    BODY_SKIN, BODY_TARGET, BODY_TEMPLATE, BodySkin, GARMENT_TEMPLATE, SCENE_TOML, Scene, SceneConfig, SceneMesh,
+};
 pub use scene_generator::{SceneSpec, generate_scene, mannequin_scene};

@@ -46,6 +46,25 @@ pub const BODY_TEMPLATE: &str = "body_template.obj";
 pub const BODY_TARGET: &str = "body_target.obj";
 pub const GARMENT_TEMPLATE: &str = "garment_template.obj";
 pub const SCENE_TOML: &str = "scene.toml";
+
+/// One of a scene's three meshes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SceneMesh {
+    BodyTemplate,
+    BodyTarget,
+    Garment,
+}
+
+impl SceneMesh {
+    /// Its file in a scene folder.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            Self::BodyTemplate => BODY_TEMPLATE,
+            Self::BodyTarget => BODY_TARGET,
+            Self::Garment => GARMENT_TEMPLATE,
+        }
+    }
+}
 pub const BODY_SKIN: &str = "body_skin.json";
 
 impl Scene {
@@ -149,7 +168,7 @@ fn check_upright_metres(body: &TriMesh) -> Result<(), SceneError> {
     let (lo, hi) = body.bounding_box();
     let e = hi - lo;
     let size = e.max();
-    if !(0.2..=4.0).contains(&size) {
+    if !BODY_EXTENT_M.contains(&size) {
         return Err(SceneError::Invalid(format!(
             "the template body is {size:.3} units across; gensim works in metres (a body in \
              millimetres or centimetres needs scaling by 0.001 or 0.01, garment too)"
@@ -168,6 +187,8 @@ fn check_upright_metres(body: &TriMesh) -> Result<(), SceneError> {
     Ok(())
 }
 
+/// The range of a body's largest extent, m: outside it a mesh is in other units or no body.
+pub const BODY_EXTENT_M: std::ops::RangeInclusive<f64> = 0.2..=4.0;
 /// How far outside the template body's bounding box a garment vertex may lie, m.
 pub const GARMENT_REACH_M: f64 = 2.0;
 /// How far outside it a target body vertex may lie, m (a body may step away from the spot).
@@ -182,26 +203,30 @@ fn check_within_reach(template: &TriMesh, target: &TriMesh, garment: &TriMesh) -
     // Per axis, so that 1e308 does not overflow to infinity.
     let outside = |p: &gensim_mesh::Vec3| (lo - p).sup(&(p - hi)).max().max(0.0);
     let farthest = |m: &TriMesh| m.positions.iter().map(&outside).fold(0.0, f64::max);
-    let err = |file: &str, reason: String| SceneError::OutOfRange { file: file.into(), reason };
+    let err = |mesh: SceneMesh, reason: String| SceneError::OutOfRange { mesh, file: mesh.file_name().into(), reason };
     let (tlo, thi) = target.bounding_box();
     let size = (thi - tlo).max();
-    if !(0.2..=4.0).contains(&size) {
+    if !BODY_EXTENT_M.contains(&size) {
         return Err(err(
-            BODY_TARGET,
-            format!("the target body is {size:.3e} units across; a body in metres is 0.2–4 m"),
+            SceneMesh::BodyTarget,
+            format!(
+                "the target body is {size:.3e} units across; a body in metres is {}–{} m",
+                BODY_EXTENT_M.start(),
+                BODY_EXTENT_M.end()
+            ),
         ));
     }
     let t = farthest(target);
     if t > TARGET_REACH_M {
         return Err(err(
-            BODY_TARGET,
+            SceneMesh::BodyTarget,
             format!("a vertex of the target body is {t:.3e} m from the template body (at most {TARGET_REACH_M} m)"),
         ));
     }
     let g = farthest(garment);
     if g > GARMENT_REACH_M {
         return Err(err(
-            GARMENT_TEMPLATE,
+            SceneMesh::Garment,
             format!(
                 "a garment vertex is {g:.3e} m from the template body (at most {GARMENT_REACH_M} m: is it in metres, on this body?)"
             ),
@@ -211,7 +236,7 @@ fn check_within_reach(template: &TriMesh, target: &TriMesh, garment: &TriMesh) -
     let margin = 0.05;
     let apart = (0..3).any(|k| glo[k] > hi[k] + margin || ghi[k] < lo[k] - margin);
     if apart {
-        return Err(err(GARMENT_TEMPLATE, "the garment's bounding box does not meet the template body's".into()));
+        return Err(err(SceneMesh::Garment, "the garment's bounding box does not meet the template body's".into()));
     }
     Ok(())
 }

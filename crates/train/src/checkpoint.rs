@@ -38,29 +38,13 @@ pub fn state_path(out: &Path) -> PathBuf {
     checkpoint_dir(out).join("state.json")
 }
 
-/// Writes bytes atomically and durably: a temporary file synced to disk, renamed over `path`,
-/// then the folder synced, so that a crash leaves either the old file or the whole new one.
+/// Writes bytes atomically and durably ([`gensim_pen::replace_durably`]): a crash leaves either
+/// the old file or the whole new one.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), TrainError> {
-    use std::io::Write;
     let tmp = gensim_pen::temp_path(path);
     let io = |source| TrainError::Io { path: path.into(), source };
-    let mut file = std::fs::File::create(&tmp).map_err(io)?;
-    file.write_all(bytes).map_err(io)?;
-    file.sync_all().map_err(io)?;
-    drop(file);
-    std::fs::rename(&tmp, path).map_err(io)?;
-    sync_folder(path).map_err(io)
-}
-
-/// Syncs the folder holding `path`, so that a rename into it survives a crash (a no-op where
-/// folders cannot be opened, as on Windows).
-pub fn sync_folder(path: &Path) -> std::io::Result<()> {
-    let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) else { return Ok(()) };
-    match std::fs::File::open(dir) {
-        Ok(d) => d.sync_all(),
-        Err(_) if cfg!(windows) => Ok(()),
-        Err(e) => Err(e),
-    }
+    std::fs::write(&tmp, bytes).map_err(io)?;
+    gensim_pen::replace_durably(&tmp, path).map_err(io)
 }
 
 impl TrainState {
