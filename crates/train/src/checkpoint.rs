@@ -44,6 +44,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), TrainError> {
     let tmp = gensim_pen::temp_path(path);
     let io = |source| TrainError::Io { path: path.into(), source };
     std::fs::write(&tmp, bytes).map_err(io)?;
+    crate::fault_point();
     gensim_pen::replace_durably(&tmp, path).map_err(io)
 }
 

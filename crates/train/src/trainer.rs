@@ -19,7 +19,7 @@ use gensim_scene_draw::Split;
 
 use crate::{
     LossBatch, RunningMeans, TermValues, TrainConfig, TrainError, TrainSample, TrainState, build_samples,
-    checkpoint_dir, draw_specs, evaluate, gradients_are_finite, plot_curves, term_values, write_atomic,
+    checkpoint_dir, draw_specs, evaluate, fault_point, gradients_are_finite, plot_curves, term_values, write_atomic,
 };
 
 /// Mixed into the seed of each epoch's random draws (a stream apart from the initial weights').
@@ -74,6 +74,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
     };
     if let Some(state) = &resumed {
         truncate_log(&log_path, state)?;
+        remove_stale_checkpoints(&ckpt, state);
     }
     let mut log = std::fs::OpenOptions::new()
         .create(true)
@@ -214,30 +215,30 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
             );
         }
         // Checkpoint: model and optimizer under new names, then the state that points at them.
-        let previous = state.clone();
         state.epochs_done = epoch + 1;
         state.model_file = format!("model-e{:03}.bpk", epoch + 1);
         state.optimizer_file = format!("optimizer-e{:03}.bpk", epoch + 1);
         save_model(&model.valid(), &config.model, &ckpt.join(&state.model_file), ModelFormat::Burnpack)?;
+        fault_point();
         let bytes =
             optim.into_bytes().map_err(|e| TrainError::Checkpoint { path: ckpt.clone(), message: e.to_string() })?;
         write_atomic(&ckpt.join(&state.optimizer_file), &bytes)?;
+        fault_point();
         let val_total = val.total;
         if val_total < state.best_val {
             // Model selection on the validation split; reports use other scenes (`gensim eval`).
             state.best_val = val_total;
             state.best_epoch = epoch + 1;
             save_model(&model.valid(), &config.model, &out.join("best.bpk"), ModelFormat::Burnpack)?;
+            fault_point();
         }
         state.save(&out)?;
-        for old in [&previous.model_file, &previous.optimizer_file] {
-            if !old.is_empty() && *old != state.model_file && *old != state.optimizer_file {
-                let _ = std::fs::remove_file(ckpt.join(old));
-            }
-        }
+        fault_point();
+        remove_stale_checkpoints(&ckpt, &state);
         let _ = plot_curves(&log_path, &out.join("curves.png"));
     }
     let model_path = out.join("model.bpk");
+    fault_point();
     let (final_model, _) = load_model(&ckpt.join(&state.model_file), &plain)?;
     save_model(&final_model, &config.model, &model_path, ModelFormat::Burnpack)?;
     let val_pen = match val_pen {
@@ -271,15 +272,28 @@ fn writeln_json(log: &mut std::fs::File, path: &Path, value: serde_json::Value) 
     writeln!(log, "{value}").map_err(|source| TrainError::Io { path: path.into(), source })
 }
 
+/// Removes checkpoint files that `state` does not name: those of an epoch whose checkpoint a
+/// kill interrupted, or of the previous epoch when a kill came before their removal.
+fn remove_stale_checkpoints(ckpt: &Path, state: &TrainState) {
+    let Ok(entries) = std::fs::read_dir(ckpt) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = name.starts_with("model-e") || name.starts_with("optimizer-e") || name.ends_with(".tmp");
+        if ours && name != state.model_file && name != state.optimizer_file {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 /// Drops log lines written after the checkpoint a resumed run restarts from.
 fn truncate_log(path: &Path, state: &TrainState) -> Result<(), TrainError> {
     let Ok(text) = std::fs::read_to_string(path) else { return Ok(()) };
     let kept: Vec<&str> = text
         .lines()
         .filter(|line| {
-            let v: serde_json::Value = serde_json::from_str(line).unwrap_or_default();
-            let epoch = v.get("epoch").and_then(|e| e.as_u64()).unwrap_or(0) as usize;
-            epoch < state.epochs_done
+            // A line cut short by a kill does not parse and goes too.
+            let Ok(v) = serde_json::from_str::<serde_json::Value>(line) else { return false };
+            v.get("epoch").and_then(|e| e.as_u64()).is_some_and(|e| (e as usize) < state.epochs_done)
         })
         .collect();
     let mut body = kept.join("\n");

@@ -1,28 +1,156 @@
 //! A training run killed mid-epoch resumes from its last checkpoint and finishes with the same
-//! config and epoch count; resuming with another config, or with nothing to resume, fails
-//! cleanly.
+//! config and epoch count, and with the same weights to the bit as a run never killed, wherever
+//! the kills fell (at random moments, or at each step of a checkpoint write); resuming with
+//! another config, or with nothing to resume, fails cleanly.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use gensim_train::{TrainConfig, TrainState};
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::Tensor;
+use gensim_train::{ABORT_AT_ENV, TrainConfig, TrainState};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 fn config(dir: &Path, epochs: usize) -> PathBuf {
+    config_in(dir, &dir.join("run"), &dir.join("cache"), epochs)
+}
+
+fn config_in(dir: &Path, out: &Path, cache: &Path, epochs: usize) -> PathBuf {
     let smoke = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/smoke.toml");
     let mut c = TrainConfig::load(&smoke).expect("smoke config");
-    c.out_dir = dir.join("run");
-    c.data.cache_dir = dir.join("cache");
+    c.out_dir = out.into();
+    c.data.cache_dir = cache.into();
     c.data.train_samples = 8;
     c.optim.epochs = epochs;
-    let path = dir.join("train.toml");
+    let name = out.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let path = dir.join(format!("{name}.toml"));
     std::fs::write(&path, c.to_toml()).expect("write config");
     path
 }
 
+/// Every float parameter of a model file, as bits, in the module's order (the files themselves
+/// differ: each parameter carries a random id).
+fn weight_bits(path: &Path) -> Vec<u64> {
+    struct Bits(Vec<u64>);
+    impl ModuleVisitor for Bits {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            self.0.extend(gensim_tensor::to_vec(param.val()).iter().map(|v| v.to_bits()));
+        }
+    }
+    let (model, _) = gensim_pen::load_model(path, &gensim_tensor::cpu_device()).expect("model file");
+    let mut bits = Bits(Vec::new());
+    model.visit(&mut bits);
+    bits.0
+}
+
+fn log_lines(out: &Path) -> usize {
+    std::fs::read_to_string(out.join("log.jsonl")).map(|t| t.lines().count()).unwrap_or(0)
+}
+
+/// Runs to the end, resuming after each death. `kill_at(attempt, lines)` says when to kill an
+/// attempt that starts with `lines` log lines kept: once the log has that many lines and a
+/// further delay passed (None: let it finish). Returns how many attempts died.
+fn run_with_kills(cfg: &Path, out: &Path, mut kill_at: impl FnMut(usize, usize) -> Option<(usize, Duration)>) -> usize {
+    let mut deaths = 0;
+    for attempt in 0..50 {
+        let resume = TrainState::load(out).expect("state").is_some();
+        let kept = match TrainState::load(out).expect("state") {
+            Some(s) => s.step + s.epochs_done + s.bad_steps,
+            None => 0,
+        };
+        let plan = kill_at(attempt, kept);
+        let mut child = train(cfg, resume).spawn().expect("spawn train");
+        let status = loop {
+            if let Some(s) = child.try_wait().expect("wait") {
+                break s;
+            }
+            if let Some((lines, delay)) = plan
+                && log_lines(out) >= lines
+            {
+                std::thread::sleep(delay);
+                let _ = child.kill();
+                break child.wait().expect("wait");
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        };
+        if status.success() && out.join("model.bpk").is_file() {
+            return deaths;
+        }
+        deaths += 1;
+    }
+    panic!("the run never finished")
+}
+
+#[test]
+fn killed_runs_end_with_the_weights_of_an_uninterrupted_run_to_the_bit() {
+    let dir = std::env::temp_dir().join(format!("gensim-train-bits-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let cache = dir.join("cache");
+    let epochs = 2;
+    let reference = dir.join("reference");
+    let cfg = config_in(&dir, &reference, &cache, epochs);
+    assert!(train(&cfg, false).status().expect("train").success());
+    let want = weight_bits(&reference.join("model.bpk"));
+    let want_best = weight_bits(&reference.join("best.bpk"));
+    assert!(!want.is_empty());
+    // A second uninterrupted run, on the ARAP cache the first one filled, agrees and times a run.
+    let again = dir.join("again");
+    let cfg = config_in(&dir, &again, &cache, epochs);
+    assert!(train(&cfg, false).status().expect("train").success());
+    let total_lines = log_lines(&again);
+    assert!(weight_bits(&again.join("model.bpk")) == want, "two uninterrupted runs differ");
+    let check = |out: &Path, what: &str| {
+        assert!(weight_bits(&out.join("model.bpk")) == want, "{what}: model.bpk differs from the uninterrupted run");
+        assert!(weight_bits(&out.join("best.bpk")) == want_best, "{what}: best.bpk differs from the uninterrupted run");
+        let state = TrainState::load(out).expect("state").expect("state");
+        assert_eq!(state.epochs_done, epochs, "{what}");
+        let left: Vec<_> = std::fs::read_dir(out.join("checkpoint")).expect("checkpoint").flatten().collect();
+        assert_eq!(left.len(), 3, "{what}: stale checkpoint files left: {left:?}");
+    };
+
+    // Killed at random moments: three seeds, up to three kills each, each after a random
+    // number of new log lines (steps and epochs) and a random delay, then left to finish.
+    for seed in 1..=3u64 {
+        let out = dir.join(format!("random-{seed}"));
+        let cfg = config_in(&dir, &out, &cache, epochs);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let deaths = run_with_kills(&cfg, &out, |attempt, kept| {
+            (attempt < 3 && kept + 1 < total_lines).then(|| {
+                (rng.random_range(kept..total_lines), Duration::from_micros(rng.random_range(0..20_000)))
+            })
+        });
+        assert!(deaths >= 1, "seed {seed}: no kill landed");
+        check(&out, &format!("killed at random (seed {seed})"));
+    }
+
+    // Aborted at every step of every checkpoint write (the N-th fault point), then resumed.
+    let mut aborted = 0;
+    for at in 1.. {
+        let out = dir.join(format!("abort-{at}"));
+        let cfg = config_in(&dir, &out, &cache, epochs);
+        let first = train(&cfg, false).env(ABORT_AT_ENV, at.to_string()).status().expect("train");
+        if first.success() {
+            let _ = std::fs::remove_dir_all(&out);
+            break;
+        }
+        aborted += 1;
+        let resume = TrainState::load(&out).expect("state").is_some();
+        assert!(train(&cfg, resume).status().expect("resume").success(), "resume after fault point {at}");
+        check(&out, &format!("aborted at fault point {at}"));
+        let _ = std::fs::remove_dir_all(&out);
+    }
+    // The config's temporary file; per epoch the model, the optimizer (temporary and renamed),
+    // the state (same) and the best model when it improved; the final model.
+    assert!(aborted >= 2 + 5 * epochs, "only {aborted} fault points were reached");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn train(cfg: &Path, resume: bool) -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_train"));
-    cmd.arg("--config").arg(cfg).arg("--quiet");
+    cmd.arg("--config").arg(cfg).arg("--quiet").stdout(std::process::Stdio::null());
     if resume {
         cmd.arg("--resume");
     }
