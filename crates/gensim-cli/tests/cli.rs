@@ -279,4 +279,14 @@ fn hostile_files_name_the_file_the_line_and_the_reason_once() {
     // Coordinates beyond any body's scale: an input error naming the file, before any stage.
     std::fs::write(dir.join("huge.obj"), "v 1e308 0.5 0.5\nv 0.5 0.5 0.5\nv 0.5 0.6 0.5\nf 1 2 3\n").expect("write");
     fails_with(&drape("huge.obj"), "huge.obj: a garment vertex is 1.000e308 m from the template body");
+    // Two bodies in one body file.
+    std::fs::write(
+        dir.join("two.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 0 2 0\nv 1 2 0\nv 0 3 0\nv 0 2 1\n\
+         f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 5 7 6\nf 5 6 8\nf 5 8 7\nf 6 7 8\n",
+    )
+    .expect("write");
+    let two =
+        gensim(&["drape", "--garment", &d("ok.obj"), "--body-template", &d("two.obj"), "--body-target", &d("two.obj")]);
+    fails_with(&two, "2 separate bodies");
 }

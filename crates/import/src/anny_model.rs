@@ -39,7 +39,7 @@ fn parse_groups(json: &str, file: &str) -> Result<HashMap<String, Vec<(usize, us
         for r in ranges {
             let pair = r.as_array().filter(|p| p.len() == 2);
             let (Some(lo), Some(hi)) = (pair.and_then(|p| p[0].as_u64()), pair.and_then(|p| p[1].as_u64())) else {
-                return Err(ImportError::parse(file, 0, format!("group {name}: bad range")));
+                return Err(ImportError::Invalid(format!("{file}: group {name}: bad range")));
             };
             rs.push((lo as usize, hi as usize));
         }
@@ -55,10 +55,10 @@ fn parse_weights(json: &str, file: &str, rig: &AnnyRig, n_body: usize) -> Result
     for (bone, list) in w {
         let b = rig
             .index_of(bone)
-            .ok_or_else(|| ImportError::parse(file, 0, format!("weights for unknown bone {bone}")))?;
+            .ok_or_else(|| ImportError::Invalid(format!("{file}: weights for unknown bone {bone}")))?;
         for e in list.as_array().into_iter().flatten() {
             let (Some(v), Some(x)) = (e.get(0).and_then(Value::as_u64), e.get(1).and_then(Value::as_f64)) else {
-                return Err(ImportError::parse(file, 0, format!("bone {bone}: bad weight entry")));
+                return Err(ImportError::Invalid(format!("{file}: bone {bone}: bad weight entry")));
             };
             if (v as usize) < n_body && x.is_finite() && x > 0.0 {
                 rows[v as usize][b] += x;

@@ -30,7 +30,7 @@ pub struct AnnyRig {
 }
 
 fn anchor(bone: &str, end: &str, v: &Value, file: &str) -> Result<JointAnchor, ImportError> {
-    let bad = |m: &str| ImportError::parse(file, 0, format!("bone {bone} {end}: {m}"));
+    let bad = |m: &str| ImportError::Invalid(format!("{file}: bone {bone} {end}: {m}"));
     match v.get("strategy").and_then(Value::as_str) {
         Some("CUBE") => Ok(JointAnchor::Cube(
             v.get("cube_name").and_then(Value::as_str).ok_or_else(|| bad("CUBE without cube_name"))?.to_string(),
@@ -80,11 +80,11 @@ impl AnnyRig {
                 bones.push(RigBone { name: name.clone(), parent: p, head: head.clone(), tail: tail.clone() });
             }
             if index.len() == before {
-                return Err(ImportError::parse(file, 0, "bones with missing parents or a parent cycle"));
+                return Err(ImportError::Invalid(format!("{file}: bones with missing parents or a parent cycle")));
             }
         }
         if bones.iter().filter(|b| b.parent.is_none()).count() != 1 {
-            return Err(ImportError::parse(file, 0, "a rig needs exactly one root bone"));
+            return Err(ImportError::Invalid(format!("{file}: a rig needs exactly one root bone")));
         }
         Ok(Self { bones })
     }

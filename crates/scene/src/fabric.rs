@@ -42,10 +42,13 @@ impl FabricLibrary {
         Self::parse(&text, path)
     }
 
-    /// Parses and validates: every value finite and positive (μ may be zero).
+    /// Parses and validates: at least one fabric, every value finite and positive (μ may be zero).
     pub fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
         let fabrics: BTreeMap<String, Fabric> =
             toml::from_str(text).map_err(|e| SceneError::Toml { path: path.into(), message: e.to_string() })?;
+        if fabrics.is_empty() {
+            return Err(SceneError::Toml { path: path.into(), message: "no fabric is defined ([name] tables)".into() });
+        }
         for (name, f) in &fabrics {
             let ok = f.density_kg_m2 > 0.0
                 && f.stretch_std > 0.0

@@ -86,6 +86,7 @@ impl Scene {
             });
         }
         check_upright_metres(&body_template)?;
+        check_one_body(&body_template)?;
         check_within_reach(&body_template, &body_target, &garment)?;
         let fabric = fabrics.get(&config.fabric)?;
         let pins = match &config.pins {
@@ -187,6 +188,44 @@ fn check_upright_metres(body: &TriMesh) -> Result<(), SceneError> {
     Ok(())
 }
 
+/// A connected piece of a body mesh at least this far across, m, and with at least
+/// [`BODY_PIECE_SHARE`] of the largest piece's vertices, is a body of its own.
+pub const BODY_PIECE_M: f64 = 0.5;
+/// See [`BODY_PIECE_M`].
+pub const BODY_PIECE_SHARE: f64 = 0.25;
+
+/// A scene drapes one body: the template body may hold small separate pieces (eyes, teeth, a
+/// separately modelled hand) but not two bodies, or a body and a large prop.
+fn check_one_body(body: &TriMesh) -> Result<(), SceneError> {
+    let (label, count) = gensim_mesh::connected_components(body.n_vertices(), &gensim_mesh::Topology::new(body));
+    if count < 2 {
+        return Ok(());
+    }
+    let mut n = vec![0usize; count];
+    let mut lo = vec![gensim_mesh::Vec3::repeat(f64::INFINITY); count];
+    let mut hi = vec![gensim_mesh::Vec3::repeat(f64::NEG_INFINITY); count];
+    for (p, &c) in body.positions.iter().zip(&label) {
+        let c = c as usize;
+        n[c] += 1;
+        lo[c] = lo[c].inf(p);
+        hi[c] = hi[c].sup(p);
+    }
+    let largest = n.iter().copied().max().unwrap_or(0) as f64;
+    let bodies = (0..count)
+        .filter(|&c| n[c] as f64 >= BODY_PIECE_SHARE * largest && (hi[c] - lo[c]).max() >= BODY_PIECE_M)
+        .count();
+    if bodies > 1 {
+        return Err(SceneError::OutOfRange {
+            mesh: SceneMesh::BodyTemplate,
+            file: SceneMesh::BodyTemplate.file_name().into(),
+            reason: format!(
+                "it holds {bodies} separate bodies (unconnected pieces at least {BODY_PIECE_M} m across); a scene drapes one"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// The range of a body's largest extent, m: outside it a mesh is in other units or no body.
 pub const BODY_EXTENT_M: std::ops::RangeInclusive<f64> = 0.2..=4.0;
 /// How far outside the template body's bounding box a garment vertex may lie, m.
@@ -272,6 +311,35 @@ mod reach_tests {
         let moved = b.with_positions(b.positions.iter().map(|p| p + Vec3::new(50.0, 0.0, 0.0)).collect());
         let e = check_within_reach(&b, &moved.expect("finite"), &garment).expect_err("far target").to_string();
         assert!(e.starts_with(BODY_TARGET), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod one_body_tests {
+    use super::*;
+    use gensim_mesh::Vec3;
+
+    #[test]
+    fn two_bodies_in_one_file_are_refused_and_small_pieces_are_not() {
+        let body = crate::Mannequin::build(0.05).expect("mannequin").mesh;
+        assert!(check_one_body(&body).is_ok());
+        let joined = |other: &TriMesh, shift: Vec3| {
+            let n = body.n_vertices() as u32;
+            let mut positions = body.positions.clone();
+            positions.extend(other.positions.iter().map(|p| p + shift));
+            let mut faces = body.faces.clone();
+            faces.extend(other.faces.iter().map(|f| [f[0] + n, f[1] + n, f[2] + n]));
+            TriMesh::new(positions, faces).expect("valid")
+        };
+        let two = joined(&body, Vec3::new(1.0, 0.0, 0.0));
+        let e = check_one_body(&two).expect_err("two bodies").to_string();
+        assert!(e.contains("body_template.obj") && e.contains("2 separate bodies"), "{e}");
+        let eye = TriMesh::new(
+            vec![Vec3::zeros(), Vec3::new(0.02, 0.0, 0.0), Vec3::new(0.0, 0.02, 0.0), Vec3::new(0.0, 0.0, 0.02)],
+            vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+        )
+        .expect("valid");
+        assert!(check_one_body(&joined(&eye, Vec3::new(0.03, 1.6, 0.08))).is_ok());
     }
 }
 

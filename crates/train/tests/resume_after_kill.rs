@@ -118,9 +118,8 @@ fn killed_runs_end_with_the_weights_of_an_uninterrupted_run_to_the_bit() {
         let cfg = config_in(&dir, &out, &cache, epochs);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let deaths = run_with_kills(&cfg, &out, |attempt, kept| {
-            (attempt < 3 && kept + 1 < total_lines).then(|| {
-                (rng.random_range(kept..total_lines), Duration::from_micros(rng.random_range(0..20_000)))
-            })
+            (attempt < 3 && kept + 1 < total_lines)
+                .then(|| (rng.random_range(kept..total_lines), Duration::from_micros(rng.random_range(0..20_000))))
         });
         assert!(deaths >= 1, "seed {seed}: no kill landed");
         check(&out, &format!("killed at random (seed {seed})"));
