@@ -214,21 +214,28 @@ pub fn kabsch(pairs: &[(Vec3, Vec3)]) -> (Matrix3<f64>, Vec3) {
 
 /// Spokes-and-rims ARAP energy `Σ_f Σ_{v∈f} Σ_k w_k |e_k − R_v ê_k|²` (J·m⁻² in weight units).
 pub fn arap_energy(data: &ArapData, x: &[Vec3], rotations: &[UnitQuaternion<f64>]) -> f64 {
-    data.faces
-        .par_iter()
+    // Fixed chunks summed in order: the same value on every run, whatever the threads did.
+    const CHUNK: usize = 1024;
+    let partial: Vec<f64> = data
+        .faces
+        .par_chunks(CHUNK)
         .enumerate()
-        .map(|(f, t)| {
+        .map(|(c, faces)| {
             let mut e = 0.0;
-            for &v in t {
-                let r = rotations[v as usize];
-                for k in 0..3 {
-                    let d = x[t[(k + 1) % 3] as usize] - x[t[(k + 2) % 3] as usize];
-                    e += data.face_weights[f][k] * (d - r * data.face_rest_edges[f][k]).norm_squared();
+            for (i, t) in faces.iter().enumerate() {
+                let f = c * CHUNK + i;
+                for &v in t {
+                    let r = rotations[v as usize];
+                    for k in 0..3 {
+                        let d = x[t[(k + 1) % 3] as usize] - x[t[(k + 2) % 3] as usize];
+                        e += data.face_weights[f][k] * (d - r * data.face_rest_edges[f][k]).norm_squared();
+                    }
                 }
             }
             e
         })
-        .sum()
+        .collect();
+    partial.iter().sum()
 }
 
 impl ArapData {

@@ -5,6 +5,8 @@
 //! Architecture invariant: the pipeline owns no state between drapes; everything a drape needs
 //! is its [`DrapeInput`] and [`DrapeOptions`].
 
+mod batch;
+mod batch_job;
 mod drape;
 mod drape_input;
 mod drape_report;
@@ -13,6 +15,8 @@ mod pen_guard;
 mod pen_runtime;
 mod stages;
 
+pub use batch::{BatchEvent, BatchOptions, BatchSummary, GARMENTS_DIR, RESULTS_FILE, Shard, run_batch};
+pub use batch_job::BatchJob;
 pub use drape::{DrapeOptions, StagesResult, drape, pin_targets, run_stages, scene_metrics};
 pub use drape_input::{DrapeInput, read_pins};
 pub use drape_report::DrapeReport;

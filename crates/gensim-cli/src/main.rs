@@ -92,6 +92,41 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Drapes every job of a manifest (JSON lines) on all cores into DIR: `garments/ID.obj` as
+    /// each finishes and one line per job in `results.jsonl` (its report, or its error).
+    Batch {
+        /// One job a line: {"scene": DIR} or {"garment", "body_template", "body_target"} with
+        /// optional "id", "fabric", "garment_type", "pins", "stages", "refine_iters"; relative
+        /// paths from the manifest's folder.
+        #[arg(long)]
+        manifest: PathBuf,
+        #[arg(short, long)]
+        out: PathBuf,
+        /// Take every N-th job from the I-th (0-based), e.g. `--shard $SLURM_ARRAY_TASK_ID/$N`.
+        #[arg(long, default_value = "0/1")]
+        shard: String,
+        /// Skip the jobs whose result line is already in DIR/results.jsonl.
+        #[arg(long)]
+        resume: bool,
+        /// Refinement iterations K for jobs that do not give "refine_iters".
+        #[arg(long, default_value_t = gensim_refine::DEFAULT_ITERATIONS)]
+        refine_iters: usize,
+        /// Model file (burnpack or safetensors); defaults to the shipped model.
+        #[arg(long)]
+        checkpoint: Option<PathBuf>,
+        /// cpu (burn flex), ndarray, or gpu (a build with `--features wgpu`).
+        #[arg(long, default_value = "cpu")]
+        device: String,
+        /// TOML with ARAP settings (keys of configs/arap.toml).
+        #[arg(long)]
+        arap_config: Option<PathBuf>,
+        /// Take the network's correction as it is, without the PEN guard.
+        #[arg(long)]
+        no_pen_guard: bool,
+        /// Print the summary as JSON, and no progress bar.
+        #[arg(long)]
+        json: bool,
+    },
     /// Benchmarks; prints JSON (one object per size).
     Bench {
         #[command(subcommand)]
@@ -323,6 +358,64 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{}", serde_json::to_string(&report)?);
             } else {
                 println!("{}", report.summary());
+            }
+            Ok(())
+        }
+        Command::Batch {
+            manifest,
+            out,
+            shard,
+            resume,
+            refine_iters,
+            checkpoint,
+            device,
+            arap_config,
+            no_pen_guard,
+            json,
+        } => {
+            let pen = gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?;
+            let mut refine = gensim_drape::RefineConfig::default();
+            refine.iterations = refine_iters;
+            let opts = gensim_drape::BatchOptions {
+                shard: gensim_drape::Shard::parse(&shard)?,
+                resume,
+                pen: Some(&pen),
+                pen_guard: !no_pen_guard,
+                arap: load_arap_config(arap_config.as_deref())?,
+                refine,
+            };
+            let bar = if json { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} jobs {elapsed_precise} {msg}")
+            {
+                bar.set_style(style.progress_chars("=> "));
+            }
+            let failed = std::sync::atomic::AtomicUsize::new(0);
+            let on_event = |e: gensim_drape::BatchEvent| match e {
+                gensim_drape::BatchEvent::Planned(n) => bar.set_length(n as u64),
+                gensim_drape::BatchEvent::Finished { error, .. } => {
+                    if error.is_some() {
+                        let n = failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                        bar.set_message(format!("{n} failed"));
+                    }
+                    bar.inc(1);
+                }
+            };
+            let fabrics = gensim_scene::FabricLibrary::embedded();
+            let summary = gensim_drape::run_batch(&manifest, &out, &fabrics, &opts, &on_event)?;
+            bar.finish_and_clear();
+            if json {
+                println!("{}", serde_json::to_string(&summary)?);
+            } else {
+                println!(
+                    "{} jobs in this shard: {} draped, {} failed, {} already done; {:.1} s (results in {})",
+                    summary.in_shard,
+                    summary.draped,
+                    summary.failed,
+                    summary.skipped,
+                    summary.seconds,
+                    out.join(gensim_drape::RESULTS_FILE).display()
+                );
             }
             Ok(())
         }

@@ -4,8 +4,6 @@ use std::path::Path;
 use gensim_mesh::{TriMesh, Vec3, write_obj_to};
 use gensim_scene::{FabricLibrary, GarmentType, Mannequin, Scene, SceneConfig, build_garment};
 
-use crate::SCENE_PARTS;
-
 /// A BVH clip of our own: a root and one leg, two frames.
 const TOY_BVH: &str = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition \
 Zrotation Xrotation Yrotation\n  JOINT LeftUpLeg\n  {\n    OFFSET 0.1 0 0\n    CHANNELS 3 Zrotation Xrotation \
@@ -36,19 +34,14 @@ pub fn write_seed_corpus(dir: &Path, assets: Option<&Path>) -> Result<(), String
     let io = |e: std::io::Error| e.to_string();
     let fabrics = FabricLibrary::embedded();
 
-    // A coarse scene: body, posed body (same topology), a short skirt.
+    // A coarse scene (body, posed body, short skirt) gives the OBJ seed; a tiny one (a box body,
+    // a band of 16 vertices) the scene folder's, so that the fuzzer runs it thousands of times
+    // a second.
     let m = Mannequin::build(0.05).map_err(|e| e.to_string())?;
     let garment = build_garment(GarmentType::SkirtShort, 300, &m.shape, &m.mesh).map_err(|e| e.to_string())?;
-    let mut target = m.mesh.clone();
-    for p in &mut target.positions {
-        *p += Vec3::new(0.01, 0.0, 0.02);
-    }
-    let config =
-        SceneConfig { garment_type: GarmentType::SkirtShort, fabric: "cotton".into(), pins: None, generated_by: None };
-    let scene =
-        Scene::new(config, m.mesh.clone(), target, garment.mesh.clone(), &fabrics, None).map_err(|e| e.to_string())?;
-    put(dir, "obj", "garment.obj", &obj_bytes(&scene.garment)).map_err(io)?;
+    put(dir, "obj", "garment.obj", &obj_bytes(&garment.mesh)).map_err(io)?;
     put(dir, "obj", "features.obj", FEATURE_OBJ.as_bytes()).map_err(io)?;
+    let scene = tiny_scene(&fabrics)?;
     let mut config = scene.config.clone();
     config.pins = Some(scene.pins.clone());
     let toml = toml_text(&config)?;
@@ -63,8 +56,7 @@ pub fn write_seed_corpus(dir: &Path, assets: Option<&Path>) -> Result<(), String
         }
         packed.extend_from_slice(part);
     }
-    debug_assert!(SCENE_PARTS.len() >= 4);
-    put(dir, "scene_folder", "skirt.scene", &packed).map_err(io)?;
+    put(dir, "scene_folder", "band.scene", &packed).map_err(io)?;
 
     put(dir, "bvh", "toy.bvh", TOY_BVH.as_bytes()).map_err(io)?;
     if let Some(assets) = assets
@@ -112,6 +104,57 @@ pub fn write_seed_corpus(dir: &Path, assets: Option<&Path>) -> Result<(), String
 
     put(dir, "anny_wheel", "tiny.whl", &tiny_wheel()?).map_err(io)?;
     Ok(())
+}
+
+/// A box body 1.7 m tall, the same box moved 1 cm as the target, and a band around its middle
+/// pinned along its top ring.
+fn tiny_scene(fabrics: &FabricLibrary) -> Result<Scene, String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let mut corners = Vec::new();
+    for i in 0..8 {
+        let (x, y, z) = (i & 1, (i >> 1) & 1, (i >> 2) & 1);
+        corners.push(Vec3::new(if x == 1 { 0.2 } else { -0.2 }, 1.7 * y as f64, if z == 1 { 0.15 } else { -0.15 }));
+    }
+    let faces = vec![
+        [0, 1, 3],
+        [0, 3, 2],
+        [4, 6, 7],
+        [4, 7, 5],
+        [0, 4, 5],
+        [0, 5, 1],
+        [2, 3, 7],
+        [2, 7, 6],
+        [0, 2, 6],
+        [0, 6, 4],
+        [1, 5, 7],
+        [1, 7, 3],
+    ];
+    let body = TriMesh::new(corners, faces).map_err(|e| err(&e))?;
+    let target = body
+        .with_positions(body.positions.iter().map(|p| p + Vec3::new(0.01, 0.0, 0.0)).collect())
+        .map_err(|e| err(&e))?;
+    let n = 8u32;
+    let mut ring = Vec::new();
+    for y in [1.2, 1.0] {
+        for k in 0..n {
+            let a = std::f64::consts::TAU * f64::from(k) / f64::from(n);
+            ring.push(Vec3::new(0.3 * a.cos(), y, 0.25 * a.sin()));
+        }
+    }
+    let mut band = Vec::new();
+    for k in 0..n {
+        let (a, b) = (k, (k + 1) % n);
+        band.push([a, b, n + b]);
+        band.push([a, n + b, n + a]);
+    }
+    let garment = TriMesh::new(ring, band).map_err(|e| err(&e))?;
+    let config = SceneConfig {
+        garment_type: GarmentType::SkirtShort,
+        fabric: "cotton".into(),
+        pins: Some((0..n).collect()),
+        generated_by: None,
+    };
+    Scene::new(config, body, target, garment, fabrics, None).map_err(|e| err(&e))
 }
 
 fn toml_text(config: &SceneConfig) -> Result<String, String> {
