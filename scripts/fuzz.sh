@@ -53,7 +53,8 @@ for t in "${targets[@]}"; do
   if [ ! -f "$s" ]; then echo "| $t | no stats (see $work/out/$t.log) | | | | |" | tee -a "$work/summary.md"; found=1; continue; fi
   get() { awk -F' *: *' -v k="$1" '$1 == k { print $2 }' "$s"; }
   start=$(get start_time); last=$(get last_update)
-  printf '| %s | %s | %s | %s | %s | %s |\n' "$t" "$(get execs_done)" "$((last - start))" "$(get execs_per_sec)" \
+  n=$(get execs_done); secs=$((last - start))
+  printf '| %s | %s | %s | %s | %s | %s |\n' "$t" "$n" "$secs" "$((n / (secs > 0 ? secs : 1)))" \
     "$(get saved_crashes)" "$(get saved_hangs)" | tee -a "$work/summary.md"
   for kind in crashes hangs; do
     for f in "$work/out/$t/default/$kind"/id:*; do

@@ -67,25 +67,8 @@ enum Command {
         /// one-pass drape.
         #[arg(long, default_value = "arap+pen+refine")]
         stages: String,
-        /// Iterations K of +refine (test-time minimisation of the physics energy).
-        #[arg(long, default_value_t = gensim_refine::DEFAULT_ITERATIONS)]
-        refine_iters: usize,
-        /// Optimiser of +refine: lbfgs (preconditioned, the default) or adam.
-        #[arg(long, default_value = "lbfgs")]
-        refine_method: String,
-        /// Model file (burnpack or safetensors); defaults to the shipped model.
-        #[arg(long)]
-        checkpoint: Option<PathBuf>,
-        /// cpu (burn flex), ndarray, or gpu (gpu needs a build with `--features wgpu`).
-        #[arg(long, default_value = "cpu")]
-        device: String,
-        /// TOML with ARAP settings (keys of configs/arap.toml).
-        #[arg(long)]
-        arap_config: Option<PathBuf>,
-        /// Take the network's correction as it is, without the PEN guard (which keeps only as
-        /// much of it as lowers the physics energy, and no move into the body).
-        #[arg(long)]
-        no_pen_guard: bool,
+        #[command(flatten)]
+        pipeline: PipelineArgs,
         #[arg(short, long)]
         out: Option<PathBuf>,
         /// Print the JSON report.
@@ -108,21 +91,9 @@ enum Command {
         /// Skip the jobs whose result line is already in DIR/results.jsonl.
         #[arg(long)]
         resume: bool,
-        /// Refinement iterations K for jobs that do not give "refine_iters".
-        #[arg(long, default_value_t = gensim_refine::DEFAULT_ITERATIONS)]
-        refine_iters: usize,
-        /// Model file (burnpack or safetensors); defaults to the shipped model.
-        #[arg(long)]
-        checkpoint: Option<PathBuf>,
-        /// cpu (burn flex), ndarray, or gpu (a build with `--features wgpu`).
-        #[arg(long, default_value = "cpu")]
-        device: String,
-        /// TOML with ARAP settings (keys of configs/arap.toml).
-        #[arg(long)]
-        arap_config: Option<PathBuf>,
-        /// Take the network's correction as it is, without the PEN guard.
-        #[arg(long)]
-        no_pen_guard: bool,
+        // --refine-iters is the K of the jobs that give no "refine_iters".
+        #[command(flatten)]
+        pipeline: PipelineArgs,
         /// Print the summary as JSON, and no progress bar.
         #[arg(long)]
         json: bool,
@@ -302,6 +273,42 @@ fn load_arap_config(path: Option<&Path>) -> Result<gensim_arap::ArapConfig> {
 }
 
 /// The network when `needed`, from `--checkpoint` or the shipped one, on `--device`.
+/// The drape options `drape` and `batch` share.
+#[derive(clap::Args, Debug)]
+struct PipelineArgs {
+    /// Iterations K of +refine (test-time minimisation of the physics energy).
+    #[arg(long, default_value_t = gensim_refine::DEFAULT_ITERATIONS)]
+    refine_iters: usize,
+    /// Optimiser of +refine: lbfgs (preconditioned, the default) or adam.
+    #[arg(long, default_value = "lbfgs")]
+    refine_method: String,
+    /// Model file (burnpack or safetensors); defaults to the shipped model.
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
+    /// cpu (burn flex), ndarray, or gpu (gpu needs a build with `--features wgpu`).
+    #[arg(long, default_value = "cpu")]
+    device: String,
+    /// TOML with ARAP settings (keys of configs/arap.toml).
+    #[arg(long)]
+    arap_config: Option<PathBuf>,
+    /// Take the network's correction as it is, without the PEN guard (which keeps only as
+    /// much of it as lowers the physics energy, and no move into the body).
+    #[arg(long)]
+    no_pen_guard: bool,
+}
+
+impl PipelineArgs {
+    /// The ARAP settings, the refinement settings and whether the PEN guard is on.
+    fn settings(&self) -> Result<(gensim_arap::ArapConfig, gensim_drape::RefineConfig, bool)> {
+        let refine = gensim_drape::RefineConfig {
+            iterations: self.refine_iters,
+            method: gensim_refine::RefineMethod::parse(&self.refine_method)?,
+            ..Default::default()
+        };
+        Ok((load_arap_config(self.arap_config.as_deref())?, refine, !self.no_pen_guard))
+    }
+}
+
 fn pen_if(needed: bool, checkpoint: Option<&Path>, device: &str) -> Result<Option<gensim_drape::PenRuntime>> {
     Ok(if needed { Some(gensim_drape::PenRuntime::open(checkpoint, device)?) } else { None })
 }
@@ -328,12 +335,7 @@ fn run(cli: Cli) -> Result<()> {
             garment_type,
             pins,
             stages,
-            refine_iters,
-            refine_method,
-            checkpoint,
-            device,
-            arap_config,
-            no_pen_guard,
+            pipeline,
             out,
             json,
         } => {
@@ -346,12 +348,9 @@ fn run(cli: Cli) -> Result<()> {
                 _ => anyhow::bail!("give either --scene DIR or --garment, --body-template and --body-target"),
             };
             let stages = gensim_drape::Stages::parse(&stages)?;
-            let pen = pen_if(stages.pen, checkpoint.as_deref(), &device)?;
+            let pen = pen_if(stages.pen, pipeline.checkpoint.as_deref(), &pipeline.device)?;
             let mut opts = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
-            opts.arap = load_arap_config(arap_config.as_deref())?;
-            opts.refine.iterations = refine_iters;
-            opts.refine.method = gensim_refine::RefineMethod::parse(&refine_method)?;
-            opts.pen_guard = !no_pen_guard;
+            (opts.arap, opts.refine, opts.pen_guard) = pipeline.settings()?;
             let (report, _) =
                 gensim_drape::drape(&input, &gensim_scene::FabricLibrary::embedded(), &opts, out.as_deref())?;
             if json {
@@ -361,27 +360,15 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Batch {
-            manifest,
-            out,
-            shard,
-            resume,
-            refine_iters,
-            checkpoint,
-            device,
-            arap_config,
-            no_pen_guard,
-            json,
-        } => {
-            let pen = gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?;
-            let mut refine = gensim_drape::RefineConfig::default();
-            refine.iterations = refine_iters;
+        Command::Batch { manifest, out, shard, resume, pipeline, json } => {
+            let pen = gensim_drape::PenRuntime::open(pipeline.checkpoint.as_deref(), &pipeline.device)?;
+            let (arap, refine, pen_guard) = pipeline.settings()?;
             let opts = gensim_drape::BatchOptions {
                 shard: gensim_drape::Shard::parse(&shard)?,
                 resume,
                 pen: Some(&pen),
-                pen_guard: !no_pen_guard,
-                arap: load_arap_config(arap_config.as_deref())?,
+                pen_guard,
+                arap,
                 refine,
             };
             let bar = if json { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };

@@ -90,7 +90,12 @@ impl Bvh {
         t.expect("Frame")?;
         t.expect("Time:")?;
         let frame_time_s = t.number()?;
-        let mut frames = Vec::with_capacity(n_frames as usize);
+        if n_values == 0 {
+            return Err(t.err("the hierarchy has no CHANNELS, so its frames hold no motion"));
+        }
+        // Room for no more frames than the text can hold (a number takes two bytes at least):
+        // a declared count is not trusted with the allocation.
+        let mut frames = Vec::with_capacity((n_frames as usize).min(text.len() / (2 * n_values) + 1));
         for _ in 0..n_frames as usize {
             let mut f = Vec::with_capacity(n_values);
             for _ in 0..n_values {
@@ -293,6 +298,13 @@ Frame Time: 0.5
             (TOY.replace("Xrotation\n  JOINT", "Wrotation\n  JOINT"), "channel"),
             (TOY.replace("OFFSET 1 0 0", "OFFSET 1 nan 0"), "nan"),
             (TOY.replace("Frames: 2", "Frames: 0"), "no frames"),
+            // Found by fuzzing: a frame count past any allocation panicked.
+            (TOY.replace("Frames: 2", "Frames: 222222222222222222"), "huge frame count"),
+            (
+                TOY.replace("CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation", "CHANNELS 0")
+                    .replace("CHANNELS 3 Zrotation Yrotation Xrotation", "CHANNELS 0"),
+                "no channels",
+            ),
             (TOY[..60].to_string(), "truncated"),
         ] {
             let err = Bvh::parse(&bad, "toy.bvh").err().unwrap_or_else(|| panic!("{why} parsed"));

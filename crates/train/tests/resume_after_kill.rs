@@ -53,8 +53,7 @@ fn log_lines(out: &Path) -> usize {
 /// attempt that starts with `lines` log lines kept: once the log has that many lines and a
 /// further delay passed (None: let it finish). Returns how many attempts died.
 fn run_with_kills(cfg: &Path, out: &Path, mut kill_at: impl FnMut(usize, usize) -> Option<(usize, Duration)>) -> usize {
-    let mut deaths = 0;
-    for attempt in 0..50 {
+    for (deaths, attempt) in (0..50).enumerate() {
         let resume = TrainState::load(out).expect("state").is_some();
         let kept = match TrainState::load(out).expect("state") {
             Some(s) => s.step + s.epochs_done + s.bad_steps,
@@ -78,7 +77,6 @@ fn run_with_kills(cfg: &Path, out: &Path, mut kill_at: impl FnMut(usize, usize) 
         if status.success() && out.join("model.bpk").is_file() {
             return deaths;
         }
-        deaths += 1;
     }
     panic!("the run never finished")
 }
