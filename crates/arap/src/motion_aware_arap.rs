@@ -70,23 +70,65 @@ pub fn prepare_arap(
     pins: &[u32],
     cfg: &ArapConfig,
 ) -> Result<PreparedArap, ArapError> {
+    prepare_arap_inner(garment, body_template, pins, cfg, None, None)
+}
+
+/// [`prepare_arap`] with the handles given instead of found (besides `pins`): a garment carried
+/// on from an earlier drape keeps its template's handles, where finding them again would bind
+/// cloth that a limb touches to that limb.
+/// `body_query`, when given, is a query of `body_template` already built (answers are exact
+/// either way).
+pub fn prepare_arap_with_handles(
+    garment: &TriMesh,
+    body_template: &TriMesh,
+    body_query: Option<&BodyQuery>,
+    handles: &[u32],
+    pins: &[u32],
+    cfg: &ArapConfig,
+) -> Result<PreparedArap, ArapError> {
+    prepare_arap_inner(garment, body_template, pins, cfg, Some(handles), body_query)
+}
+
+fn prepare_arap_inner(
+    garment: &TriMesh,
+    body_template: &TriMesh,
+    pins: &[u32],
+    cfg: &ArapConfig,
+    given: Option<&[u32]>,
+    body_query: Option<&BodyQuery>,
+) -> Result<PreparedArap, ArapError> {
     cfg.validate()?;
     garment.validate()?;
     // Only the body near the garment is searched (exact: answers beyond the box fall back to
     // the whole body); a margin past the handle threshold keeps the pins' bindings local too.
     let reach = cfg.handle_threshold_m + cfg.active_follow_band();
-    let query = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
+    let own;
+    let query = match body_query {
+        Some(q) => q,
+        None => {
+            own = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
+            &own
+        }
+    };
     // Handles: vertices within the threshold of the surface, inside or out (vertices deeper
-    // inside than the threshold stay free; ARAP does not resolve collisions).
-    let near = query.closest_many_within(&garment.positions, reach)?;
-    let mut handles: Vec<u32> = (0..garment.n_vertices() as u32)
-        .filter(|&v| {
-            near[v as usize].is_some_and(|c| {
-                c.signed_distance.abs() <= cfg.handle_threshold_m && c.signed_distance < cfg.handle_threshold_m
+    // inside than the threshold stay free; ARAP does not resolve collisions). Given handles
+    // without a follow band need only their own closest points (found when binding them).
+    let near = if given.is_some() && cfg.active_follow_band() <= 0.0 {
+        Vec::new()
+    } else {
+        query.closest_many_within(&garment.positions, reach)?
+    };
+    let mut handles: Vec<u32> = match given {
+        Some(h) => h.to_vec(),
+        None => (0..garment.n_vertices() as u32)
+            .filter(|&v| {
+                near[v as usize].is_some_and(|c| {
+                    c.signed_distance.abs() <= cfg.handle_threshold_m && c.signed_distance < cfg.handle_threshold_m
+                })
             })
-        })
-        .collect();
-    for &p in pins {
+            .collect(),
+    };
+    for &p in pins.iter().chain(given.unwrap_or(&[])) {
         if p as usize >= garment.n_vertices() {
             return Err(ArapError::BadHandle { index: p, n_vertices: garment.n_vertices() });
         }
@@ -115,7 +157,7 @@ pub fn prepare_arap(
     let follow: Vec<(u32, f64)> = if cfg.active_follow_band() > 0.0 {
         (0..garment.n_vertices() as u32)
             .filter_map(|v| {
-                let d = near[v as usize]?.signed_distance;
+                let d = near.get(v as usize).copied().flatten()?.signed_distance;
                 let s = 1.0 - (d - cfg.handle_threshold_m) / cfg.active_follow_band();
                 (d >= cfg.handle_threshold_m && s > 0.0).then_some((v, cfg.follow_weight * s.min(1.0)))
             })
@@ -125,9 +167,9 @@ pub fn prepare_arap(
     };
     let data = arap_precompute_with(garment, &handles, &follow)?;
     // The handles and the followed vertices are within reach: their closest points are known.
-    let bindings = bind_to_body_reusing(garment, &data.handles, body_template, &query, &near)?;
+    let bindings = bind_to_body_reusing(garment, &data.handles, body_template, query, &near)?;
     let follow_vertices: Vec<u32> = data.follow.iter().map(|&(i, _)| data.free[i as usize]).collect();
-    let follow_bindings = bind_to_body_reusing(garment, &follow_vertices, body_template, &query, &near)?;
+    let follow_bindings = bind_to_body_reusing(garment, &follow_vertices, body_template, query, &near)?;
     Ok(PreparedArap {
         data,
         bindings,
@@ -158,6 +200,26 @@ pub fn run_arap_with(
     body_target: &TriMesh,
     cfg: &ArapConfig,
     target_query: Option<&OnceLock<Option<BodyQuery>>>,
+) -> Result<ArapResult, ArapError> {
+    run_arap_inner(prep, body_target, cfg, &|| target_query.and_then(|c| c.wait().as_ref()))
+}
+
+/// [`run_arap`] whose last step queries `body_query`, a query of `body_target` already built.
+pub fn run_arap_on(
+    prep: &PreparedArap,
+    body_target: &TriMesh,
+    cfg: &ArapConfig,
+    body_query: &BodyQuery,
+) -> Result<ArapResult, ArapError> {
+    run_arap_inner(prep, body_target, cfg, &|| Some(body_query))
+}
+
+/// `target_query` gives the target body's query when there is one (waiting for it if need be).
+fn run_arap_inner<'q>(
+    prep: &PreparedArap,
+    body_target: &TriMesh,
+    cfg: &ArapConfig,
+    target_query: &dyn Fn() -> Option<&'q BodyQuery>,
 ) -> Result<ArapResult, ArapError> {
     cfg.validate()?;
     if body_target.n_vertices() != prep.template_positions.len() || body_target.faces != prep.body_faces {
@@ -213,7 +275,7 @@ pub fn run_arap_with(
         state.follow_targets = place_bindings(&prep.follow_bindings, &body_t.positions, &prep.body_faces);
         let own_query;
         let final_query: Option<&BodyQuery> = if contact_on && last {
-            let query = match target_query.and_then(|c| c.wait().as_ref()) {
+            let query = match target_query() {
                 Some(q) => q,
                 None => {
                     let around: Vec<Vec3> = x.iter().chain(&handles).copied().collect();

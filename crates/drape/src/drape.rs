@@ -3,7 +3,9 @@ use std::path::Path;
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use gensim_arap::{ArapConfig, bind_to_body, lbs_frames, lbs_skinned, place_bindings, prepare_arap, run_arap_with};
+use gensim_arap::{
+    ArapConfig, HandleBinding, bind_to_body, lbs_frames, lbs_skinned, place_bindings, prepare_arap, run_arap_with,
+};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
@@ -113,44 +115,68 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
     // The builder returned Ok only after setting the cell.
     let body = body.map(|r| r.map(|took| (cell.into_inner().flatten(), took)));
     let ((mut positions, n_handles, energies), align_ms) = aligned?;
-    let mut guard_report = None;
-    // The pins' targets on the target body, for the guard and the refinement (found once).
-    let mut targets: Option<Vec<Vec3>> = None;
     stage_ms.insert(stages.alignment_name().to_string(), align_ms);
+    let mut guard_report = None;
     if let Some(body) = body {
         let (body, query_ms) = body?;
         let body = body.ok_or_else(|| DrapeError::Invalid("the target body's query was not built".into()))?;
         // Built on the other core while the alignment ran, so not part of `pen` or `refine`.
         stage_ms.insert("body_query".to_string(), query_ms);
-        if stages.pen {
-            let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
-            let t = Instant::now();
-            let (corrected, contacts) = rt.correct_with_contacts(scene, &positions, &body)?;
-            stage_ms.insert("pen".to_string(), ms(t));
-            if opts.pen_guard {
-                let t = Instant::now();
-                let found = pin_targets(scene)?;
-                let (guarded, report) =
-                    guard_correction(scene, &positions, &corrected, &found, &body, Some(&contacts))?;
-                targets = Some(found);
-                stage_ms.insert("pen_guard".to_string(), ms(t));
-                guard_report = Some(report);
-                positions = guarded;
-            } else {
-                positions = corrected;
-            }
-        }
-        if stages.refine {
-            let t = Instant::now();
-            let targets = match targets.take() {
-                Some(t) => t,
-                None => pin_targets(scene)?,
-            };
-            positions = refine(scene, &positions, &targets, &body, &opts.refine)?;
-            stage_ms.insert("refine".to_string(), ms(t));
-        }
+        let found = (stages.pen && opts.pen_guard || stages.refine).then(|| pin_targets(scene)).transpose()?;
+        let finished = correct_and_refine(scene, positions, &body, found.as_deref(), opts, &opts.refine)?;
+        positions = finished.positions;
+        guard_report = finished.pen_guard;
+        stage_ms.extend(finished.stage_ms);
     }
     Ok(StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms, pen_guard: guard_report })
+}
+
+/// The stages after the alignment on `aligned` positions: the network with its guard (when
+/// `opts.stages.pen`), then refinement with `refine` (when `opts.stages.refine`), against the
+/// target body's `body` query; `pin_targets` (the pins placed on the target body) is needed by
+/// the guard and the refinement.
+pub fn correct_and_refine(
+    scene: &Scene,
+    aligned: Vec<Vec3>,
+    body: &BodyQuery,
+    pin_targets: Option<&[Vec3]>,
+    opts: &DrapeOptions<'_>,
+    refine_cfg: &RefineConfig,
+) -> Result<Corrected, DrapeError> {
+    let mut positions = aligned;
+    let mut stage_ms = BTreeMap::new();
+    let mut guard_report = None;
+    let targets = || pin_targets.ok_or_else(|| DrapeError::Invalid("the pins' targets were not given".into()));
+    if opts.stages.pen {
+        let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
+        let t = Instant::now();
+        let (corrected, contacts) = rt.correct_with_contacts(scene, &positions, body)?;
+        stage_ms.insert("pen".to_string(), ms(t));
+        if opts.pen_guard {
+            let t = Instant::now();
+            let (guarded, report) = guard_correction(scene, &positions, &corrected, targets()?, body, Some(&contacts))?;
+            stage_ms.insert("pen_guard".to_string(), ms(t));
+            guard_report = Some(report);
+            positions = guarded;
+        } else {
+            positions = corrected;
+        }
+    }
+    if opts.stages.refine {
+        let t = Instant::now();
+        positions = refine(scene, &positions, targets()?, body, refine_cfg)?;
+        stage_ms.insert("refine".to_string(), ms(t));
+    }
+    Ok(Corrected { positions, pen_guard: guard_report, stage_ms })
+}
+
+/// What [`correct_and_refine`] produced.
+#[derive(Debug, Clone)]
+pub struct Corrected {
+    pub positions: Vec<Vec3>,
+    pub pen_guard: Option<PenGuardReport>,
+    /// Milliseconds of `pen`, `pen_guard` and `refine` (those that ran).
+    pub stage_ms: BTreeMap<String, f64>,
 }
 
 /// The alignment stage: (positions, number of handles, ARAP step energies).
@@ -198,14 +224,19 @@ fn align(
 
 /// The pins carried by the body: each pin's binding to the template body, placed on the target.
 pub fn pin_targets(scene: &Scene) -> Result<Vec<Vec3>, DrapeError> {
+    let bindings = pin_bindings(scene)?;
+    Ok(place_bindings(&bindings, &scene.body_target.positions, &scene.body_target.faces))
+}
+
+/// Each pin's binding to the template body (placed on a target body by `place_bindings`).
+pub fn pin_bindings(scene: &Scene) -> Result<Vec<HandleBinding>, DrapeError> {
     if scene.pins.is_empty() {
         return Ok(Vec::new());
     }
     let pins: Vec<Vec3> = scene.pins.iter().filter_map(|&p| scene.garment.positions.get(p as usize).copied()).collect();
     // Only the body near the pins is searched (exact; see `BodyQuery::near`).
     let template = BodyQuery::near(&scene.body_template, &pins, 0.05)?;
-    let bindings = bind_to_body(&scene.garment, &scene.pins, &scene.body_template, &template)?;
-    Ok(place_bindings(&bindings, &scene.body_target.positions, &scene.body_target.faces))
+    Ok(bind_to_body(&scene.garment, &scene.pins, &scene.body_template, &template)?)
 }
 
 /// Metrics of draped positions in a scene; pin targets as in [`pin_targets`].

@@ -17,6 +17,9 @@ pub enum DrapeError {
     UnknownStages(String),
     #[error("cannot read pins file {path}: {message}")]
     Pins { path: String, message: String },
+    /// A frame of a sequence failed (`message` holds the cause and its causes).
+    #[error("frame {frame}: {message}")]
+    Frame { frame: usize, message: String },
     #[error("{0}")]
     Invalid(String),
 }

@@ -393,6 +393,42 @@ pub fn bench_pen(
     Ok(rows)
 }
 
+/// `gensim bench sequence`: medians over whole runs of a sequence. `median_ms`: the run
+/// (`sequence`), one frame of it (`frame`), and each stage's mean over the frames; `info`:
+/// frames, frames per second (median), jitter and the worst frame's share inside the body.
+pub fn sequence_bench_row(reports: &[gensim_drape::SequenceReport]) -> BenchRow {
+    let mut median_ms = BTreeMap::new();
+    let mut fastest_ms = BTreeMap::new();
+    let runs: Vec<f64> = reports.iter().map(|r| r.seconds * 1e3).collect();
+    median_ms.insert("sequence".to_string(), median(runs.clone()));
+    fastest_ms.insert("sequence".to_string(), runs.iter().copied().fold(f64::INFINITY, f64::min));
+    let frames = reports.first().map_or(0, |r| r.frames_done);
+    median_ms.insert("frame".to_string(), median(runs.iter().map(|s| s / frames.max(1) as f64).collect()));
+    let mut stages: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    for r in reports {
+        let mut sum: BTreeMap<String, f64> = BTreeMap::new();
+        for f in &r.frames {
+            for (k, v) in &f.stage_ms {
+                *sum.entry(k.clone()).or_default() += v;
+            }
+        }
+        for (k, v) in sum {
+            stages.entry(format!("mean_{k}")).or_default().push(v / r.frames.len().max(1) as f64);
+        }
+    }
+    for (k, v) in stages {
+        median_ms.insert(k, median(v));
+    }
+    let mut info = BTreeMap::new();
+    info.insert("frames".to_string(), frames as f64);
+    info.insert("frames_per_second".to_string(), median(reports.iter().map(|r| r.frames_per_second).collect()));
+    if let Some(j) = reports.first().and_then(|r| r.jitter_mm) {
+        info.insert("jitter_mm".to_string(), j);
+    }
+    info.insert("max_collision_pct".to_string(), reports.iter().map(|r| r.max_collision_pct).fold(0.0, f64::max));
+    BenchRow { vertices: reports.first().map_or(0, |r| r.n_vertices), runs: reports.len(), median_ms, fastest_ms, info }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,7 +12,10 @@ mod error;
 mod evaluation;
 mod stability;
 
-pub use bench::{BenchRow, bench_arap, bench_losses, bench_pen, bench_query, bench_refine, median, walk_skirt_scene};
+pub use bench::{
+    BenchRow, bench_arap, bench_losses, bench_pen, bench_query, bench_refine, median, sequence_bench_row,
+    walk_skirt_scene,
+};
 pub use demo::{DemoGarment, run_demo, stages_file_name};
 pub use error::EvalError;
 pub use evaluation::{

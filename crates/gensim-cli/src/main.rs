@@ -98,6 +98,17 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Drapes every frame of a motion into DIR: frames/garment_NNNN.obj (and the generated
+    /// bodies), animation.glb (the body and garment, frames as morph targets) and report.json.
+    Sequence {
+        #[command(flatten)]
+        motion: Box<SequenceArgs>,
+        #[arg(short, long)]
+        out: PathBuf,
+        /// Print the report as JSON, and no progress bar.
+        #[arg(long)]
+        json: bool,
+    },
     /// Benchmarks; prints JSON (one object per size).
     Bench {
         #[command(subcommand)]
@@ -255,6 +266,15 @@ enum BenchWhat {
         #[arg(long)]
         json: bool,
     },
+    /// A whole sequence (`gensim sequence`, writing included) run several times; median frames/s.
+    Sequence {
+        #[command(flatten)]
+        motion: Box<SequenceArgs>,
+        #[arg(long, default_value_t = 3)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Closest-point / signed-distance queries against the mannequin.
     Query {
         #[arg(long, default_value_t = 10_000)]
@@ -307,6 +327,144 @@ impl PipelineArgs {
         };
         Ok((load_arap_config(self.arap_config.as_deref())?, refine, !self.no_pen_guard))
     }
+}
+
+/// What `sequence` and `bench sequence` drape: the bodies, the garment and the pipeline.
+#[derive(clap::Args, Debug)]
+struct SequenceArgs {
+    /// Body a --motion moves: mannequin or anny (anny needs scripts/fetch-assets.sh).
+    #[arg(long, default_value = "mannequin")]
+    body: String,
+    /// A BVH clip with CMU joint names, e.g. assets/cmu-bvh/01_01.bvh.
+    #[arg(long, conflicts_with_all = ["body_template", "body_sequence"])]
+    motion: Option<PathBuf>,
+    /// Frames of --motion: START:END:STEP, END included (`0:240:2`); `START:` runs to the end.
+    #[arg(long, default_value = "0:")]
+    frames: String,
+    /// Your own bodies instead of --motion: the template body the garment rests on...
+    #[arg(long, requires_all = ["body_sequence", "garment"])]
+    body_template: Option<PathBuf>,
+    /// ...and a file pattern of posed bodies with its topology, draped in name order
+    /// (quote it: 'bodies/*.obj').
+    #[arg(long, requires = "body_template")]
+    body_sequence: Option<String>,
+    /// Frame rate of --body-sequence.
+    #[arg(long, default_value_t = 30.0)]
+    fps: f64,
+    /// Garment OBJ resting on the template body (default: a scene-kit garment of --garment-type).
+    #[arg(long)]
+    garment: Option<PathBuf>,
+    /// Garment type: the scene-kit garment made, or the pins of --garment.
+    #[arg(long, default_value = "skirt-long")]
+    garment_type: String,
+    /// Vertices of the scene-kit garment.
+    #[arg(long, default_value_t = 3000)]
+    vertices: usize,
+    #[arg(long, default_value = "cotton")]
+    fabric: String,
+    /// Pins file for --garment: one garment vertex index per line.
+    #[arg(long, requires = "garment")]
+    pins: Option<PathBuf>,
+    /// Pipeline of each frame (see `drape --stages`).
+    #[arg(long, default_value = "arap+pen+refine")]
+    stages: String,
+    #[command(flatten)]
+    pipeline: PipelineArgs,
+    /// Drape every frame from the template, not from the previous frame's drape.
+    #[arg(long)]
+    independent: bool,
+    /// Refinement iterations on a frame started from the previous frame's drape.
+    #[arg(long, default_value_t = 15)]
+    warm_refine_iters: usize,
+    /// Motion-aware ARAP steps carrying the previous frame's drape to the next body.
+    #[arg(long, default_value_t = 1)]
+    warm_arap_steps: usize,
+    /// Also write contact_sheet.png: every K-th frame in a row.
+    #[arg(long, value_name = "K")]
+    contact_sheet: Option<usize>,
+}
+
+/// The bodies and garment a [`SequenceArgs`] names.
+struct SequenceSource {
+    bodies: Box<dyn gensim_scene::BodyFrames>,
+    template: gensim_mesh::TriMesh,
+    garment: gensim_mesh::TriMesh,
+    pins: Option<Vec<u32>>,
+}
+
+impl SequenceArgs {
+    fn source(&self) -> Result<SequenceSource> {
+        let kind = gensim_scene::GarmentType::from_name(&self.garment_type)?;
+        let user_garment = || -> Result<(gensim_mesh::TriMesh, Option<Vec<u32>>)> {
+            let path = self.garment.as_deref().context("--body-template needs --garment (an OBJ on that body)")?;
+            let pins = self.pins.as_deref().map(gensim_drape::read_pins).transpose()?;
+            Ok((gensim_mesh::read_obj(path)?, pins))
+        };
+        match (&self.motion, &self.body_template, &self.body_sequence) {
+            (Some(clip), None, None) => {
+                let range = gensim_scene_draw::FrameRange::parse(&self.frames)?;
+                let body = gensim_scene_draw::BodySource::from_name(&self.body)?;
+                let motion = gensim_scene_draw::MotionBodies::load(body, clip, &range)?;
+                let template = motion.template_body();
+                let (garment, pins) = match &self.garment {
+                    Some(_) => user_garment()?,
+                    None => {
+                        let g = motion.garment(kind, self.vertices)?;
+                        (g.mesh, Some(g.pins))
+                    }
+                };
+                Ok(SequenceSource { bodies: Box::new(motion), template, garment, pins })
+            }
+            (None, Some(template), Some(pattern)) => {
+                let bodies = gensim_drape::BodyFiles::from_pattern(pattern, self.fps)?;
+                let (garment, pins) = user_garment()?;
+                Ok(SequenceSource {
+                    bodies: Box::new(bodies),
+                    template: gensim_mesh::read_obj(template)?,
+                    garment,
+                    pins,
+                })
+            }
+            _ => anyhow::bail!("give either --motion CLIP.bvh or --body-template T.obj --body-sequence 'bodies/*.obj'"),
+        }
+    }
+
+    /// Drapes the sequence into `out`; `on_event` sees the progress.
+    fn run(
+        &self,
+        out: &Path,
+        on_event: &(dyn Fn(gensim_drape::SequenceEvent) + Sync),
+    ) -> Result<gensim_drape::SequenceReport> {
+        let src = self.source()?;
+        let stages = gensim_drape::Stages::parse(&self.stages)?;
+        let pen = pen_if(stages.pen, self.pipeline.checkpoint.as_deref(), &self.pipeline.device)?;
+        let mut drape = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
+        (drape.arap, drape.refine, drape.pen_guard) = self.pipeline.settings()?;
+        let mut opts = gensim_drape::SequenceOptions::new(drape);
+        opts.independent = self.independent;
+        opts.warm_refine_iters = self.warm_refine_iters;
+        opts.warm_arap_steps = self.warm_arap_steps;
+        opts.contact_sheet_every = self.contact_sheet;
+        let input = gensim_drape::SequenceInput {
+            garment: src.garment,
+            body_template: src.template,
+            garment_type: gensim_scene::GarmentType::from_name(&self.garment_type)?,
+            fabric: self.fabric.clone(),
+            pins: src.pins,
+            bodies: src.bodies.as_ref(),
+        };
+        Ok(gensim_drape::drape_sequence(&input, &gensim_scene::FabricLibrary::embedded(), &opts, out, on_event)?)
+    }
+}
+
+fn progress_bar(hidden: bool, what: &str) -> indicatif::ProgressBar {
+    let bar = if hidden { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+        "{{bar:30}} {{pos}}/{{len}} {what} {{elapsed_precise}} {{msg}}"
+    )) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
 }
 
 fn pen_if(needed: bool, checkpoint: Option<&Path>, device: &str) -> Result<Option<gensim_drape::PenRuntime>> {
@@ -371,12 +529,7 @@ fn run(cli: Cli) -> Result<()> {
                 arap,
                 refine,
             };
-            let bar = if json { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
-            if let Ok(style) =
-                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} jobs {elapsed_precise} {msg}")
-            {
-                bar.set_style(style.progress_chars("=> "));
-            }
+            let bar = progress_bar(json, "jobs");
             let failed = std::sync::atomic::AtomicUsize::new(0);
             let on_event = |e: gensim_drape::BatchEvent| match e {
                 gensim_drape::BatchEvent::Planned(n) => bar.set_length(n as u64),
@@ -406,6 +559,31 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
+        Command::Sequence { motion, out, json } => {
+            let bar = progress_bar(json, "frames");
+            let on_event = |e: gensim_drape::SequenceEvent| match e {
+                gensim_drape::SequenceEvent::Planned(n) => bar.set_length(n as u64),
+                gensim_drape::SequenceEvent::Finished(frame) => {
+                    bar.set_message(format!("frame {frame}"));
+                    bar.inc(1);
+                }
+            };
+            let report = motion.run(&out, &on_event);
+            bar.finish_and_clear();
+            let report = report?;
+            if json {
+                println!("{}", serde_json::to_string(&report)?);
+            } else {
+                println!("{}", report.summary());
+                println!(
+                    "wrote {}/{{frames/, {}, {}}}",
+                    out.display(),
+                    gensim_drape::ANIMATION_FILE,
+                    gensim_drape::SEQUENCE_REPORT
+                );
+            }
+            Ok(())
+        }
         Command::Bench { what } => {
             let rows = match what {
                 BenchWhat::Arap { vertices, runs, arap_config, json: _ } => {
@@ -418,6 +596,16 @@ fn run(cli: Cli) -> Result<()> {
                 BenchWhat::Pen { vertices, body_vertices, runs, checkpoint, device, json: _ } => {
                     let pen = gensim_drape::PenRuntime::open(checkpoint.as_deref(), &device)?;
                     gensim_eval::bench_pen(&vertices, body_vertices, runs, &pen)?
+                }
+                BenchWhat::Sequence { motion, runs, json: _ } => {
+                    let dir = std::env::temp_dir().join(format!("gensim-bench-sequence-{}", std::process::id()));
+                    let mut reports = Vec::new();
+                    for _ in 0..runs.max(1) {
+                        let _ = std::fs::remove_dir_all(&dir);
+                        reports.push(motion.run(&dir, &|_| {})?);
+                    }
+                    let _ = std::fs::remove_dir_all(&dir);
+                    vec![gensim_eval::sequence_bench_row(&reports)]
                 }
                 BenchWhat::Query { points, body_vertices, runs, json: _ } => {
                     gensim_eval::bench_query(points, body_vertices, runs)?

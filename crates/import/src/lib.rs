@@ -30,5 +30,8 @@ pub use error::ImportError;
 pub use garment_transfer::transfer_garment;
 pub use makehuman_target::MakeHumanTarget;
 pub use phenotype::Phenotype;
-pub use rig_pose::{anny_bone_of, pose_on_anny, retarget_bvh};
+pub use rig_pose::{
+    anny_bone_of, clip_floor, pose_on_anny, require_cmu_joints, retarget_bvh, retarget_bvh_above,
+    retarget_bvh_on_mannequin,
+};
 pub use wheel_archive::WheelArchive;

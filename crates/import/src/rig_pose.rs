@@ -1,5 +1,5 @@
 use gensim_mesh::{Vec3, rotation_between};
-use gensim_scene::{Joint, Pose};
+use gensim_scene::{Joint, N_JOINTS, Pose, Skeleton};
 use nalgebra::UnitQuaternion;
 
 use crate::{AnnyBody, Bvh, ImportError};
@@ -62,6 +62,16 @@ fn leg_length(lengths: impl Iterator<Item = f64>) -> f64 {
 /// stays where the garment was fitted); its height above the clip's floor (lowest joint over the
 /// clip) is scaled by the ratio of leg lengths and kept.
 pub fn retarget_bvh(body: &AnnyBody, bvh: &Bvh, frame: usize) -> Result<(Vec<UnitQuaternion<f64>>, Vec3), ImportError> {
+    retarget_bvh_above(body, bvh, frame, clip_floor(bvh))
+}
+
+/// [`retarget_bvh`] with the clip's floor ([`clip_floor`]) measured once, for many frames.
+pub fn retarget_bvh_above(
+    body: &AnnyBody,
+    bvh: &Bvh,
+    frame: usize,
+    floor: f64,
+) -> Result<(Vec<UnitQuaternion<f64>>, Vec3), ImportError> {
     let (g_bvh, p_bvh) = bvh.global_pose(frame)?;
     let matched: Vec<Option<usize>> = body.bone_names.iter().map(|n| bvh.index_of(n)).collect();
     if matched.iter().filter(|m| m.is_some()).count() < 10 {
@@ -73,37 +83,84 @@ pub fn retarget_bvh(body: &AnnyBody, bvh: &Bvh, frame: usize) -> Result<(Vec<Uni
     for b in 0..body.n_bones() {
         let parent = body.parents[b].map_or(UnitQuaternion::identity(), |p| g[p]);
         g[b] = match matched[b] {
-            Some(j) => {
-                let d_anny = (body.tails[b] - body.heads[b]).try_normalize(1e-9);
-                match (d_anny, bvh.rest_direction(j)) {
-                    (Some(da), Some(db)) => {
-                        g_bvh[j] * UnitQuaternion::from_rotation_matrix(&rotation_between(&da, &db))
-                    }
-                    _ => g_bvh[j],
-                }
-            }
+            Some(j) => pointed_like(bvh, &g_bvh, j, body.tails[b] - body.heads[b]),
             None => parent,
         };
     }
     // Root height: scale the clip by leg length (hip socket → knee → ankle).
     let bone_len = |b: &str| body.index_of(b).map_or(0.0, |i| (body.tails[i] - body.heads[i]).norm());
     let anny_leg = leg_length(["LeftUpLeg", "LeftLeg"].into_iter().map(bone_len));
-    let off = |n: &str| bvh.index_of(n).map_or(0.0, |i| bvh.joints[i].offset.norm());
-    let bvh_leg = leg_length(["LeftLeg", "LeftFoot"].into_iter().map(off));
-    if !(anny_leg > 1e-6 && bvh_leg > 1e-9) {
-        return Err(ImportError::Invalid("cannot measure leg lengths of the clip or the body".into()));
-    }
-    let scale = anny_leg / bvh_leg;
-    let floor = bvh_floor(bvh);
     let root_b = body.parents.iter().position(Option::is_none).unwrap_or(0);
     let root_j = matched[root_b].unwrap_or(0);
-    let height = (p_bvh[root_j].y - floor) * scale;
-    let rest_height = body.heads[root_b].y;
-    Ok((g, Vec3::new(0.0, height - rest_height, 0.0)))
+    let height = root_height(bvh, &p_bvh, root_j, anny_leg, floor)?;
+    Ok((g, Vec3::new(0.0, height - body.heads[root_b].y, 0.0)))
+}
+
+/// The global rotation that points a bone of rest direction `rest` where BVH joint `j`'s bone
+/// points at a frame of global rotations `g_bvh`.
+fn pointed_like(bvh: &Bvh, g_bvh: &[UnitQuaternion<f64>], j: usize, rest: Vec3) -> UnitQuaternion<f64> {
+    match (rest.try_normalize(1e-9), bvh.rest_direction(j)) {
+        (Some(da), Some(db)) => g_bvh[j] * UnitQuaternion::from_rotation_matrix(&rotation_between(&da, &db)),
+        _ => g_bvh[j],
+    }
+}
+
+/// Height of BVH joint `root_j` above the clip's floor, scaled to a body whose leg (hip socket to
+/// ankle) is `body_leg_m` long.
+fn root_height(bvh: &Bvh, p_bvh: &[Vec3], root_j: usize, body_leg_m: f64, floor: f64) -> Result<f64, ImportError> {
+    let off = |n: &str| bvh.index_of(n).map_or(0.0, |i| bvh.joints[i].offset.norm());
+    let bvh_leg = leg_length(["LeftLeg", "LeftFoot"].into_iter().map(off));
+    if !(body_leg_m > 1e-6 && bvh_leg > 1e-9) {
+        return Err(ImportError::Invalid("cannot measure leg lengths of the clip or the body".into()));
+    }
+    Ok((p_bvh[root_j].y - floor) * body_leg_m / bvh_leg)
+}
+
+/// The joints of a CMU clip that the retargets use: the [`anny_bone_of`] bone of every mannequin
+/// joint. A clip without one of them is refused by [`require_cmu_joints`].
+pub fn require_cmu_joints(bvh: &Bvh) -> Result<(), ImportError> {
+    let missing: Vec<&str> =
+        Joint::ALL.iter().map(|&j| anny_bone_of(j)).filter(|n| bvh.index_of(n).is_none()).collect();
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(ImportError::Invalid(format!(
+            "the BVH clip has no joint {} (a CMU clip names its joints Hips, Spine, LeftUpLeg, LeftArm, ...)",
+            missing.join(", ")
+        )))
+    }
+}
+
+/// Retargets frame `frame` of a CMU BVH clip onto the mannequin's rest skeleton `rest` as a
+/// scene-kit [`Pose`]: as [`retarget_bvh`], each mannequin joint's bone is pointed where its
+/// [`anny_bone_of`] BVH bone points, and the root keeps the clip's height above its `floor`
+/// scaled by leg length, without horizontal travel.
+pub fn retarget_bvh_on_mannequin(rest: &Skeleton, bvh: &Bvh, frame: usize, floor: f64) -> Result<Pose, ImportError> {
+    require_cmu_joints(bvh)?;
+    let (g_bvh, p_bvh) = bvh.global_pose(frame)?;
+    let mut global = [UnitQuaternion::identity(); N_JOINTS];
+    let mut pose = Pose::rest();
+    let mut root_j = 0;
+    for j in Joint::ALL {
+        let b = bvh.index_of(anny_bone_of(j)).unwrap_or(0);
+        if j.parent().is_none() {
+            root_j = b;
+        }
+        global[j.index()] = pointed_like(bvh, &g_bvh, b, rest.tip(j) - rest.joint(j));
+        let parent = j.parent().map_or(UnitQuaternion::identity(), |p| global[p.index()]);
+        let local = (parent.inverse() * global[j.index()]).to_rotation_matrix();
+        let (x, y, z) = local.euler_angles();
+        pose.rotations_deg.insert(j.name().to_string(), [x.to_degrees(), y.to_degrees(), z.to_degrees()]);
+    }
+    let leg = (rest.joint(Joint::LKnee) - rest.joint(Joint::LHip)).norm()
+        + (rest.joint(Joint::LAnkle) - rest.joint(Joint::LKnee)).norm();
+    let height = root_height(bvh, &p_bvh, root_j, leg, floor)?;
+    pose.root_translation_m = [0.0, height - rest.joint(Joint::Pelvis).y, 0.0];
+    Ok(pose)
 }
 
 /// The clip's floor: the lowest joint or end site over every 10th frame.
-fn bvh_floor(bvh: &Bvh) -> f64 {
+pub fn clip_floor(bvh: &Bvh) -> f64 {
     let mut lo = f64::INFINITY;
     for f in (0..bvh.n_frames()).step_by(10) {
         if let Ok((g, p)) = bvh.global_pose(f) {

@@ -10,7 +10,7 @@ mod rasterise;
 mod view;
 
 pub use line_plot::{LinePlot, Marker, PALETTE, Series};
-pub use rasterise::{Image, RenderError, render_files, render_views, write_png};
+pub use rasterise::{Image, RenderError, render_files, render_sheet, render_views, write_png};
 pub use view::View;
 
 /// Garment colour in pictures (RGB, 0..1).

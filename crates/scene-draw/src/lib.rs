@@ -8,12 +8,14 @@
 
 mod error;
 mod garment_store;
+mod motion_bodies;
 mod sample_spec;
 mod scene_draw;
 mod scene_request;
 
 pub use error::DrawError;
 pub use garment_store::{GarmentStore, SpecGeometry};
+pub use motion_bodies::{FrameRange, MotionBodies};
 pub use sample_spec::{BodySource, SampleSpec};
 pub use scene_draw::{SceneDraw, Split};
 pub use scene_request::SceneRequest;

@@ -1,0 +1,460 @@
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::mpsc::sync_channel;
+use std::time::Instant;
+
+use gensim_animation::{AnimatedMesh, MorphAnimation};
+use gensim_arap::{ArapConfig, PreparedArap, place_bindings, prepare_arap, prepare_arap_with_handles, run_arap_on};
+use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
+use gensim_metrics::{MetricContext, drape_metrics};
+use gensim_scene::{BodyFrames, FabricLibrary, GarmentType, Scene, SceneConfig};
+
+use crate::drape::ms;
+use crate::{
+    Alignment, DrapeError, DrapeOptions, FrameReport, SequenceReport, TemporalJitter, correct_and_refine, pin_bindings,
+};
+
+/// Where `gensim sequence` writes each frame's garment (`garment_NNNN.obj`) and generated body.
+pub const FRAMES_DIR: &str = "frames";
+/// The glTF binary with the body and the garment animated.
+pub const ANIMATION_FILE: &str = "animation.glb";
+/// Per-frame stage times and metrics, and the clip's jitter and frame rate.
+pub const SEQUENCE_REPORT: &str = "report.json";
+/// The contact sheet (every k-th frame in a row).
+pub const CONTACT_SHEET: &str = "contact_sheet.png";
+
+/// A body that moved farther than this (any vertex) since the previous frame is a cut: its
+/// frame is draped from the template, metres.
+pub const CUT_M: f64 = 0.25;
+/// A warm-started frame takes one ARAP step per this much body motion (at least
+/// `warm_arap_steps`), metres.
+pub const WARM_STEP_M: f64 = 0.02;
+
+/// A garment resting on a template body, and the bodies of a motion (the template's topology).
+pub struct SequenceInput<'a> {
+    pub garment: TriMesh,
+    pub body_template: TriMesh,
+    pub garment_type: GarmentType,
+    pub fabric: String,
+    /// Pinned garment vertices (`None`: found from the garment type).
+    pub pins: Option<Vec<u32>>,
+    pub bodies: &'a dyn BodyFrames,
+}
+
+/// How a sequence is draped.
+#[derive(Debug, Clone)]
+pub struct SequenceOptions<'a> {
+    /// The stages and their settings, as for one drape (the first frame, and every frame when
+    /// `independent`).
+    pub drape: DrapeOptions<'a>,
+    /// Drape every frame from the template instead of from the previous frame's drape.
+    pub independent: bool,
+    /// Refinement iterations on a frame warm-started from the previous one.
+    pub warm_refine_iters: usize,
+    /// Motion-aware ARAP steps that carry the previous drape to the next body.
+    pub warm_arap_steps: usize,
+    /// Every how many frames the contact sheet shows a frame (`None`: no sheet).
+    pub contact_sheet_every: Option<usize>,
+    /// Pixel height of the contact sheet.
+    pub contact_sheet_size: usize,
+}
+
+impl<'a> SequenceOptions<'a> {
+    pub fn new(drape: DrapeOptions<'a>) -> Self {
+        Self {
+            drape,
+            independent: false,
+            warm_refine_iters: 15,
+            warm_arap_steps: 1,
+            contact_sheet_every: None,
+            contact_sheet_size: 256,
+        }
+    }
+}
+
+/// Progress of a sequence.
+#[derive(Debug, Clone, Copy)]
+pub enum SequenceEvent {
+    /// How many frames will be draped.
+    Planned(usize),
+    /// A frame is draped and written (its number in the clip).
+    Finished(usize),
+}
+
+/// One frame's body, checked against the template and with its query built.
+struct FrameBody {
+    mesh: Arc<TriMesh>,
+    query: Arc<BodyQuery>,
+    load_ms: f64,
+}
+
+/// What passes from one frame to the next: the drape and the body it lies on.
+struct Carried {
+    positions: Vec<Vec3>,
+    body: Arc<TriMesh>,
+    query: Arc<BodyQuery>,
+}
+
+/// The frames as they are draped, for the animation, the contact sheet and the jitter.
+struct Record {
+    garments: Vec<Vec<[f32; 3]>>,
+    bodies: Vec<Vec<[f32; 3]>>,
+    jitter: Option<TemporalJitter>,
+}
+
+fn to_f32(p: &[Vec3]) -> Vec<[f32; 3]> {
+    p.iter().map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect()
+}
+
+/// An error and its causes on one line.
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut source = e.source();
+    while let Some(c) = source {
+        let text = c.to_string();
+        if !s.contains(&text) {
+            s.push_str(": ");
+            s.push_str(&text);
+        }
+        source = c.source();
+    }
+    s
+}
+
+/// Drapes every frame of `input.bodies` into `out`: `frames/garment_NNNN.obj` (and
+/// `frames/body_NNNN.obj` when the bodies were generated) as each frame is done, then
+/// `animation.glb`, the contact sheet when asked for, and `report.json`. Frame t starts from
+/// frame t−1's drape carried to its body by motion-aware ARAP (unless `opts.independent`). A
+/// frame that fails stops the sequence with an error naming it; the frames written before it
+/// stay, and `report.json` records them and the error.
+pub fn drape_sequence(
+    input: &SequenceInput<'_>,
+    fabrics: &FabricLibrary,
+    opts: &SequenceOptions<'_>,
+    out: &Path,
+    on_event: &(dyn Fn(SequenceEvent) + Sync),
+) -> Result<SequenceReport, DrapeError> {
+    let t0 = Instant::now();
+    if opts.drape.stages.alignment != Alignment::Arap {
+        return Err(DrapeError::Invalid("a sequence starts with arap (lbs has no motion to follow)".into()));
+    }
+    if opts.drape.stages.pen && opts.drape.pen.is_none() {
+        return Err(DrapeError::Invalid("stages include pen but no model was given".into()));
+    }
+    if opts.warm_arap_steps == 0 {
+        return Err(DrapeError::Invalid("warm ARAP steps must be at least 1".into()));
+    }
+    let bodies = input.bodies;
+    let n = bodies.len();
+    if n == 0 {
+        return Err(DrapeError::Invalid("the sequence has no frames".into()));
+    }
+    let frames_dir = out.join(FRAMES_DIR);
+    std::fs::create_dir_all(&frames_dir)
+        .map_err(|e| DrapeError::Invalid(format!("cannot create {}: {e}", frames_dir.display())))?;
+    on_event(SequenceEvent::Planned(n));
+    let mut report = SequenceReport::new(opts, bodies, input.garment.n_vertices(), input.body_template.n_vertices());
+    let mut record = Record { garments: Vec::new(), bodies: Vec::new(), jitter: None };
+    let result = std::thread::scope(|s| {
+        // Bodies are made, checked and queried ahead, on the other core.
+        let (send, receive) = sync_channel::<Result<FrameBody, DrapeError>>(1);
+        let template = &input.body_template;
+        let frames_dir = &frames_dir;
+        s.spawn(move || {
+            for i in 0..n {
+                let body = load_body(bodies, i, template, frames_dir);
+                let failed = body.is_err();
+                if send.send(body).is_err() || failed {
+                    break;
+                }
+            }
+        });
+        let next_body = |i: usize| -> Result<FrameBody, DrapeError> {
+            receive.recv().unwrap_or_else(|_| {
+                let frame = bodies.frame_number(i);
+                Err(DrapeError::Frame { frame, message: "the body was not made".into() })
+            })
+        };
+        let first = next_body(0)?;
+        let frame0 = bodies.frame_number(0);
+        let at0 = |e: DrapeError| DrapeError::Frame { frame: frame0, message: chain(&e) };
+        // The first frame checks the scene as one drape would.
+        let config = SceneConfig {
+            garment_type: input.garment_type,
+            fabric: input.fabric.clone(),
+            pins: input.pins.clone(),
+            generated_by: None,
+        };
+        let base = Scene::new(
+            config,
+            input.body_template.clone(),
+            (*first.mesh).clone(),
+            input.garment.clone(),
+            fabrics,
+            None,
+        )
+        .map_err(|e| at0(e.into()))?;
+        let template_arap = prepare_arap(&base.garment, &base.body_template, &base.pins, &opts.drape.arap)
+            .map_err(|e| at0(e.into()))?;
+        let bindings = pin_bindings(&base).map_err(at0)?;
+        let shared = Shared { base: &base, template_arap: &template_arap, pin_bindings: &bindings, opts, out };
+        // Each draped frame is written and measured on its own thread while the next drapes.
+        let record = &mut record;
+        let (rows, failure) = std::thread::scope(|s2| {
+            let (to_writer, from_drape) = sync_channel::<Draped>(2);
+            let writer = s2.spawn(|| {
+                let mut rows = Vec::new();
+                for d in from_drape {
+                    let frame = d.frame;
+                    match finish_frame(&shared, record, d) {
+                        Ok(row) => {
+                            on_event(SequenceEvent::Finished(frame));
+                            rows.push(row);
+                        }
+                        Err(e) => return (rows, Some(DrapeError::Frame { frame, message: chain(&e) })),
+                    }
+                }
+                (rows, None)
+            });
+            let mut carried: Option<Carried> = None;
+            let mut failure = None;
+            let mut body = Some(first);
+            for i in 0..n {
+                let frame = bodies.frame_number(i);
+                let b = match body.take() {
+                    Some(b) => Ok(b),
+                    None => next_body(i),
+                };
+                let draped = b.and_then(|b| {
+                    drape_frame(&shared, carried.as_ref(), frame, b)
+                        .map_err(|e| DrapeError::Frame { frame, message: chain(&e) })
+                });
+                match draped {
+                    Ok(d) => {
+                        carried = Some(Carried {
+                            positions: d.positions.clone(),
+                            body: d.body.clone(),
+                            query: d.query.clone(),
+                        });
+                        if to_writer.send(d).is_err() {
+                            break;
+                        }
+                    }
+                    Err(e) => {
+                        failure = Some(e);
+                        break;
+                    }
+                }
+            }
+            drop(to_writer);
+            let (rows, write_failure) = writer
+                .join()
+                .unwrap_or_else(|_| (Vec::new(), Some(DrapeError::Invalid("the frame writer failed".into()))));
+            (rows, write_failure.or(failure))
+        });
+        for row in rows {
+            report.push_frame(row);
+        }
+        match failure {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    });
+    report.jitter_mm = record.jitter.as_ref().and_then(TemporalJitter::mean_mm);
+    if let Err(e) = result {
+        report.error = Some(e.to_string());
+        report.finish(t0);
+        report.write(out)?;
+        return Err(e);
+    }
+    let animation = MorphAnimation {
+        meshes: vec![
+            AnimatedMesh {
+                name: "body".into(),
+                faces: input.body_template.faces.clone(),
+                frames: record.bodies,
+                rgb: [0.85, 0.72, 0.62],
+            },
+            AnimatedMesh {
+                name: "garment".into(),
+                faces: input.garment.faces.clone(),
+                frames: record.garments,
+                rgb: [0.25, 0.45, 0.85],
+            },
+        ],
+        frame_time_s: bodies.frame_time_s(),
+    };
+    animation.write_glb(&out.join(ANIMATION_FILE)).map_err(|e| DrapeError::Invalid(e.to_string()))?;
+    report.animation = Some(ANIMATION_FILE.into());
+    if let Some(every) = opts.contact_sheet_every {
+        write_contact_sheet(input, &animation, every, opts.contact_sheet_size, &out.join(CONTACT_SHEET))?;
+        report.contact_sheet = Some(CONTACT_SHEET.into());
+    }
+    report.finish(t0);
+    report.write(out)?;
+    Ok(report)
+}
+
+/// Reads or makes body `i`, checks it against the template, builds its query, and writes it to
+/// `frames_dir` when it was generated.
+fn load_body(
+    bodies: &dyn BodyFrames,
+    i: usize,
+    template: &TriMesh,
+    frames_dir: &Path,
+) -> Result<FrameBody, DrapeError> {
+    let t = Instant::now();
+    let frame = bodies.frame_number(i);
+    let at = |e: DrapeError| DrapeError::Frame { frame, message: chain(&e) };
+    let mesh = bodies.body(i).map_err(|e| at(e.into()))?;
+    if mesh.n_vertices() != template.n_vertices() || mesh.faces != template.faces {
+        return Err(at(DrapeError::Invalid(format!(
+            "the body has {} vertices and {} faces, not the template's topology ({} vertices, {} faces)",
+            mesh.n_vertices(),
+            mesh.n_faces(),
+            template.n_vertices(),
+            template.n_faces()
+        ))));
+    }
+    let query = BodyQuery::new(&mesh).map_err(|e| at(e.into()))?;
+    query.prepare_far_queries();
+    if bodies.generated() {
+        write_obj(&mesh, &frames_dir.join(format!("body_{frame:04}.obj"))).map_err(|e| at(e.into()))?;
+    }
+    Ok(FrameBody { mesh: Arc::new(mesh), query: Arc::new(query), load_ms: ms(t) })
+}
+
+/// What every frame reuses: the template scene (its target is the first frame's body), ARAP
+/// prepared on the template (the first frame, cuts and independent frames), the pins' bindings.
+struct Shared<'a> {
+    base: &'a Scene,
+    template_arap: &'a PreparedArap,
+    pin_bindings: &'a [gensim_arap::HandleBinding],
+    opts: &'a SequenceOptions<'a>,
+    out: &'a Path,
+}
+
+/// A draped frame on its way to the writer.
+struct Draped {
+    frame: usize,
+    warm: bool,
+    positions: Vec<Vec3>,
+    body: Arc<TriMesh>,
+    query: Arc<BodyQuery>,
+    targets: Vec<Vec3>,
+    stage_ms: BTreeMap<String, f64>,
+    pen_guard: Option<crate::PenGuardReport>,
+}
+
+/// Drapes one frame: from the previous frame's drape (`carried`) when warm, else from the
+/// template.
+fn drape_frame(
+    sh: &Shared<'_>,
+    carried: Option<&Carried>,
+    frame: usize,
+    body: FrameBody,
+) -> Result<Draped, DrapeError> {
+    let t = Instant::now();
+    let opts = sh.opts;
+    let mut stage_ms = BTreeMap::new();
+    stage_ms.insert("body".to_string(), body.load_ms);
+    let FrameBody { mesh, query, .. } = body;
+    // The scene of this frame: the template's, on this frame's body.
+    let scene = Scene {
+        config: sh.base.config.clone(),
+        body_template: sh.base.body_template.clone(),
+        body_target: (*mesh).clone(),
+        garment: sh.base.garment.clone(),
+        fabric: sh.base.fabric,
+        pins: sh.base.pins.clone(),
+        skin: None,
+    };
+    // The farthest any body vertex moved since the previous frame: a cut (a jump larger than
+    // CUT_M, such as a clip's reference frame) starts again from the template.
+    let motion = carried
+        .map(|prev| prev.body.positions.iter().zip(&mesh.positions).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max));
+    let warm = !opts.independent && motion.is_some_and(|m| m <= CUT_M);
+    let ta = Instant::now();
+    let aligned = match carried {
+        Some(prev) if warm => {
+            // One step per WARM_STEP_M of motion, as the template's drape takes n_itr steps.
+            let steps = (motion.unwrap_or(0.0) / WARM_STEP_M).ceil() as usize;
+            let n_steps = steps.clamp(opts.warm_arap_steps, opts.drape.arap.n_steps.max(opts.warm_arap_steps));
+            let cfg = ArapConfig { n_steps, ..opts.drape.arap.clone() };
+            let rest = scene.garment.with_positions(prev.positions.clone())?;
+            // The template's handles, bound where the previous drape left them.
+            let handles = &sh.template_arap.data.handles;
+            let tp = Instant::now();
+            let prep = prepare_arap_with_handles(&rest, &prev.body, Some(&prev.query), handles, &scene.pins, &cfg)?;
+            stage_ms.insert("arap_prepare".to_string(), ms(tp));
+            run_arap_on(&prep, &mesh, &cfg, &query)?.positions
+        }
+        _ => run_arap_on(sh.template_arap, &mesh, &opts.drape.arap, &query)?.positions,
+    };
+    stage_ms.insert("arap".to_string(), ms(ta));
+    let targets = place_bindings(sh.pin_bindings, &mesh.positions, &mesh.faces);
+    let refine_cfg = if warm {
+        crate::RefineConfig { iterations: opts.warm_refine_iters, ..opts.drape.refine.clone() }
+    } else {
+        opts.drape.refine.clone()
+    };
+    let done = correct_and_refine(&scene, aligned, &query, Some(&targets), &opts.drape, &refine_cfg)?;
+    let (positions, pen_guard) = (done.positions, done.pen_guard);
+    stage_ms.extend(done.stage_ms);
+    stage_ms.insert("drape".to_string(), ms(t));
+    Ok(Draped { frame, warm, positions, body: mesh, query, targets, stage_ms, pen_guard })
+}
+
+/// Writes a draped frame, measures it and records it for the animation and the jitter.
+fn finish_frame(sh: &Shared<'_>, record: &mut Record, d: Draped) -> Result<FrameReport, DrapeError> {
+    let base = sh.base;
+    let mut stage_ms = d.stage_ms;
+    let tw = Instant::now();
+    let draped = base.garment.with_positions(d.positions)?;
+    write_obj(&draped, &sh.out.join(FRAMES_DIR).join(format!("garment_{:04}.obj", d.frame)))?;
+    stage_ms.insert("write".to_string(), ms(tw));
+    let tm = Instant::now();
+    let ctx = MetricContext { fabric: &base.fabric, pins: &base.pins, pin_targets: &d.targets };
+    let metrics = drape_metrics(&base.garment, &draped.positions, &d.query, &ctx)?;
+    if record.jitter.is_none() {
+        record.jitter = Some(TemporalJitter::new(&base.garment, &draped.positions, &d.body, &d.query)?);
+    }
+    if let Some(j) = record.jitter.as_mut() {
+        j.push(&draped.positions, &d.body);
+    }
+    record.garments.push(to_f32(&draped.positions));
+    record.bodies.push(to_f32(&d.body.positions));
+    stage_ms.insert("metrics".to_string(), ms(tm));
+    Ok(FrameReport { frame: d.frame, warm: d.warm, stage_ms, metrics, pen_guard: d.pen_guard })
+}
+
+/// Every `every`-th frame of `animation` in a row, from the front.
+fn write_contact_sheet(
+    input: &SequenceInput<'_>,
+    animation: &MorphAnimation,
+    every: usize,
+    size: usize,
+    path: &Path,
+) -> Result<(), DrapeError> {
+    let every = every.max(1);
+    let mesh_at = |m: &AnimatedMesh, k: usize, faces: &[[u32; 3]]| {
+        let positions = m.frames[k].iter().map(|p| Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
+        TriMesh { positions, faces: faces.to_vec(), uvs: Vec::new(), uv_faces: Vec::new() }
+    };
+    let n = animation.n_frames();
+    let meshes: Vec<(TriMesh, TriMesh)> = (0..n)
+        .step_by(every)
+        .map(|k| {
+            (
+                mesh_at(&animation.meshes[1], k, &input.garment.faces),
+                mesh_at(&animation.meshes[0], k, &input.body_template.faces),
+            )
+        })
+        .collect();
+    let tiles: Vec<Vec<(&TriMesh, [f64; 3])>> =
+        meshes.iter().map(|(g, b)| vec![(g, gensim_render::GARMENT_RGB), (b, gensim_render::BODY_RGB)]).collect();
+    let img = gensim_render::render_sheet(&tiles, &gensim_render::View::FRONT, size)
+        .map_err(|e| DrapeError::Invalid(e.to_string()))?;
+    gensim_render::write_png(&img, path).map_err(|e| DrapeError::Invalid(e.to_string()))
+}

@@ -1,0 +1,83 @@
+use gensim_arap::{HandleBinding, bind_to_body, place_bindings};
+use gensim_mesh::{BodyQuery, TriMesh, Vec3};
+
+use crate::DrapeError;
+
+/// Temporal jitter of a draped sequence: the mean, over vertices and inner frames, of the norm
+/// of the second difference r(t+1) − 2 r(t) + r(t−1) of each garment vertex's position r
+/// relative to where the body carries it (its binding to the first frame's body, placed on each
+/// frame's body). A garment that moves with the body has none; flicker between frames shows.
+pub struct TemporalJitter {
+    bindings: Vec<HandleBinding>,
+    /// r of the last two frames.
+    previous: Vec<Vec<Vec3>>,
+    sum_m: f64,
+    terms: usize,
+}
+
+impl TemporalJitter {
+    /// Binds every vertex of the first frame's drape (`garment` at `draped`) to its body.
+    pub fn new(garment: &TriMesh, draped: &[Vec3], body: &TriMesh, query: &BodyQuery) -> Result<Self, DrapeError> {
+        let at_first = garment.with_positions(draped.to_vec())?;
+        let all: Vec<u32> = (0..garment.n_vertices() as u32).collect();
+        let bindings = bind_to_body(&at_first, &all, body, query)?;
+        Ok(Self { bindings, previous: Vec::new(), sum_m: 0.0, terms: 0 })
+    }
+
+    /// Adds the next frame: the draped positions and the body they lie on.
+    pub fn push(&mut self, draped: &[Vec3], body: &TriMesh) {
+        let carried = place_bindings(&self.bindings, &body.positions, &body.faces);
+        let r: Vec<Vec3> = draped.iter().zip(&carried).map(|(x, c)| x - c).collect();
+        if let [a, b] = self.previous.as_slice() {
+            let s: f64 = a.iter().zip(b).zip(&r).map(|((a, b), c)| (c - b * 2.0 + a).norm()).sum();
+            self.sum_m += s / r.len().max(1) as f64;
+            self.terms += 1;
+        }
+        if self.previous.len() == 2 {
+            self.previous.remove(0);
+        }
+        self.previous.push(r);
+    }
+
+    /// The jitter so far, mm; `None` before three frames.
+    pub fn mean_mm(&self) -> Option<f64> {
+        (self.terms > 0).then(|| self.sum_m / self.terms as f64 * 1e3)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plate(shift: f64) -> TriMesh {
+        let p = |x: f64, z: f64| Vec3::new(x + shift, 1.0, z);
+        TriMesh::new(vec![p(0.0, 0.0), p(1.0, 0.0), p(0.0, 1.0), p(1.0, 1.0)], vec![[0, 2, 1], [1, 2, 3]])
+            .expect("mesh")
+    }
+
+    #[test]
+    fn moving_with_the_body_is_no_jitter_and_flicker_is() {
+        let body = plate(0.0);
+        let garment = TriMesh::new(
+            vec![Vec3::new(0.3, 1.05, 0.3), Vec3::new(0.6, 1.05, 0.3), Vec3::new(0.3, 1.05, 0.6)],
+            vec![[0, 2, 1]],
+        )
+        .expect("garment");
+        let query = BodyQuery::new(&body).expect("query");
+        let mut j = TemporalJitter::new(&garment, &garment.positions, &body, &query).expect("jitter");
+        for t in 0..5 {
+            let shift = 0.1 * t as f64 * t as f64;
+            let moved: Vec<Vec3> = garment.positions.iter().map(|p| p + Vec3::x() * shift).collect();
+            j.push(&moved, &plate(shift));
+        }
+        assert!(j.mean_mm().expect("frames") < 1e-9, "{:?}", j.mean_mm());
+        let mut j = TemporalJitter::new(&garment, &garment.positions, &body, &query).expect("jitter");
+        for t in 0..5 {
+            let up = if t % 2 == 0 { 0.0 } else { 0.001 };
+            let moved: Vec<Vec3> = garment.positions.iter().map(|p| p + Vec3::y() * up).collect();
+            j.push(&moved, &body);
+        }
+        // Second differences of a 1 mm up-and-down: 2 mm every inner frame.
+        assert!((j.mean_mm().expect("frames") - 2.0).abs() < 1e-9);
+    }
+}
