@@ -54,6 +54,9 @@ pub struct SequenceOptions<'a> {
     pub warm_refine_iters: usize,
     /// Motion-aware ARAP steps that carry the previous drape to the next body.
     pub warm_arap_steps: usize,
+    /// A warm frame with more than this share of its vertices inside the body (%) is draped
+    /// again from the template (`None`: never).
+    pub restart_inside_pct: Option<f64>,
     /// Every how many frames the contact sheet shows a frame (`None`: no sheet).
     pub contact_sheet_every: Option<usize>,
     /// Pixel height of the contact sheet.
@@ -67,6 +70,7 @@ impl<'a> SequenceOptions<'a> {
             independent: false,
             warm_refine_iters: 15,
             warm_arap_steps: 1,
+            restart_inside_pct: None,
             contact_sheet_every: None,
             contact_sheet_size: 256,
         }
@@ -400,10 +404,30 @@ fn drape_frame(
         opts.drape.refine.clone()
     };
     let done = correct_and_refine(&scene, aligned, &query, Some(&targets), &opts.drape, &refine_cfg)?;
-    let (positions, pen_guard) = (done.positions, done.pen_guard);
+    let (mut positions, mut pen_guard) = (done.positions, done.pen_guard);
     stage_ms.extend(done.stage_ms);
+    let mut restarted = false;
+    if warm && let Some(limit) = opts.restart_inside_pct {
+        // Cloth carried inside the body stays there from frame to frame: past the limit, the
+        // frame is draped again from the template, and the drape with fewer vertices inside kept.
+        let tr = Instant::now();
+        let inside = inside_count(&query, &positions)?;
+        if inside as f64 * 100.0 > limit * positions.len() as f64 {
+            let again = run_arap_on(sh.template_arap, &mesh, &opts.drape.arap, &query)?.positions;
+            let fresh = correct_and_refine(&scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine)?;
+            if inside_count(&query, &fresh.positions)? < inside {
+                (positions, pen_guard, restarted) = (fresh.positions, fresh.pen_guard, true);
+            }
+        }
+        stage_ms.insert("restart".to_string(), ms(tr));
+    }
     stage_ms.insert("drape".to_string(), ms(t));
-    Ok(Draped { frame, warm, positions, body: mesh, query, targets, stage_ms, pen_guard })
+    Ok(Draped { frame, warm: warm && !restarted, positions, body: mesh, query, targets, stage_ms, pen_guard })
+}
+
+/// Garment vertices inside the body.
+fn inside_count(query: &BodyQuery, positions: &[Vec3]) -> Result<usize, DrapeError> {
+    Ok(query.closest_many(positions)?.iter().filter(|c| c.signed_distance < 0.0).count())
 }
 
 /// Writes a draped frame, measures it and records it for the animation and the jitter.

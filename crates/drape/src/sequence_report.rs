@@ -13,10 +13,12 @@ use crate::{DrapeError, PenGuardReport, SEQUENCE_REPORT, SequenceOptions};
 pub struct FrameReport {
     /// Its number in the clip.
     pub frame: usize,
-    /// Started from the previous frame's drape (else from the template).
+    /// Started from the previous frame's drape and kept (else draped from the template: the
+    /// first frame, a cut, `--independent`, or a warm drape that left too much inside the body).
     pub warm: bool,
     /// Milliseconds: body (made, checked and queried ahead on another thread), arap (with
-    /// arap_prepare on warm frames), pen, pen_guard, refine, drape (the frame's draping), and
+    /// arap_prepare on warm frames), pen, pen_guard, refine, restart (the inside check of a warm
+    /// frame and its drape from the template when it fails), drape (the frame's draping), and
     /// write and metrics (on the writing thread while the next frame drapes).
     pub stage_ms: BTreeMap<String, f64>,
     pub metrics: DrapeMetrics,

@@ -379,6 +379,10 @@ struct SequenceArgs {
     /// Motion-aware ARAP steps carrying the previous frame's drape to the next body.
     #[arg(long, default_value_t = 1)]
     warm_arap_steps: usize,
+    /// Drape a warm frame again from the template when it leaves more than this % of the
+    /// garment inside the body (less cloth inside, more jitter at each restart).
+    #[arg(long)]
+    restart_inside_pct: Option<f64>,
     /// Also write contact_sheet.png: every K-th frame in a row.
     #[arg(long, value_name = "K")]
     contact_sheet: Option<usize>,
@@ -444,6 +448,7 @@ impl SequenceArgs {
         opts.independent = self.independent;
         opts.warm_refine_iters = self.warm_refine_iters;
         opts.warm_arap_steps = self.warm_arap_steps;
+        opts.restart_inside_pct = self.restart_inside_pct;
         opts.contact_sheet_every = self.contact_sheet;
         let input = gensim_drape::SequenceInput {
             garment: src.garment,

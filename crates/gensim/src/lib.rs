@@ -39,11 +39,12 @@
 
 pub use gensim_arap::ArapConfig;
 pub use gensim_drape::{
-    Alignment, DrapeError, DrapeInput, DrapeOptions, DrapeReport, PenGuardReport, PenRuntime, Stages, StagesResult,
-    drape, pin_targets, read_pins, run_stages, scene_metrics,
+    Alignment, BodyFiles, DrapeError, DrapeInput, DrapeOptions, DrapeReport, FrameReport, PenGuardReport, PenRuntime,
+    SequenceEvent, SequenceInput, SequenceOptions, SequenceReport, Stages, StagesResult, drape, drape_sequence,
+    pin_targets, read_pins, run_stages, scene_metrics,
 };
 pub use gensim_mesh::{TriMesh, Vec3, read_obj, write_obj};
 pub use gensim_metrics::DrapeMetrics;
 pub use gensim_refine::{RefineConfig, RefineMethod};
-pub use gensim_scene::{FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
+pub use gensim_scene::{BodyFrames, FabricLibrary, GarmentType, Scene, SceneSpec, generate_scene};
 pub use gensim_tensor::pick_device;
