@@ -134,6 +134,34 @@ fn cmu_clips_parse_and_retarget() {
 }
 
 #[test]
+fn cmu_clips_retarget_onto_the_mannequin() {
+    use gensim_scene::{BodyShape, Joint, Mannequin};
+    let c = clip("01_01.bvh");
+    let m = Mannequin::standard().expect("mannequin");
+    let pose = gensim_import::retarget_bvh_on_mannequin(&m.skeleton, &c, 120, gensim_import::clip_floor(&c))
+        .expect("retarget");
+    let joints = m.posed_joints(&BodyShape::default(), &pose).expect("joints");
+    let body = m.body(&BodyShape::default(), &pose).expect("body");
+    let (lo, hi) = body.bounding_box();
+    assert!(lo.y.abs() < 0.2 && (1.2..2.1).contains(&(hi.y - lo.y)), "{lo} {hi}");
+    // Each mapped bone points where the clip's bone points.
+    let (gb, _) = c.global_pose(120).expect("pose");
+    for (j, child) in [(Joint::LHip, Joint::LKnee), (Joint::LKnee, Joint::LAnkle), (Joint::RShoulder, Joint::RElbow)] {
+        let b = c.index_of(gensim_import::anny_bone_of(j)).expect("joint");
+        let d = (joints[child.index()] - joints[j.index()]).normalize();
+        let db = gb[b] * c.rest_direction(b).expect("direction");
+        assert!((d - db).norm() < 1e-6, "{j:?}: {d} vs {db}");
+    }
+    // A clip without one of the mapped joints is refused, naming it.
+    let mut missing = clip("01_01.bvh");
+    if let Some(k) = missing.index_of("LeftLeg") {
+        missing.joints[k].name = "LeftShin".into();
+    }
+    let err = gensim_import::require_cmu_joints(&missing).expect_err("refused").to_string();
+    assert!(err.contains("LeftLeg"), "{err}");
+}
+
+#[test]
 fn anny_scenes_have_garments_outside_the_body_and_round_trip() {
     let m = model();
     let fabrics = FabricLibrary::embedded();
