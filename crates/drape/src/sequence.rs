@@ -203,6 +203,8 @@ pub fn drape_sequence(
             .map_err(|e| at0(e.into()))?;
         let bindings = pin_bindings(&base).map_err(at0)?;
         let shared = Shared { base: &base, template_arap: &template_arap, pin_bindings: &bindings, opts, out };
+        // The draping thread's scene: the template's, its target replaced by each frame's body.
+        let mut scene = base.clone();
         // Each draped frame is written and measured on its own thread while the next drapes.
         let record = &mut record;
         let (rows, failure) = std::thread::scope(|s2| {
@@ -231,7 +233,7 @@ pub fn drape_sequence(
                     None => next_body(i),
                 };
                 let draped = b.and_then(|b| {
-                    drape_frame(&shared, carried.as_ref(), frame, b)
+                    drape_frame(&shared, &mut scene, carried.as_ref(), frame, b)
                         .map_err(|e| DrapeError::Frame { frame, message: chain(&e) })
                 });
                 match draped {
@@ -355,6 +357,7 @@ struct Draped {
 /// template.
 fn drape_frame(
     sh: &Shared<'_>,
+    scene: &mut Scene,
     carried: Option<&Carried>,
     frame: usize,
     body: FrameBody,
@@ -364,16 +367,8 @@ fn drape_frame(
     let mut stage_ms = BTreeMap::new();
     stage_ms.insert("body".to_string(), body.load_ms);
     let FrameBody { mesh, query, .. } = body;
-    // The scene of this frame: the template's, on this frame's body.
-    let scene = Scene {
-        config: sh.base.config.clone(),
-        body_template: sh.base.body_template.clone(),
-        body_target: (*mesh).clone(),
-        garment: sh.base.garment.clone(),
-        fabric: sh.base.fabric,
-        pins: sh.base.pins.clone(),
-        skin: None,
-    };
+    scene.body_target = (*mesh).clone();
+    let scene = &*scene;
     // The farthest any body vertex moved since the previous frame: a cut (a jump larger than
     // CUT_M, such as a clip's reference frame) starts again from the template.
     let motion = carried
@@ -403,7 +398,7 @@ fn drape_frame(
     } else {
         opts.drape.refine.clone()
     };
-    let done = correct_and_refine(&scene, aligned, &query, Some(&targets), &opts.drape, &refine_cfg)?;
+    let done = correct_and_refine(scene, aligned, &query, Some(&targets), &opts.drape, &refine_cfg)?;
     let (mut positions, mut pen_guard) = (done.positions, done.pen_guard);
     stage_ms.extend(done.stage_ms);
     let mut restarted = false;
@@ -414,7 +409,7 @@ fn drape_frame(
         let inside = inside_count(&query, &positions)?;
         if inside as f64 * 100.0 > limit * positions.len() as f64 {
             let again = run_arap_on(sh.template_arap, &mesh, &opts.drape.arap, &query)?.positions;
-            let fresh = correct_and_refine(&scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine)?;
+            let fresh = correct_and_refine(scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine)?;
             if inside_count(&query, &fresh.positions)? < inside {
                 (positions, pen_guard, restarted) = (fresh.positions, fresh.pen_guard, true);
             }

@@ -23,8 +23,7 @@ pub enum AnnyMotion {
 impl AnnyMotion {
     /// Reads frame `frame` of a BVH file.
     pub fn from_bvh_file(path: &Path, frame: usize) -> Result<Self, ImportError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ImportError::Io { path: path.into(), source })?;
-        let clip = Bvh::parse(&text, &path.display().to_string())?;
+        let clip = Bvh::read(path)?;
         if frame >= clip.n_frames() {
             return Err(ImportError::Invalid(format!(
                 "frame {frame} is out of range: {} has {} frames",

@@ -74,6 +74,12 @@ impl<'a> Tokens<'a> {
 }
 
 impl Bvh {
+    /// Reads and parses a BVH file; errors name it.
+    pub fn read(path: &std::path::Path) -> Result<Self, ImportError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ImportError::Io { path: path.into(), source })?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
     pub fn parse(text: &str, file: &str) -> Result<Self, ImportError> {
         let mut t = Tokens::new(text, file);
         t.expect("HIERARCHY")?;

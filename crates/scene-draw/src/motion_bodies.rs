@@ -1,7 +1,7 @@
 use std::path::Path;
 
 use gensim_import::{
-    AnnyBody, Bvh, ImportError, Phenotype, anny_garment, clip_floor, require_cmu_joints, retarget_bvh_above,
+    AnnyBody, Bvh, Phenotype, anny_garment, clip_floor, require_cmu_joints, retarget_bvh_above,
     retarget_bvh_on_mannequin, shared_anny,
 };
 use gensim_mesh::TriMesh;
@@ -74,9 +74,7 @@ pub struct MotionBodies {
 impl MotionBodies {
     /// Reads the clip and checks it has every joint the retarget uses.
     pub fn load(body: BodySource, clip: &Path, range: &FrameRange) -> Result<Self, DrawError> {
-        let text = std::fs::read_to_string(clip)
-            .map_err(|source| DrawError::Import(ImportError::Io { path: clip.into(), source }))?;
-        let clip = Bvh::parse(&text, &clip.display().to_string())?;
+        let clip = Bvh::read(clip)?;
         let frames = range.frames(clip.n_frames())?;
         require_cmu_joints(&clip)
             .map_err(|e| DrawError::Invalid(format!("frame {}: {e}", frames.first().copied().unwrap_or(0))))?;
