@@ -345,6 +345,7 @@ struct Shared<'a> {
 struct Draped {
     frame: usize,
     warm: bool,
+    cut: bool,
     positions: Vec<Vec3>,
     body: Arc<TriMesh>,
     query: Arc<BodyQuery>,
@@ -373,7 +374,8 @@ fn drape_frame(
     // CUT_M, such as a clip's reference frame) starts again from the template.
     let motion = carried
         .map(|prev| prev.body.positions.iter().zip(&mesh.positions).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max));
-    let warm = !opts.independent && motion.is_some_and(|m| m <= CUT_M);
+    let cut = motion.is_some_and(|m| m > CUT_M);
+    let warm = !opts.independent && motion.is_some() && !cut;
     let ta = Instant::now();
     let aligned = match carried {
         Some(prev) if warm => {
@@ -417,7 +419,7 @@ fn drape_frame(
         stage_ms.insert("restart".to_string(), ms(tr));
     }
     stage_ms.insert("drape".to_string(), ms(t));
-    Ok(Draped { frame, warm: warm && !restarted, positions, body: mesh, query, targets, stage_ms, pen_guard })
+    Ok(Draped { frame, warm: warm && !restarted, cut, positions, body: mesh, query, targets, stage_ms, pen_guard })
 }
 
 /// Garment vertices inside the body.
@@ -436,16 +438,16 @@ fn finish_frame(sh: &Shared<'_>, record: &mut Record, d: Draped) -> Result<Frame
     let tm = Instant::now();
     let ctx = MetricContext { fabric: &base.fabric, pins: &base.pins, pin_targets: &d.targets };
     let metrics = drape_metrics(&base.garment, &draped.positions, &d.query, &ctx)?;
-    if record.jitter.is_none() {
-        record.jitter = Some(TemporalJitter::new(&base.garment, &draped.positions, &d.body, &d.query)?);
+    match record.jitter.as_mut() {
+        None => record.jitter = Some(TemporalJitter::new(&base.garment, &draped.positions, &d.body, &d.query)?),
+        Some(j) if d.cut => j.cut(&base.garment, &draped.positions, &d.body, &d.query)?,
+        Some(_) => {}
     }
-    if let Some(j) = record.jitter.as_mut() {
-        j.push(&draped.positions, &d.body);
-    }
+    let jitter_mm = record.jitter.as_mut().and_then(|j| j.push(&draped.positions, &d.body));
     record.garments.push(to_f32(&draped.positions));
     record.bodies.push(to_f32(&d.body.positions));
     stage_ms.insert("metrics".to_string(), ms(tm));
-    Ok(FrameReport { frame: d.frame, warm: d.warm, stage_ms, metrics, pen_guard: d.pen_guard })
+    Ok(FrameReport { frame: d.frame, warm: d.warm, cut: d.cut, jitter_mm, stage_ms, metrics, pen_guard: d.pen_guard })
 }
 
 /// Every `every`-th frame of `animation` in a row, from the front.

@@ -16,6 +16,12 @@ pub struct FrameReport {
     /// Started from the previous frame's drape and kept (else draped from the template: the
     /// first frame, a cut, `--independent`, or a warm drape that left too much inside the body).
     pub warm: bool,
+    /// The body jumped (farther than `CUT_M`) since the previous frame, which is no motion: the
+    /// frame is draped from the template and the jitter starts again.
+    pub cut: bool,
+    /// This frame's jitter term (the second difference centred on the frame before), mm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jitter_mm: Option<f64>,
     /// Milliseconds: body (made, checked and queried ahead on another thread), arap (with
     /// arap_prepare on warm frames), pen, pen_guard, refine, restart (the inside check of a warm
     /// frame and its drape from the template when it fails), drape (the frame's draping), and

@@ -132,6 +132,10 @@ struct Problem<'a> {
 /// Last looks with fresh planes after the iterations (each a query of the body).
 const FINAL_PASSES: usize = 3;
 
+/// The projection lifts a vertex by at most its clearance and this many of a step's largest
+/// moves (see [`Problem::floors`]).
+const MAX_LIFT_STEPS: f64 = 4.0;
+
 /// How far below a vertex the collision plane of a vertex beyond reach lies: no move before the
 /// next refresh brings it within the margin, so its collision term stays zero, as it would
 /// against its closest body point.
@@ -155,16 +159,27 @@ impl Problem<'_> {
 
     /// Per vertex, the least height in front of its collision plane the projection keeps: the
     /// clearance for a vertex that has been in front of its plane at this or an earlier refresh
-    /// (`outside`, updated here: once out, it stays out); `None` for one that has been behind
-    /// its plane since refinement began (inside the body from the start), which the soft
-    /// collision term alone pushes out.
-    fn floors(x: &[Vec3], contacts: &[BodyContact], clearance: f64, outside: &mut [bool]) -> Vec<Option<f64>> {
+    /// (`outside`, updated here) and is now no deeper than `max_lift` behind it; `None` for one
+    /// inside the body since refinement began, or deeper than `max_lift`, which the soft
+    /// collision term alone pushes out. A vertex that deep has not slid through a concave part
+    /// of the body since the last refresh: its closest point has jumped to another part where
+    /// the posed body intersects itself (an arm pressed into the torso), and lifting it there
+    /// stretched the cloth by centimetres at every refresh, raising the energy refinement
+    /// lowers.
+    fn floors(
+        x: &[Vec3],
+        contacts: &[BodyContact],
+        clearance: f64,
+        max_lift: f64,
+        outside: &mut [bool],
+    ) -> Vec<Option<f64>> {
         x.iter()
             .zip(contacts)
             .zip(outside.iter_mut())
             .map(|((x, c), out)| {
-                *out |= (*x - c.point).dot(&c.normal) >= 0.0;
-                out.then_some(clearance)
+                let height = (*x - c.point).dot(&c.normal);
+                *out |= height >= 0.0;
+                (*out && height >= -max_lift).then_some(clearance)
             })
             .collect()
     }
@@ -201,10 +216,17 @@ impl Problem<'_> {
     /// After the iterations: the planes of the last refresh miss where the body is concave (a
     /// vertex sliding along one can enter a thigh), so [`FINAL_PASSES`] looks with fresh planes
     /// put back what went in.
-    fn last_looks(&self, x: &mut [Vec3], reach: f64, clearance: f64, outside: &mut [bool]) -> Result<(), RefineError> {
+    fn last_looks(
+        &self,
+        x: &mut [Vec3],
+        reach: f64,
+        clearance: f64,
+        max_lift: f64,
+        outside: &mut [bool],
+    ) -> Result<(), RefineError> {
         for _ in 0..FINAL_PASSES {
             let contacts = self.contacts(x, reach)?;
-            let floors = Problem::floors(x, &contacts, clearance, outside);
+            let floors = Problem::floors(x, &contacts, clearance, max_lift, outside);
             Problem::project(x, &contacts, &floors);
         }
         Ok(())
@@ -236,12 +258,13 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
     // Where the projection puts a vertex: a third of the collision margin in front of its plane
     // (on the plane itself a vertex lies inside the body wherever the surface is concave).
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
+    let max_lift = clearance + MAX_LIFT_STEPS * 3.2 * 3f64.sqrt() * cfg.step_m.abs();
     let (mut contacts, mut floors) = (Vec::new(), Vec::new());
     let mut outside = vec![false; start.len()];
     for it in 0..cfg.iterations {
         if it % every == 0 {
             contacts = problem.contacts(&x, reach)?;
-            floors = Problem::floors(&x, &contacts, clearance, &mut outside);
+            floors = Problem::floors(&x, &contacts, clearance, max_lift, &mut outside);
         }
         let (_, g) = problem.energy(&x, &contacts);
         let t = (it + 1) as i32;
@@ -258,7 +281,7 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
         }
     }
     if cfg.project_out && cfg.iterations > 0 {
-        problem.last_looks(&mut x, reach, clearance, &mut outside)?;
+        problem.last_looks(&mut x, reach, clearance, max_lift, &mut outside)?;
     }
     Ok(x)
 }
@@ -278,6 +301,7 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
     let every = cfg.contact_every.max(1);
     let reach = 2.0 * max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
+    let max_lift = clearance + MAX_LIFT_STEPS * max_move;
     let mut solve = Preconditioner::new(problem.physics, start, problem.pins, problem.weights)?;
     // Whether the preconditioner was built at the current positions (after a stall it is built
     // again there once before refinement gives up).
@@ -291,7 +315,7 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
     for it in 0..cfg.iterations {
         if it % every == 0 {
             contacts = problem.contacts(&x, reach)?;
-            floors = Problem::floors(&x, &contacts, clearance, &mut outside);
+            floors = Problem::floors(&x, &contacts, clearance, max_lift, &mut outside);
             if cfg.project_out {
                 Problem::project(&mut x, &contacts, &floors);
             }
@@ -383,7 +407,7 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
         (x, f, g) = (xn, fnew, gnew);
     }
     if cfg.project_out && cfg.iterations > 0 {
-        problem.last_looks(&mut x, reach, clearance, &mut outside)?;
+        problem.last_looks(&mut x, reach, clearance, max_lift, &mut outside)?;
     }
     Ok(x)
 }
@@ -404,6 +428,23 @@ fn along_planes(v: &[f64], planes: &[(usize, Vec3)]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floors_hold_what_has_been_outside_unless_it_is_deeper_than_a_lift() {
+        let up = Vec3::new(0.0, 1.0, 0.0);
+        let contacts = vec![BodyContact { point: Vec3::zeros(), normal: up }; 4];
+        // In front; just behind after being in front; far behind after being in front (its
+        // closest point jumped to another part); behind since the start.
+        let x = vec![up * 0.002, up * -0.003, up * -0.05, up * -0.003];
+        let mut outside = vec![false, true, true, false];
+        let floors = Problem::floors(&x, &contacts, 0.001, 0.02, &mut outside);
+        assert_eq!(floors, vec![Some(0.001), Some(0.001), None, None]);
+        assert_eq!(outside, vec![true, true, true, false]);
+        let mut lifted = x.clone();
+        Problem::project(&mut lifted, &contacts, &floors);
+        assert_eq!(lifted[1], up * 0.001);
+        assert_eq!((lifted[2], lifted[3]), (x[2], x[3]));
+    }
 
     #[test]
     fn resting_vertices_pushed_in_lose_their_normal_part_only() {
