@@ -60,6 +60,13 @@ pub struct PenGuardReport {
     pub energy: f64,
 }
 
+impl PenGuardReport {
+    /// The network's correction kept whole: all of it, at every vertex.
+    pub fn kept_whole(&self) -> bool {
+        self.candidate == GuardCandidate::Scaled(1.0) && self.held_vertices == 0
+    }
+}
+
 /// The PEN guard: keeps as much of the network's correction as helps, treating penetration of
 /// the body as the harder constraint and the physics energy as the objective.
 ///

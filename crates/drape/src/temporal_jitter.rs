@@ -71,8 +71,8 @@ mod tests {
             .expect("mesh")
     }
 
-    #[test]
-    fn moving_with_the_body_is_no_jitter_and_flicker_is() {
+    /// A plate body, a triangle of cloth 5 cm above it, and the plate's query.
+    fn patch_over_plate() -> (TriMesh, TriMesh, BodyQuery) {
         let body = plate(0.0);
         let garment = TriMesh::new(
             vec![Vec3::new(0.3, 1.05, 0.3), Vec3::new(0.6, 1.05, 0.3), Vec3::new(0.3, 1.05, 0.6)],
@@ -80,6 +80,12 @@ mod tests {
         )
         .expect("garment");
         let query = BodyQuery::new(&body).expect("query");
+        (body, garment, query)
+    }
+
+    #[test]
+    fn moving_with_the_body_is_no_jitter_and_flicker_is() {
+        let (body, garment, query) = patch_over_plate();
         let mut j = TemporalJitter::new(&garment, &garment.positions, &body, &query).expect("jitter");
         for t in 0..5 {
             let shift = 0.1 * t as f64 * t as f64;
@@ -99,13 +105,7 @@ mod tests {
 
     #[test]
     fn no_second_difference_spans_a_cut() {
-        let body = plate(0.0);
-        let garment = TriMesh::new(
-            vec![Vec3::new(0.3, 1.05, 0.3), Vec3::new(0.6, 1.05, 0.3), Vec3::new(0.3, 1.05, 0.6)],
-            vec![[0, 2, 1]],
-        )
-        .expect("garment");
-        let query = BodyQuery::new(&body).expect("query");
+        let (body, garment, query) = patch_over_plate();
         let mut j = TemporalJitter::new(&garment, &garment.positions, &body, &query).expect("jitter");
         let lifted = |up: f64| -> Vec<Vec3> { garment.positions.iter().map(|p| p + Vec3::y() * up).collect() };
         assert_eq!(j.push(&lifted(0.0), &body), None);

@@ -32,6 +32,9 @@ pub struct EvalConfig {
     pub unguarded: Vec<String>,
     /// K of the `arap+pen+refine` rows (preconditioned L-BFGS, the default refinement).
     pub refine_iters: Vec<usize>,
+    /// K of the `arap+refine` rows: refinement from ARAP without the network, beside the
+    /// `arap+pen+refine` rows of the same K, for what the network is worth.
+    pub arap_refine_iters: Vec<usize>,
     /// K of the `arap+pen+refine adam` rows (refinement by Adam, for comparison).
     pub adam_iters: Vec<usize>,
     /// K of the converged reference (`arap+pen+refine`, L-BFGS, which stops early once no step
@@ -58,7 +61,8 @@ impl Default for EvalConfig {
             methods: ["lbs", "arap", "lbs+pen", "arap+pen"].map(String::from).to_vec(),
             pen_guard: true,
             unguarded: vec!["arap+pen".to_string()],
-            refine_iters: vec![10, 30, 75, 300],
+            refine_iters: vec![10, 30, 75, 100, 300],
+            arap_refine_iters: vec![10, 30, 100],
             adam_iters: vec![100, 1000],
             reference_iters: 2000,
             runs: 3,
@@ -99,7 +103,8 @@ mod tests {
     fn shipped_eval_config_parses_and_typos_fail() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/eval.toml");
         let c = EvalConfig::load(&path).expect("configs/eval.toml");
-        assert_eq!(c.refine_iters, vec![10, 30, 75, 300]);
+        assert_eq!(c.refine_iters, vec![10, 30, 75, 100, 300]);
+        assert_eq!(c.arap_refine_iters, vec![10, 30, 100]);
         assert_eq!(c.adam_iters, vec![100, 1000]);
         assert!(toml::from_str::<EvalConfig>("scenez = 3").is_err());
     }
@@ -126,6 +131,10 @@ pub struct EvalRow {
     pub energy_total: f64,
     /// Mean vertex distance to the converged reference, mm.
     pub distance_mm: f64,
+    /// Share of the scenes on which the PEN guard kept the network's correction whole, %
+    /// (rows with a guarded network only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard_whole_pct: Option<f64>,
     pub scenes: usize,
     /// The same metrics scene by scene (in `eval.json` only), so a mean can be traced to the
     /// scenes that make it.
@@ -174,13 +183,19 @@ pub fn evaluate_methods(
         methods.push((format!("{m} unguarded"), stages, 0, lbfgs, false));
     }
     let refined = Stages::parse("arap+pen+refine")?;
+    let without_pen = Stages::parse("arap+refine")?;
     for &k in &config.refine_iters {
         methods.push((format!("arap+pen+refine K={k}"), refined, k, lbfgs, config.pen_guard));
+    }
+    for &k in &config.arap_refine_iters {
+        methods.push((format!("arap+refine K={k}"), without_pen, k, lbfgs, false));
     }
     for &k in &config.adam_iters {
         methods.push((format!("arap+pen+refine adam K={k}"), refined, k, RefineMethod::Adam, config.pen_guard));
     }
     let mut per: BTreeMap<String, Vec<[f64; 6]>> = BTreeMap::new();
+    // Per guarded row, on how many scenes the guard kept the network's correction whole.
+    let mut whole: BTreeMap<String, usize> = BTreeMap::new();
     let names: Vec<String> = specs.iter().map(|s| s.describe()).collect();
     for (i, spec) in specs.iter().enumerate() {
         progress(&format!("scene {}/{}: {}", i + 1, specs.len(), names[i]));
@@ -198,10 +213,14 @@ pub fn evaluate_methods(
             let runs = if *k >= 1000 { 1 } else { config.runs.max(1) };
             let mut times = Vec::new();
             let mut positions = Vec::new();
-            for _ in 0..runs {
+            for run in 0..runs {
                 let t = Instant::now();
-                positions = run_stages(&scene, &opts(*stages, *k, *method, *guard))?.positions;
+                let result = run_stages(&scene, &opts(*stages, *k, *method, *guard))?;
                 times.push(t.elapsed().as_secs_f64() * 1e3);
+                if run == 0 && let Some(g) = result.pen_guard {
+                    *whole.entry(name.clone()).or_default() += usize::from(g.kept_whole());
+                }
+                positions = result.positions;
             }
             let m = scene_metrics(&scene, &positions)?;
             let d = vertex_distance(&positions, &reference).map(|d| d.mean_mm).unwrap_or(f64::NAN);
@@ -227,6 +246,7 @@ pub fn evaluate_methods(
             collision_pct: mean(3),
             energy_total: mean(4),
             distance_mm: mean(5),
+            guard_whole_pct: whole.get(name).map(|&w| 100.0 * w as f64 / v.len().max(1) as f64),
             scenes: v.len(),
             per_scene: v
                 .iter()
@@ -251,7 +271,8 @@ pub fn eval_table(rows: &[EvalRow], config: &EvalConfig, command: &str) -> Strin
          {} vertices. Run time: median over scenes of each scene's median of {} runs (one run for K ≥ 1000), \
          whole pipeline (ARAP or LBS, network, refinement), this machine's CPU. Metrics: means over scenes. \
          `distance_mm`: mean vertex distance to the converged reference, `arap+pen+refine` (L-BFGS) with K = {} \
-         (it stops early once no step lowers the energy). Refinement rows without `adam`: L-BFGS.\n\nReproduce: `{command}`\n\n",
+         (it stops early once no step lowers the energy). Refinement rows without `adam`: L-BFGS. \
+         `guard whole %`: scenes on which the PEN guard kept the network's correction whole.\n\nReproduce: `{command}`\n\n",
         rows.first().map(|r| r.scenes).unwrap_or(0),
         config.garments.join(", "),
         config.draw.resolutions.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("/"),
@@ -259,12 +280,13 @@ pub fn eval_table(rows: &[EvalRow], config: &EvalConfig, command: &str) -> Strin
         config.reference_iters,
     );
     md.push_str(
-        "| method | median ms | edge error mm | smoothness | collision % | energy total | distance to converged mm |\n",
+        "| method | median ms | edge error mm | smoothness | collision % | energy total | distance to converged mm | guard whole % |\n",
     );
-    md.push_str("|---|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|\n");
     for r in rows {
+        let whole = r.guard_whole_pct.map_or("".to_string(), |w| format!("{w:.0}"));
         md.push_str(&format!(
-            "| {} | {:.1} | {:.3} | {:.1} | {:.2} | {:.3} | {:.2} |\n",
+            "| {} | {:.1} | {:.3} | {:.1} | {:.2} | {:.3} | {:.2} | {whole} |\n",
             r.method, r.median_ms, r.edge_error_mm, r.smoothness, r.collision_pct, r.energy_total, r.distance_mm
         ));
     }
