@@ -21,6 +21,8 @@ pub enum TrainError {
     #[error(transparent)]
     Pen(#[from] gensim_pen::PenError),
     #[error(transparent)]
+    Device(#[from] gensim_tensor::TensorError),
+    #[error(transparent)]
     Draw(#[from] gensim_scene_draw::DrawError),
     #[error("checkpoint {path}: {message}")]
     Checkpoint { path: PathBuf, message: String },

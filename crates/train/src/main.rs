@@ -22,6 +22,9 @@ struct Args {
     /// No progress bars.
     #[arg(long)]
     quiet: bool,
+    /// cpu (burn flex), ndarray, or gpu (burn-wgpu: a build with `--features wgpu`).
+    #[arg(long, default_value = "cpu")]
+    device: String,
     /// Only redraw RUN_DIR/curves.png from RUN_DIR/log.jsonl (no training).
     #[arg(long, value_name = "RUN_DIR")]
     plot: Option<PathBuf>,
@@ -39,7 +42,8 @@ fn main() -> ExitCode {
         if let Some(out) = &args.out {
             config.out_dir = out.clone();
         }
-        let s = train(&config, &TrainOptions { resume: args.resume, quiet: args.quiet })?;
+        let opts = TrainOptions { resume: args.resume, quiet: args.quiet, device: Some(args.device.clone()) };
+        let s = train(&config, &opts)?;
         println!(
             "{}",
             serde_json::json!({

@@ -8,7 +8,7 @@ use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::Device;
 use gensim_pen::{ModelFormat, load_model, save_model};
 use gensim_scene::FabricLibrary;
-use gensim_tensor::cpu_device;
+use gensim_tensor::pick_device;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -32,6 +32,9 @@ pub struct TrainOptions {
     pub resume: bool,
     /// No progress bars.
     pub quiet: bool,
+    /// `cpu` (burn flex), `ndarray` or `gpu` (burn-wgpu, in builds with the `wgpu` feature);
+    /// `None`: cpu. A run may resume on another device.
+    pub device: Option<String>,
 }
 
 /// The outcome of a run.
@@ -54,6 +57,9 @@ pub struct TrainSummary {
 /// Trains the network from `config`; see the crate docs for the files it writes.
 pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, TrainError> {
     let t0 = Instant::now();
+    // The device first: a build without it fails before any file is written.
+    let device_name = opts.device.as_deref().unwrap_or("cpu");
+    let plain: Device = pick_device(device_name)?;
     let out = config.out_dir.clone();
     let ckpt = checkpoint_dir(&out);
     std::fs::create_dir_all(&ckpt).map_err(|source| TrainError::Io { path: ckpt.clone(), source })?;
@@ -92,7 +98,6 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
     let val_set = build_samples(&val_specs, config, &config.model, &fabrics, &tick)?;
     bar.finish_and_clear();
 
-    let plain: Device = cpu_device();
     let device = plain.clone().autodiff();
     // The network's initial weights come from the config's seed, and every epoch's random draws
     // from (seed, epoch), so that a resumed run repeats an uninterrupted one to the bit.
@@ -145,6 +150,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
         order.shuffle(&mut ChaCha8Rng::seed_from_u64(config.seed.wrapping_add(1000 + epoch as u64)));
         let bar = progress(steps_per_epoch, &format!("epoch {}/{}", epoch + 1, o.epochs), opts.quiet);
         let mut means = RunningMeans::default();
+        let (steps_before, ts) = (state.step, Instant::now());
         for chunk in order.chunks(o.batch_size) {
             let refs: Vec<&TrainSample> = chunk.iter().map(|&i| &train_set[i]).collect();
             let batch = LossBatch::new(&refs, &device)?;
@@ -194,6 +200,9 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
             bar.inc(1);
         }
         bar.finish_and_clear();
+        // Optimiser steps a second on this device (the validation pass and the checkpoint not
+        // included).
+        let steps_per_s = (state.step - steps_before) as f64 / ts.elapsed().as_secs_f64().max(1e-9);
         let val = evaluate(Some(&model.valid()), &val_set, o.batch_size, weights, &plain)?;
         val_pen = Some(val);
         let train_means = means.means();
@@ -201,11 +210,12 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
             &mut log,
             &log_path,
             json!({"kind": "epoch", "epoch": epoch, "step": state.step, "lr": lr, "seconds": te.elapsed().as_secs_f64(),
+                   "device": device_name, "steps_per_s": steps_per_s,
                    "train": train_means, "val": val, "val_arap": val_arap}),
         )?;
         if !opts.quiet {
             eprintln!(
-                "epoch {:>3}/{}: train {:.4}  val {:.4}  (val ARAP alone {:.4})  {:.0} s",
+                "epoch {:>3}/{}: train {:.4}  val {:.4}  (val ARAP alone {:.4})  {:.0} s, {steps_per_s:.2} steps/s on {device_name}",
                 epoch + 1,
                 o.epochs,
                 train_means.total,

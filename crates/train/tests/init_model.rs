@@ -1,27 +1,9 @@
 //! A run can start from a model file's weights (fine-tuning); a model of another network
 //! config, or a missing file, is refused with a readable error.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
-use gensim_train::TrainConfig;
-
-fn smoke(dir: &Path, name: &str, edit: impl FnOnce(&mut TrainConfig)) -> std::path::PathBuf {
-    let smoke = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/smoke.toml");
-    let mut c = TrainConfig::load(&smoke).expect("smoke config");
-    c.out_dir = dir.join(name);
-    c.data.cache_dir = dir.join("cache");
-    c.data.train_samples = 4;
-    c.optim.epochs = 1;
-    edit(&mut c);
-    let path = dir.join(format!("{name}.toml"));
-    std::fs::write(&path, c.to_toml()).expect("write config");
-    path
-}
-
-fn run(cfg: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_train")).arg("--config").arg(cfg).arg("--quiet").output().expect("train runs")
-}
+use common::{run, smoke};
 
 #[test]
 fn fine_tuning_starts_from_a_model_file_of_the_same_network() {
