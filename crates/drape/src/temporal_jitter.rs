@@ -28,7 +28,13 @@ impl TemporalJitter {
 
     /// Starts again at a cut: binds every vertex of this frame's drape to its body, which
     /// [`push`](Self::push) then adds as the first frame after the cut.
-    pub fn cut(&mut self, garment: &TriMesh, draped: &[Vec3], body: &TriMesh, query: &BodyQuery) -> Result<(), DrapeError> {
+    pub fn cut(
+        &mut self,
+        garment: &TriMesh,
+        draped: &[Vec3],
+        body: &TriMesh,
+        query: &BodyQuery,
+    ) -> Result<(), DrapeError> {
         let fresh = Self::new(garment, draped, body, query)?;
         self.bindings = fresh.bindings;
         self.previous.clear();
@@ -119,8 +125,10 @@ mod tests {
         assert!(j.mean_mm().expect("frames") < 1e-9, "{:?}", j.mean_mm());
         // Without the cut the jump is two terms of 500 mm and 1,000 mm.
         let mut k = TemporalJitter::new(&garment, &garment.positions, &body, &query).expect("jitter");
-        let terms: Vec<Option<f64>> =
-            [0.0, 0.0, 0.5, 0.5].iter().map(|&up| k.push(&lifted(up), &body)).collect();
-        assert!((terms[2].expect("term") - 500.0).abs() < 1e-6 && (terms[3].expect("term") - 500.0).abs() < 1e-6, "{terms:?}");
+        let terms: Vec<Option<f64>> = [0.0, 0.0, 0.5, 0.5].iter().map(|&up| k.push(&lifted(up), &body)).collect();
+        assert!(
+            (terms[2].expect("term") - 500.0).abs() < 1e-6 && (terms[3].expect("term") - 500.0).abs() < 1e-6,
+            "{terms:?}"
+        );
     }
 }

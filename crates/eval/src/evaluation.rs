@@ -217,7 +217,9 @@ pub fn evaluate_methods(
                 let t = Instant::now();
                 let result = run_stages(&scene, &opts(*stages, *k, *method, *guard))?;
                 times.push(t.elapsed().as_secs_f64() * 1e3);
-                if run == 0 && let Some(g) = result.pen_guard {
+                if run == 0
+                    && let Some(g) = result.pen_guard
+                {
                     *whole.entry(name.clone()).or_default() += usize::from(g.kept_whole());
                 }
                 positions = result.positions;
