@@ -123,7 +123,7 @@ mod tests {
             j.push(&lifted(0.5), &body);
         }
         assert!(j.mean_mm().expect("frames") < 1e-9, "{:?}", j.mean_mm());
-        // Without the cut the jump is two terms of 500 mm and 1,000 mm.
+        // Without the cut the jump is two terms of 500 mm.
         let mut k = TemporalJitter::new(&garment, &garment.positions, &body, &query).expect("jitter");
         let terms: Vec<Option<f64>> = [0.0, 0.0, 0.5, 0.5].iter().map(|&up| k.push(&lifted(up), &body)).collect();
         assert!(
