@@ -4,22 +4,16 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-fn gensim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gensim")).args(args).output().expect("gensim runs")
-}
-
-fn ok(out: &Output) -> String {
-    assert!(out.status.success(), "failed: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
 /// Two generated scenes and a manifest of 40 jobs over them (scene folders and loose files,
 /// four fabrics, several K); job 8 names a missing scene and job 24 lacks its target body.
+mod common;
+use common::{gensim, ok};
+
 fn manifest(dir: &Path) -> PathBuf {
     for (name, garment, pose) in [("skirt", "skirt-short", "walk"), ("top", "top", "sit")] {
         let out = dir.join(name);

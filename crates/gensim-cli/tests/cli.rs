@@ -1,11 +1,10 @@
 //! The `gensim` binary as a user meets it: help, scenes, drapes, and clear errors on bad input.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn gensim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gensim")).args(args).output().expect("gensim runs")
-}
+mod common;
+use common::gensim;
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("gensim-cli-{}-{name}", std::process::id()));

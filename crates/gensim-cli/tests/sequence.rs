@@ -6,23 +6,12 @@
 //! gltf-validator; `GENSIM_BPY_PYTHON`: a Python with bpy).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use serde_json::Value;
 
-fn gensim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gensim")).args(args).output().expect("gensim runs")
-}
-
-fn ok(out: &Output) -> String {
-    assert!(out.status.success(), "failed: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn failed(out: &Output) -> String {
-    assert!(!out.status.success(), "should have failed: {}", String::from_utf8_lossy(&out.stdout));
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+mod common;
+use common::{failed, gensim, ok};
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
