@@ -13,6 +13,7 @@
 //! carries its own config.
 
 mod atomic_file;
+mod coarse_graph;
 mod displacement;
 mod error;
 mod message_passing;
@@ -26,12 +27,13 @@ mod point_sampling;
 mod sample_features;
 
 pub use atomic_file::{replace_durably, temp_path};
-pub use displacement::{Displacement, displacement};
+pub use coarse_graph::{COARSE_EDGE_FEATURES, CoarseGraph};
+pub use displacement::{Displacement, DisplacementForm, displacement, linear_displacement, world_displacement};
 pub use error::PenError;
 pub use message_passing::MessagePassing;
 pub use mlp::Mlp;
 pub use model_file::{CONFIG_KEY, ModelFormat, load_model, load_model_static, save_model};
-pub use pen_batch::{GroupTensors, PenBatch};
+pub use pen_batch::{CoarseTensors, GroupTensors, PenBatch};
 pub use pen_config::PenConfig;
 pub use pen_model::{PenModel, PenOutput};
 pub use point_net::PointNetEncoder;

@@ -1,6 +1,8 @@
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
-use crate::{EDGE_FEATURES, GROUP_FEATURES, NODE_FEATURES, PenError, PointGroups, SampleFeatures};
+use crate::{
+    COARSE_EDGE_FEATURES, EDGE_FEATURES, GROUP_FEATURES, NODE_FEATURES, PenError, PointGroups, SampleFeatures,
+};
 
 /// A batch of samples as one disjoint graph on a device. Vertex `v` of sample `s` is row
 /// `offsets[s] + v`. Shapes: N vertices, E edges, S centres, K group size, k interpolation.
@@ -21,6 +23,23 @@ pub struct PenBatch {
     pub tangent2: Tensor<2>,
     pub garment_points: GroupTensors,
     pub body_points: GroupTensors,
+    /// The coarse graph over the garment centres (rows of `garment_points.centres`), when every
+    /// sample has one.
+    pub coarse: Option<CoarseTensors>,
+}
+
+/// The coarse graph of a batch. Shapes: S centres, Ec coarse edges, N vertices, k
+/// interpolation neighbours (the garment encoder's).
+#[derive(Debug, Clone)]
+pub struct CoarseTensors {
+    /// [Ec] end points (batch-global centre rows), [Ec, COARSE_EDGE_FEATURES], [S, 1] 1/degree.
+    pub edge_a: Tensor<1, Int>,
+    pub edge_b: Tensor<1, Int>,
+    pub edge: Tensor<2>,
+    pub inv_degree: Tensor<2>,
+    /// [N·k] the vertex of each interpolation row and [N·k, 1] its weight in its centre's mean.
+    pub pool_vertex: Tensor<1, Int>,
+    pub pool_weight: Tensor<2>,
 }
 
 /// One encoder's inputs for the whole batch.
@@ -75,7 +94,36 @@ impl PenBatch {
             tangent2: float2(t2, [n, 3], device),
             garment_points: GroupTensors::new(samples.iter().map(|s| &s.garment_points), n, device)?,
             body_points: GroupTensors::new(samples.iter().map(|s| &s.body_points), n, device)?,
+            coarse: CoarseTensors::new(samples, device),
             offsets,
+        })
+    }
+}
+
+impl CoarseTensors {
+    fn new(samples: &[&SampleFeatures], device: &Device) -> Option<Self> {
+        let (mut ea, mut eb, mut edge, mut inv, mut pv, mut pw) = (vec![], vec![], vec![], vec![], vec![], vec![]);
+        let (mut s_total, mut n_total) = (0u32, 0u32);
+        for s in samples {
+            let c = s.coarse.as_ref()?;
+            ea.extend(c.edge_a.iter().map(|&a| a + s_total));
+            eb.extend(c.edge_b.iter().map(|&b| b + s_total));
+            edge.extend_from_slice(&c.edge);
+            inv.extend_from_slice(&c.inv_degree);
+            let k = s.garment_points.interp_k as u32;
+            pv.extend((0..c.pool_weight.len() as u32).map(|r| n_total + r / k));
+            pw.extend_from_slice(&c.pool_weight);
+            s_total += c.n_nodes as u32;
+            n_total += s.n_vertices as u32;
+        }
+        let (ne, rows, s) = (ea.len(), pw.len(), s_total as usize);
+        Some(Self {
+            edge_a: gensim_tensor::ints(&ea, device),
+            edge_b: gensim_tensor::ints(&eb, device),
+            edge: float2(edge, [ne, COARSE_EDGE_FEATURES], device),
+            inv_degree: float2(inv, [s, 1], device),
+            pool_vertex: gensim_tensor::ints(&pv, device),
+            pool_weight: float2(pw, [rows, 1], device),
         })
     }
 }

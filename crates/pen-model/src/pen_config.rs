@@ -3,7 +3,7 @@ use std::path::Path;
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
-use crate::{PenError, PenModel};
+use crate::{DisplacementForm, PenError, PenModel};
 
 /// Sizes of the physics enforcing network. Every field has a default; unknown keys are an
 /// error. The defaults give about 110k parameters (≈ 0.45 MB in f32, under GenSim's 1 MB).
@@ -34,6 +34,13 @@ pub struct PenConfig {
     /// displacement with its 1-ring, then the inward normal component removed again (0 = the
     /// decoder's displacement as is).
     pub output_smoothing: usize,
+    /// Message-passing steps on the coarse graph of the garment encoder's centres
+    /// ([`crate::CoarseGraph`]), between the encoders and the L steps on the mesh (0 = none).
+    pub coarse_steps: usize,
+    /// Neighbours of each centre in the coarse graph.
+    pub coarse_k: usize,
+    /// How the decoder's outputs become the displacement (`softplus` or `linear`).
+    pub displacement: DisplacementForm,
 }
 
 impl Default for PenConfig {
@@ -50,6 +57,9 @@ impl Default for PenConfig {
             displacement_scale_m: 0.01,
             max_displacement_m: 0.15,
             output_smoothing: 0,
+            coarse_steps: 0,
+            coarse_k: 6,
+            displacement: DisplacementForm::Softplus,
         }
     }
 }

@@ -1,8 +1,10 @@
-use burn::module::Module;
+use burn::module::{Module, Param};
 use burn::tensor::{Device, IndexingUpdateOp, Tensor};
 
-use crate::displacement::{Displacement, displacement};
-use crate::{EDGE_FEATURES, MessagePassing, Mlp, NODE_FEATURES, PenBatch, PenConfig, PointNetEncoder};
+use crate::displacement::{Displacement, DisplacementForm, displacement, linear_displacement, world_displacement};
+use crate::{
+    COARSE_EDGE_FEATURES, EDGE_FEATURES, MessagePassing, Mlp, NODE_FEATURES, PenBatch, PenConfig, PointNetEncoder,
+};
 
 /// The physics enforcing network: PointNet++ encoders of the aligned garment and of the body
 /// near it, node and edge encoders to the latent width, L message-passing steps and the
@@ -14,12 +16,18 @@ pub struct PenModel {
     pub node_encoder: Mlp,
     pub edge_encoder: Mlp,
     pub steps: Vec<MessagePassing>,
+    /// The coarse level: its edge encoder (none without coarse steps) and its steps.
+    pub coarse_edge_encoder: Vec<Mlp>,
+    pub coarse_steps: Vec<MessagePassing>,
     pub decoder: Mlp,
     /// s and w_max of the magnitude (not trained).
     pub displacement_scale_m: f64,
     pub max_displacement_m: f64,
     /// Passes of the displacement low-pass filter (not trained).
     pub output_smoothing: usize,
+    /// The decoder's output form: 0 softplus, 1 linear, 2 world ([`DisplacementForm`]; not
+    /// trained).
+    pub decoder_form: usize,
 }
 
 /// What a forward pass returns.
@@ -39,10 +47,29 @@ impl PenModel {
             node_encoder: Mlp::new(NODE_FEATURES + 2 * p, h, h, device),
             edge_encoder: Mlp::new(EDGE_FEATURES, h, h, device),
             steps: (0..c.message_steps).map(|_| MessagePassing::new(h, device)).collect(),
-            decoder: Mlp::new(h, h, 4, device),
+            coarse_edge_encoder: (c.coarse_steps > 0)
+                .then(|| Mlp::new(COARSE_EDGE_FEATURES, h, h, device))
+                .into_iter()
+                .collect(),
+            coarse_steps: (0..c.coarse_steps).map(|_| MessagePassing::new(h, device)).collect(),
+            decoder: {
+                let mut d = Mlp::new(h, h, c.displacement.outputs(), device);
+                if c.displacement != DisplacementForm::Softplus {
+                    // A fresh linear decoder returns the aligned input: training starts there.
+                    let out = c.displacement.outputs();
+                    d.second.weight = Param::from_tensor(Tensor::zeros([h, out], device));
+                    d.second.bias = Some(Param::from_tensor(Tensor::zeros([out], device)));
+                }
+                d
+            },
             displacement_scale_m: c.displacement_scale_m,
             max_displacement_m: c.max_displacement_m,
             output_smoothing: c.output_smoothing,
+            decoder_form: match c.displacement {
+                DisplacementForm::Softplus => 0,
+                DisplacementForm::Linear => 1,
+                DisplacementForm::World => 2,
+            },
         }
     }
 
@@ -58,11 +85,17 @@ impl PenModel {
     /// The whole network. Shapes: see [`PenBatch`]; returns positions [N, 3].
     pub fn forward(&self, batch: &PenBatch) -> PenOutput {
         let (mut nodes, mut edges) = self.encode(batch);
+        nodes = self.coarse_pass(nodes, batch);
         for step in &self.steps {
             (edges, nodes) = step.forward(edges, nodes, &batch.edge_a, &batch.edge_b, &batch.inv_degree);
         }
-        let raw = self.decoder.forward(nodes); // [N, 4]
-        let d = displacement(
+        let raw = self.decoder.forward(nodes); // [N, 4] or [N, 3]
+        let decode = match self.decoder_form {
+            1 => linear_displacement,
+            2 => world_displacement,
+            _ => displacement,
+        };
+        let d = decode(
             raw,
             &batch.normal,
             &batch.tangent1,
@@ -89,6 +122,35 @@ impl PenModel {
         let dn = (delta.clone() * batch.normal.clone()).sum_dim(1).clamp_max(0.0); // [N, 1]
         delta = delta - batch.normal.clone() * dn;
         PenOutput { positions: batch.aligned.clone() + delta, displacement: d }
+    }
+
+    /// The coarse level: vertex latents pooled into the garment centres (weighted means over
+    /// the vertices that interpolate from each), the coarse steps there, and the result read
+    /// back through the interpolation weights and added. Without coarse steps (or a batch
+    /// without the coarse graph) `nodes` is returned as is.
+    ///
+    /// # Shapes
+    /// `nodes` [N, H] → pooled [S, H] → coarse steps [S, H] → gathered [N, k, H] → [N, H].
+    fn coarse_pass(&self, nodes: Tensor<2>, batch: &PenBatch) -> Tensor<2> {
+        let (Some(encoder), Some(c)) = (self.coarse_edge_encoder.first(), batch.coarse.as_ref()) else { return nodes };
+        if self.coarse_steps.is_empty() {
+            return nodes;
+        }
+        let g = &batch.garment_points;
+        let [n, h] = nodes.dims();
+        let rows = nodes.clone().select(0, c.pool_vertex.clone()) * c.pool_weight.clone(); // [N·k, H]
+        let mut coarse = Tensor::zeros([g.n_centres, h], &nodes.device()).select_assign(
+            0,
+            g.interp_index.clone(),
+            rows,
+            IndexingUpdateOp::Add,
+        ); // [S, H]
+        let mut coarse_edges = encoder.forward(c.edge.clone()); // [Ec, H]
+        for step in &self.coarse_steps {
+            (coarse_edges, coarse) = step.forward(coarse_edges, coarse, &c.edge_a, &c.edge_b, &c.inv_degree);
+        }
+        let gathered = coarse.select(0, g.interp_index.clone()).reshape([n, g.interp_k, h]); // [N, k, H]
+        nodes + (gathered * g.interp_weight.clone()).sum_dim(1).reshape([n, h])
     }
 
     /// Number of trained scalars.

@@ -2,7 +2,7 @@ use gensim_mesh::{BodyQuery, Topology, TriMesh, Vec3, vertex_areas, vertex_norma
 use gensim_scene::Fabric;
 
 use crate::point_sampling::{farthest_point_sampling, interpolation_weights, k_nearest};
-use crate::{PenConfig, PenError};
+use crate::{CoarseGraph, PenConfig, PenError};
 
 /// The fabrics of `configs/fabrics.toml`, in the order of the one-hot node feature. Any other
 /// fabric gets a zero one-hot and is described by its continuous parameters alone.
@@ -72,6 +72,8 @@ pub struct SampleFeatures {
     pub contact_faces: Vec<u32>,
     pub garment_points: PointGroups,
     pub body_points: PointGroups,
+    /// The coarse graph over the garment's centres (when the network has coarse steps).
+    pub coarse: Option<CoarseGraph>,
 }
 
 /// Inputs of one PointNet++ encoder: S centres with K grouped points each, and for every garment
@@ -196,7 +198,9 @@ impl SampleFeatures {
                 PointGroups::new(&pts, &nrm, s.aligned, &centroid, config.body_centres, config)
             }
         };
+        let coarse = (config.coarse_steps > 0).then(|| CoarseGraph::new(&garment_points, config.coarse_k.max(1)));
         Ok(Self {
+            coarse,
             n_vertices: n,
             node,
             edge_a,

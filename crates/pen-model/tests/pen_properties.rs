@@ -9,8 +9,8 @@ use burn::tensor::{Device, Tensor, TensorData};
 use common::{Scene, small_config};
 use gensim_mesh::{TriMesh, Vec3};
 use gensim_pen::{
-    ModelFormat, PenBatch, PenConfig, PenError, PenModel, PenSample, SampleFeatures, displacement, load_model,
-    save_model,
+    DisplacementForm, ModelFormat, PenBatch, PenConfig, PenError, PenModel, PenSample, SampleFeatures, displacement,
+    linear_displacement, load_model, save_model, world_displacement,
 };
 use gensim_tensor::{cpu_device, ndarray_device, to_vec};
 
@@ -84,12 +84,56 @@ fn directions_never_point_into_the_body() {
         t2.extend([b.x as f32, b.y as f32, b.z as f32]);
     }
     let t = |v: Vec<f32>, c: usize| Tensor::<2>::from_data(TensorData::new(v, [n, c]), &device);
-    let disp = displacement(t(raw, 4), &t(normal.clone(), 3), &t(t1, 3), &t(t2, 3), 0.01, 0.15);
-    let d = to_vec(disp.direction);
-    for i in 0..n {
-        let dn: f64 = (0..3).map(|k| d[3 * i + k] * normal[3 * i + k] as f64).sum();
-        assert!(dn >= -1e-6, "extreme raw {i}: d·n = {dn}");
-        assert!(d[3 * i..3 * i + 3].iter().all(|v| v.is_finite()));
+    let raw3: Vec<f32> = raw.chunks(4).flat_map(|r| [r[0], r[1], r[2]]).collect();
+    let (nt, t1t, t2t) = (t(normal.clone(), 3), t(t1, 3), t(t2, 3));
+    for (form, disp) in [
+        ("softplus", displacement(t(raw, 4), &nt, &t1t, &t2t, 0.01, 0.15)),
+        ("linear", linear_displacement(t(raw3.clone(), 3), &nt, &t1t, &t2t, 0.05, 0.15)),
+        ("world", world_displacement(t(raw3, 3), &nt, &t1t, &t2t, 0.05, 0.15)),
+    ] {
+        let d = to_vec(disp.direction);
+        let w = to_vec(disp.magnitude);
+        for i in 0..n {
+            let dn: f64 = (0..3).map(|k| d[3 * i + k] * normal[3 * i + k] as f64).sum();
+            assert!(dn >= -1e-6, "{form}, extreme raw {i}: d·n = {dn}");
+            assert!(d[3 * i..3 * i + 3].iter().all(|v| v.is_finite()));
+            assert!(w[i] >= 0.0 && w[i] <= 0.15 + 1e-7, "{form}: w = {}", w[i]);
+        }
+    }
+}
+
+/// A fresh linear or world decoder starts at the aligned input (to a few micrometres), and its
+/// displacement is linear in the tangent outputs: no flat tail to start from.
+#[test]
+fn a_fresh_linear_decoder_starts_at_the_aligned_input() {
+    let device = cpu_device();
+    let config = PenConfig { displacement: DisplacementForm::World, displacement_scale_m: 0.05, ..small_config() };
+    let (x, _, _) = forward(&config.init(&device), &Scene::new(6, 24).features(&config), &device);
+    for (i, p) in Scene::new(6, 24).aligned.iter().enumerate() {
+        assert!((0..3).all(|k| (x[3 * i + k] - p[k]).abs() < 1e-6), "world form, vertex {i}");
+    }
+    // The world form drops the inward part: straight into the body leaves nothing.
+    let t = |v: Vec<f32>| Tensor::<2>::from_data(TensorData::new(v, [1, 3]), &device);
+    let (n, t1, t2) = (t(vec![0.0, 0.0, 1.0]), t(vec![1.0, 0.0, 0.0]), t(vec![0.0, 1.0, 0.0]));
+    let inward = world_displacement(t(vec![0.0, 0.0, -2.0]), &n, &t1, &t2, 0.05, 0.15);
+    assert!(to_vec(inward.magnitude)[0] < 1e-6);
+    let slanted = world_displacement(t(vec![1.0, 0.0, -2.0]), &n, &t1, &t2, 0.05, 0.15);
+    assert!((to_vec(slanted.magnitude)[0] - 0.05).abs() < 1e-6);
+    let config = PenConfig { displacement: DisplacementForm::Linear, displacement_scale_m: 0.05, ..small_config() };
+    let scene = Scene::new(6, 24);
+    let f = scene.features(&config);
+    let model = config.init(&device);
+    let (x, w, _) = forward(&model, &f, &device);
+    assert!(w.iter().all(|&w| w < 1e-5), "largest w {:?}", w.iter().copied().fold(0.0, f64::max));
+    for (i, p) in scene.aligned.iter().enumerate() {
+        assert!((0..3).all(|k| (x[3 * i + k] - p[k]).abs() < 1e-5), "vertex {i}");
+    }
+    let t = |v: Vec<f32>| Tensor::<2>::from_data(TensorData::new(v, [1, 3]), &device);
+    let frame = (t(vec![0.0, 0.0, 1.0]), t(vec![1.0, 0.0, 0.0]), t(vec![0.0, 1.0, 0.0]));
+    for b1 in [0.1f32, 0.2, 0.4] {
+        let disp = linear_displacement(t(vec![b1, 0.0, -1.0]), &frame.0, &frame.1, &frame.2, 0.05, 0.15);
+        let w = to_vec(disp.magnitude)[0];
+        assert!((w - 0.05 * b1 as f64).abs() < 1e-6, "b1 {b1}: w {w}");
     }
 }
 
@@ -109,8 +153,12 @@ fn permuted(scene: &Scene, perm: &[usize]) -> (TriMesh, Vec<Vec3>, Vec<u32>) {
 
 #[test]
 fn permuting_the_garment_permutes_the_output() {
+    permutation_equivariance(small_config());
+    permutation_equivariance(PenConfig { coarse_steps: 2, coarse_k: 4, ..small_config() });
+}
+
+fn permutation_equivariance(config: PenConfig) {
     let device = cpu_device();
-    let config = small_config();
     let scene = Scene::new(6, 24);
     let model = config.init(&device);
     let (x, _, _) = forward(&model, &scene.features(&config), &device);
@@ -132,6 +180,53 @@ fn permuting_the_garment_permutes_the_output() {
     }
 }
 
+/// Changing one vertex's node features changes the displacement more than L rings away only
+/// through the coarse level.
+#[test]
+fn coarse_steps_reach_beyond_the_mesh_steps() {
+    let device = cpu_device();
+    let scene = Scene::new(6, 24);
+    for (coarse_steps, reaches) in [(0, false), (4, true)] {
+        let config = PenConfig { coarse_steps, coarse_k: 6, ..small_config() };
+        let model = config.init(&device);
+        let f = scene.features(&config);
+        assert_eq!(f.coarse.is_some(), coarse_steps > 0);
+        // Rings around vertex 0 (breadth-first over the mesh edges).
+        let n = f.n_vertices;
+        let mut ring = vec![usize::MAX; n];
+        ring[0] = 0;
+        let mut frontier = vec![0usize];
+        while !frontier.is_empty() {
+            let mut next = Vec::new();
+            for (&a, &b) in f.edge_a.iter().zip(&f.edge_b) {
+                for (u, v) in [(a as usize, b as usize), (b as usize, a as usize)] {
+                    if frontier.contains(&u) && ring[v] == usize::MAX {
+                        ring[v] = ring[u] + 1;
+                        next.push(v);
+                    }
+                }
+            }
+            frontier = next;
+        }
+        let mut g = f.clone();
+        for v in &mut g.node[..gensim_pen::NODE_FEATURES] {
+            *v += 1.0;
+        }
+        // The displacement itself: added to metre-sized positions, f32 would round it away.
+        let (_, wx, dx) = forward(&model, &f, &device);
+        let (_, wy, dy) = forward(&model, &g, &device);
+        let changed = |i: usize| wx[i] != wy[i] || (0..3).any(|k| dx[3 * i + k] != dy[3 * i + k]);
+        let beyond: Vec<usize> = (0..n).filter(|&i| ring[i] != usize::MAX && ring[i] > config.message_steps).collect();
+        assert!(beyond.len() > n / 2, "the test scene is too small");
+        let reached = beyond.iter().filter(|&&i| changed(i)).count();
+        if reaches {
+            assert!(reached * 2 > beyond.len(), "coarse steps {coarse_steps}: {reached} of {} reached", beyond.len());
+        } else {
+            assert_eq!(reached, 0, "without coarse steps the mesh steps reach {} rings only", config.message_steps);
+        }
+    }
+}
+
 fn gcd(a: usize, b: usize) -> usize {
     if b == 0 { a } else { gcd(b, a % b) }
 }
@@ -139,7 +234,7 @@ fn gcd(a: usize, b: usize) -> usize {
 #[test]
 fn model_files_round_trip_exactly_in_both_formats() {
     let device = cpu_device();
-    let config = PenConfig { message_steps: 1, ..small_config() };
+    let config = PenConfig { message_steps: 1, coarse_steps: 1, ..small_config() };
     let scene = Scene::new(4, 16);
     let f = scene.features(&config);
     let model = config.init(&device);

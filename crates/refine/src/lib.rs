@@ -11,4 +11,4 @@ mod refine;
 
 pub use error::RefineError;
 pub use preconditioner::Preconditioner;
-pub use refine::{DEFAULT_ITERATIONS, RefineConfig, RefineMethod, refine, refinement_weights};
+pub use refine::{DEFAULT_ITERATIONS, RefineConfig, RefineMethod, refine, refine_garment, refinement_weights};

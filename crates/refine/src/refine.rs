@@ -1,6 +1,6 @@
-use gensim_mesh::{BodyQuery, Vec3};
+use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_physics::{BodyContact, EnergyInput, GarmentPhysics, LossWeights};
-use gensim_scene::Scene;
+use gensim_scene::{Fabric, Scene};
 
 use crate::RefineError;
 use crate::lbfgs::{Lbfgs, dot};
@@ -99,17 +99,30 @@ pub fn refine(
     body: &BodyQuery,
     cfg: &RefineConfig,
 ) -> Result<Vec<Vec3>, RefineError> {
-    if start.len() != scene.garment.n_vertices() || pin_targets.len() != scene.pins.len() {
+    refine_garment(&scene.garment, &scene.fabric, &scene.pins, start, pin_targets, body, cfg)
+}
+
+/// [`refine`] of a garment given by its template, fabric and pins rather than a whole scene.
+pub fn refine_garment(
+    garment: &TriMesh,
+    fabric: &Fabric,
+    pins: &[u32],
+    start: &[Vec3],
+    pin_targets: &[Vec3],
+    body: &BodyQuery,
+    cfg: &RefineConfig,
+) -> Result<Vec<Vec3>, RefineError> {
+    if start.len() != garment.n_vertices() || pin_targets.len() != pins.len() {
         return Err(RefineError::Invalid(format!(
             "refinement got {} positions and {} pin targets for a garment of {} vertices and {} pins",
             start.len(),
             pin_targets.len(),
-            scene.garment.n_vertices(),
-            scene.pins.len()
+            garment.n_vertices(),
+            pins.len()
         )));
     }
-    let physics = GarmentPhysics::new(&scene.garment, &scene.fabric);
-    let problem = Problem { physics: &physics, pins: &scene.pins, pin_targets, body, weights: &cfg.weights };
+    let physics = GarmentPhysics::new(garment, fabric);
+    let problem = Problem { physics: &physics, pins, pin_targets, body, weights: &cfg.weights };
     let out = match cfg.method {
         RefineMethod::Adam => refine_adam(&problem, start, cfg)?,
         RefineMethod::Lbfgs => refine_lbfgs(&problem, start, cfg)?,

@@ -4,6 +4,7 @@ use std::sync::Arc;
 use gensim_arap::{bind_to_body, place_bindings, prepare_arap, run_arap};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_pen::{PenConfig, PenSample, SampleFeatures};
+use gensim_refine::{RefineConfig, refine_garment};
 use gensim_scene::{Fabric, FabricLibrary};
 use gensim_scene_draw::{BodySource, GarmentStore, SampleSpec, SpecGeometry, Split};
 use rayon::prelude::*;
@@ -14,6 +15,8 @@ use crate::{ArapCache, CacheKey, TrainConfig, TrainError};
 /// same inputs and config (the key hashes only those), so stale entries are not reused.
 /// "contact-1": body contact in motion-aware ARAP (2026-12-15).
 const ARAP_CACHE_VERSION: &str = "contact-1";
+/// Part of every minimiser's cache key, beside its ARAP key, the energy's weights and K.
+const MINIMISER_CACHE_VERSION: &str = "minimiser-1";
 
 /// One training or validation scene, with everything the network and the losses need.
 #[derive(Debug, Clone)]
@@ -27,6 +30,8 @@ pub struct TrainSample {
     /// Pins carried by the body onto the target body.
     pub pin_targets: Vec<Vec3>,
     pub features: SampleFeatures,
+    /// The energy's minimiser reached by refinement from `aligned` (when `[target]` is on).
+    pub target: Option<Vec<Vec3>>,
 }
 
 /// Draws the specs of a split: the training garments for training, the held-out types for
@@ -84,6 +89,28 @@ pub fn build_samples(
             let bindings = bind_to_body(&g.mesh, &g.pins, &template, &template_queries[&spec.body])?;
             let pin_targets = place_bindings(&bindings, &body.positions, &body.faces);
             let query = BodyQuery::new(&body)?;
+            query.prepare_far_queries();
+            let target = (config.target.weight > 0.0)
+                .then(|| {
+                    let key = CacheKey::new()
+                        .text(&key)
+                        .text(MINIMISER_CACHE_VERSION)
+                        .text(&toml::to_string(&config.loss).unwrap_or_default())
+                        .indices([config.target.refine_iters as u32])
+                        .finish();
+                    if let Some(t) = cache.get(&key, g.mesh.n_vertices()) {
+                        return Ok::<_, TrainError>(t);
+                    }
+                    let cfg = RefineConfig {
+                        iterations: config.target.refine_iters,
+                        weights: config.loss,
+                        ..RefineConfig::default()
+                    };
+                    let t = refine_garment(&g.mesh, &fabric, &g.pins, &aligned, &pin_targets, &query, &cfg)?;
+                    let _ = cache.put(&key, &t);
+                    Ok(t)
+                })
+                .transpose()?;
             let sample = PenSample {
                 rest: &g.mesh,
                 aligned: &aligned,
@@ -103,6 +130,7 @@ pub fn build_samples(
                 aligned,
                 pin_targets,
                 features,
+                target,
             })
         })
         .collect()

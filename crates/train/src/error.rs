@@ -19,6 +19,8 @@ pub enum TrainError {
     #[error(transparent)]
     Loss(#[from] gensim_losses::LossError),
     #[error(transparent)]
+    Refine(#[from] gensim_refine::RefineError),
+    #[error(transparent)]
     Pen(#[from] gensim_pen::PenError),
     #[error(transparent)]
     Device(#[from] gensim_tensor::TensorError),

@@ -26,6 +26,6 @@ pub use dataset::{TrainSample, build_samples, draw_specs};
 pub use error::TrainError;
 pub use fault_point::{ABORT_AT_ENV, fault_point};
 pub use finite_gradients::gradients_are_finite;
-pub use loss_batch::{LossBatch, RunningMeans, TermValues, evaluate, term_values};
-pub use train_config::{DataConfig, OptimConfig, TrainConfig};
+pub use loss_batch::{BatchLoss, LossBatch, RunningMeans, TermValues, evaluate, term_values};
+pub use train_config::{DataConfig, OptimConfig, TargetConfig, TrainConfig};
 pub use trainer::{TrainOptions, TrainSummary, train};

@@ -27,6 +27,28 @@ pub struct TrainConfig {
     pub loss: LossWeights,
     /// The motion-aware ARAP that produces the network's input.
     pub arap: ArapConfig,
+    /// Each scene's energy minimiser as a second target beside the six losses.
+    pub target: TargetConfig,
+}
+
+/// `[target]`: the minimiser of the physics energy (`[loss]`), found for every scene by the
+/// project's own refinement from its ARAP result, as a target of the network's output. No
+/// simulated ground truth enters: the energy is the only source of truth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TargetConfig {
+    /// Weight λ of the target term, the mean vertex distance to the minimiser in cm (a mean
+    /// over each garment's vertices, then over the batch). 0: off, the six losses alone.
+    pub weight: f64,
+    /// L-BFGS iterations of the refinement that finds each minimiser (it stops early once no
+    /// step lowers the energy).
+    pub refine_iters: usize,
+}
+
+impl Default for TargetConfig {
+    fn default() -> Self {
+        Self { weight: 0.0, refine_iters: 300 }
+    }
 }
 
 /// The dataset drawn from the scene kit.
@@ -73,6 +95,7 @@ impl Default for TrainConfig {
             model: PenConfig::default(),
             loss: LossWeights::default(),
             arap: ArapConfig::default(),
+            target: TargetConfig::default(),
         }
     }
 }
@@ -148,6 +171,13 @@ impl TrainConfig {
             return Err("optim.learning_rate must be positive".into());
         }
         self.arap.validate().map_err(|e| e.to_string())?;
+        let t = &self.target;
+        if !(0.0..=1e9).contains(&t.weight) || (t.weight > 0.0 && t.refine_iters == 0) {
+            return Err(format!(
+                "target.weight = {} must be in 0..=1e9, and target.refine_iters at least 1 when it is on",
+                t.weight
+            ));
+        }
         Ok(())
     }
 }
@@ -170,6 +200,9 @@ mod tests {
         let e = TrainConfig::parse("[optim]\nlearning_rat = 1.0", p).expect_err("typo");
         assert!(e.to_string().contains("learning_rat"), "{e}");
         assert!(TrainConfig::parse("[optim]\nbatch_size = 0", p).is_err());
+        assert!(TrainConfig::parse("[target]\nweight = -1.0", p).is_err());
+        assert!(TrainConfig::parse("[target]\nweight = nan", p).is_err());
+        assert!(TrainConfig::parse("[target]\nweight = 1.0\nrefine_iters = 0", p).is_err());
         assert!(TrainConfig::parse("[data]\ntrain_garments = [\"cape\"]", p).is_err());
         assert_eq!(TrainConfig::parse("", p).expect("defaults"), TrainConfig::default());
     }

@@ -103,6 +103,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
     // from (seed, epoch), so that a resumed run repeats an uninterrupted one to the bit.
     device.seed(config.seed);
     let weights = &config.loss;
+    let lambda = config.target.weight;
     let o = &config.optim;
     let mut adam = AdamConfig::new();
     if o.grad_clip_norm > 0.0 {
@@ -139,7 +140,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
             None => config.model.init(&device),
         },
     };
-    let val_arap = evaluate(None, &val_set, o.batch_size, weights, &plain)?;
+    let val_arap = evaluate(None, &val_set, o.batch_size, weights, lambda, &plain)?;
     let mut val_pen: Option<TermValues> = None;
     let steps_per_epoch = train_set.len().div_ceil(o.batch_size);
     for epoch in state.epochs_done..o.epochs {
@@ -154,8 +155,9 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
         for chunk in order.chunks(o.batch_size) {
             let refs: Vec<&TrainSample> = chunk.iter().map(|&i| &train_set[i]).collect();
             let batch = LossBatch::new(&refs, &device)?;
-            let (terms, total) = batch.losses(Some(&model), weights);
-            let values = term_values(&terms, &total);
+            let loss = batch.losses(Some(&model), weights, lambda);
+            let values = term_values(&loss);
+            let total = loss.total;
             let loss = values.total;
             if !loss.is_finite() {
                 state.bad_steps += 1;
@@ -203,7 +205,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
         // Optimiser steps a second on this device (the validation pass and the checkpoint not
         // included).
         let steps_per_s = (state.step - steps_before) as f64 / ts.elapsed().as_secs_f64().max(1e-9);
-        let val = evaluate(Some(&model.valid()), &val_set, o.batch_size, weights, &plain)?;
+        let val = evaluate(Some(&model.valid()), &val_set, o.batch_size, weights, lambda, &plain)?;
         val_pen = Some(val);
         let train_means = means.means();
         writeln_json(
@@ -253,7 +255,7 @@ pub fn train(config: &TrainConfig, opts: &TrainOptions) -> Result<TrainSummary, 
     save_model(&final_model, &config.model, &model_path, ModelFormat::Burnpack)?;
     let val_pen = match val_pen {
         Some(v) => v,
-        None => evaluate(Some(&final_model), &val_set, o.batch_size, weights, &plain)?,
+        None => evaluate(Some(&final_model), &val_set, o.batch_size, weights, lambda, &plain)?,
     };
     let _ = plot_curves(&log_path, &out.join("curves.png"));
     Ok(TrainSummary {
