@@ -91,9 +91,7 @@ pub fn linear_displacement(
     let r = col(2);
     let rho = (r.clone() + (r.powi_scalar(2) + 1e-8).sqrt()) * 0.5; // [N, 1], ≥ 0
     let u = tangent1.clone() * col(0) + tangent2.clone() * col(1) + normal.clone() * rho; // [N, 3]
-    let len = (u.clone().powi_scalar(2).sum_dim(1) + 1e-12).sqrt(); // [N, 1]
-    let magnitude = (len.clone() * scale_m).clamp_max(max_m).reshape([n]);
-    Displacement { magnitude, direction: u / len }
+    scaled_vector(u, scale_m, max_m)
 }
 
 /// The [`DisplacementForm::World`] decoding: d · n = max(v · n, 0) / |u| ≥ 0, so it never
@@ -110,9 +108,13 @@ pub fn world_displacement(
     scale_m: f64,
     max_m: f64,
 ) -> Displacement {
-    let n = raw.dims()[0];
     let inward = (raw.clone() * normal.clone()).sum_dim(1).clamp_max(0.0); // [N, 1]
-    let u = raw - normal.clone() * inward; // [N, 3]
+    scaled_vector(raw - normal.clone() * inward, scale_m, max_m)
+}
+
+/// w = min(s |u|, w_max), d = u / |u|. Shapes: `u` [N, 3].
+fn scaled_vector(u: Tensor<2>, scale_m: f64, max_m: f64) -> Displacement {
+    let n = u.dims()[0];
     let len = (u.clone().powi_scalar(2).sum_dim(1) + 1e-12).sqrt(); // [N, 1]
     let magnitude = (len.clone() * scale_m).clamp_max(max_m).reshape([n]);
     Displacement { magnitude, direction: u / len }
