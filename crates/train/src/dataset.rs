@@ -89,9 +89,10 @@ pub fn build_samples(
             let bindings = bind_to_body(&g.mesh, &g.pins, &template, &template_queries[&spec.body])?;
             let pin_targets = place_bindings(&bindings, &body.positions, &body.faces);
             let query = BodyQuery::new(&body)?;
-            query.prepare_far_queries();
             let target = (config.target.weight > 0.0)
                 .then(|| {
+                    // Refinement queries loose cloth far from the body.
+                    query.prepare_far_queries();
                     let key = CacheKey::new()
                         .text(&key)
                         .text(MINIMISER_CACHE_VERSION)
