@@ -129,6 +129,14 @@ impl CoarseTensors {
 }
 
 impl GroupTensors {
+    /// Feature propagation: each vertex's inverse-distance mean of its k centres' rows.
+    /// Shapes: `centres` [S, C] → gathered [N, k, C] → [N, C].
+    pub fn interpolate(&self, centres: Tensor<2>) -> Tensor<2> {
+        let [n, c] = [self.interp_weight.dims()[0], centres.dims()[1]];
+        let gathered = centres.select(0, self.interp_index.clone()).reshape([n, self.interp_k, c]); // [N, k, C]
+        (gathered * self.interp_weight.clone()).sum_dim(1).reshape([n, c])
+    }
+
     fn new<'a>(parts: impl Iterator<Item = &'a PointGroups>, n: usize, device: &Device) -> Result<Self, PenError> {
         let parts: Vec<&PointGroups> = parts.collect();
         let (k, ik) = (parts[0].group_size, parts[0].interp_k);

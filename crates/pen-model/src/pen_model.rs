@@ -130,14 +130,14 @@ impl PenModel {
     /// without the coarse graph) `nodes` is returned as is.
     ///
     /// # Shapes
-    /// `nodes` [N, H] → pooled [S, H] → coarse steps [S, H] → gathered [N, k, H] → [N, H].
+    /// `nodes` [N, H] → pooled [S, H] → coarse steps [S, H] → interpolated [N, H].
     fn coarse_pass(&self, nodes: Tensor<2>, batch: &PenBatch) -> Tensor<2> {
         let (Some(encoder), Some(c)) = (self.coarse_edge_encoder.first(), batch.coarse.as_ref()) else { return nodes };
         if self.coarse_steps.is_empty() {
             return nodes;
         }
         let g = &batch.garment_points;
-        let [n, h] = nodes.dims();
+        let h = nodes.dims()[1];
         let rows = nodes.clone().select(0, c.pool_vertex.clone()) * c.pool_weight.clone(); // [N·k, H]
         let mut coarse = Tensor::zeros([g.n_centres, h], &nodes.device()).select_assign(
             0,
@@ -149,8 +149,7 @@ impl PenModel {
         for step in &self.coarse_steps {
             (coarse_edges, coarse) = step.forward(coarse_edges, coarse, &c.edge_a, &c.edge_b, &c.inv_degree);
         }
-        let gathered = coarse.select(0, g.interp_index.clone()).reshape([n, g.interp_k, h]); // [N, k, H]
-        nodes + (gathered * g.interp_weight.clone()).sum_dim(1).reshape([n, h])
+        nodes + g.interpolate(coarse)
     }
 
     /// Number of trained scalars.

@@ -34,8 +34,6 @@ impl PointNetEncoder {
         let c = per_point.dims()[1];
         let pooled = per_point.reshape([s, k, c]).max_dim(1).reshape([s, c]); // [S, C]
         let centre = relu(self.centre.forward(Tensor::cat(vec![pooled, g.centres.clone()], 1))); // [S, C]
-        let n = g.interp_weight.dims()[0];
-        let gathered = centre.select(0, g.interp_index.clone()).reshape([n, g.interp_k, c]); // [N, k, C]
-        (gathered * g.interp_weight.clone()).sum_dim(1).reshape([n, c])
+        g.interpolate(centre)
     }
 }
