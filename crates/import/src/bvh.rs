@@ -231,6 +231,19 @@ impl Bvh {
         (n > 1e-9).then(|| d / n)
     }
 
+    /// Where joint `joint` stands in the rest pose, relative to the root: the sum of the offsets
+    /// down to it.
+    pub fn rest_position(&self, joint: usize) -> Vec3 {
+        let mut p = Vec3::zeros();
+        let mut at = Some(joint);
+        for _ in 0..=self.joints.len() {
+            let Some(j) = at.filter(|&j| j < self.joints.len()) else { break };
+            p += self.joints[j].offset;
+            at = self.joints[j].parent;
+        }
+        p
+    }
+
     fn reach_below(&self, joint: usize, depth: usize) -> Vec3 {
         let mut d = self.joints[joint].end_site.unwrap_or_else(Vec3::zeros);
         if depth > 64 {

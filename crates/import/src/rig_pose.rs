@@ -131,10 +131,32 @@ pub fn require_cmu_joints(bvh: &Bvh) -> Result<(), ImportError> {
     }
 }
 
+/// The joint a mannequin bone ends at (the skeleton's tip), where it is a joint.
+fn main_child(joint: Joint) -> Option<Joint> {
+    use Joint::*;
+    Some(match joint {
+        Pelvis => Spine,
+        Spine => Chest,
+        Chest => Neck,
+        Neck => Head,
+        LShoulder => LElbow,
+        LElbow => LWrist,
+        RShoulder => RElbow,
+        RElbow => RWrist,
+        LHip => LKnee,
+        LKnee => LAnkle,
+        RHip => RKnee,
+        RKnee => RAnkle,
+        Head | LWrist | RWrist | LAnkle | RAnkle => return None,
+    })
+}
+
 /// Retargets frame `frame` of a CMU BVH clip onto the mannequin's rest skeleton `rest` as a
 /// scene-kit [`Pose`]: as [`retarget_bvh`], each mannequin joint's bone is pointed where its
 /// [`anny_bone_of`] BVH bone points, and the root keeps the clip's height above its `floor`
-/// scaled by leg length, without horizontal travel.
+/// scaled by leg length, without horizontal travel. A mannequin bone that ends at a joint is
+/// matched with the clip's rest line between the two joints' bones: the clip's own direction
+/// of a bone with several children (its hips: both legs and the back) points elsewhere.
 pub fn retarget_bvh_on_mannequin(rest: &Skeleton, bvh: &Bvh, frame: usize, floor: f64) -> Result<Pose, ImportError> {
     require_cmu_joints(bvh)?;
     let (g_bvh, p_bvh) = bvh.global_pose(frame)?;
@@ -146,7 +168,15 @@ pub fn retarget_bvh_on_mannequin(rest: &Skeleton, bvh: &Bvh, frame: usize, floor
         if j.parent().is_none() {
             root_j = b;
         }
-        global[j.index()] = pointed_like(bvh, &g_bvh, b, rest.tip(j) - rest.joint(j));
+        let towards = main_child(j).and_then(|c| bvh.index_of(anny_bone_of(c)));
+        global[j.index()] =
+            match towards.and_then(|c| (bvh.rest_position(c) - bvh.rest_position(b)).try_normalize(1e-9)) {
+                Some(db) => match (rest.tip(j) - rest.joint(j)).try_normalize(1e-9) {
+                    Some(da) => g_bvh[b] * UnitQuaternion::from_rotation_matrix(&rotation_between(&da, &db)),
+                    None => g_bvh[b],
+                },
+                None => pointed_like(bvh, &g_bvh, b, rest.tip(j) - rest.joint(j)),
+            };
         let parent = j.parent().map_or(UnitQuaternion::identity(), |p| global[p.index()]);
         let local = (parent.inverse() * global[j.index()]).to_rotation_matrix();
         let (x, y, z) = local.euler_angles();

@@ -144,14 +144,28 @@ fn cmu_clips_retarget_onto_the_mannequin() {
     let body = m.body(&BodyShape::default(), &pose).expect("body");
     let (lo, hi) = body.bounding_box();
     assert!(lo.y.abs() < 0.2 && (1.2..2.1).contains(&(hi.y - lo.y)), "{lo} {hi}");
-    // Each mapped bone points where the clip's bone points.
+    // Each mapped bone points where the clip's line between the two joints points, the hips'
+    // (three children in the clip) included.
     let (gb, _) = c.global_pose(120).expect("pose");
-    for (j, child) in [(Joint::LHip, Joint::LKnee), (Joint::LKnee, Joint::LAnkle), (Joint::RShoulder, Joint::RElbow)] {
+    for (j, child) in [
+        (Joint::Pelvis, Joint::Spine),
+        (Joint::LHip, Joint::LKnee),
+        (Joint::LKnee, Joint::LAnkle),
+        (Joint::RShoulder, Joint::RElbow),
+    ] {
         let b = c.index_of(gensim_import::anny_bone_of(j)).expect("joint");
+        let cb = c.index_of(gensim_import::anny_bone_of(child)).expect("joint");
         let d = (joints[child.index()] - joints[j.index()]).normalize();
-        let db = gb[b] * c.rest_direction(b).expect("direction");
+        let db = gb[b] * (c.rest_position(cb) - c.rest_position(b)).normalize();
         assert!((d - db).norm() < 1e-6, "{j:?}: {d} vs {db}");
     }
+    // The clip's frame 0 stands upright: so does the mannequin's back (it folded over when the
+    // hips were matched by their bone's own direction, which their three children set).
+    let upright =
+        gensim_import::retarget_bvh_on_mannequin(&m.skeleton, &c, 0, gensim_import::clip_floor(&c)).expect("retarget");
+    let joints = m.posed_joints(&BodyShape::default(), &upright).expect("joints");
+    let back = (joints[Joint::Spine.index()] - joints[Joint::Pelvis.index()]).normalize();
+    assert!(back.y > 0.95, "{back}");
     // A clip without one of the mapped joints is refused, naming it.
     let mut missing = clip("01_01.bvh");
     if let Some(k) = missing.index_of("LeftLeg") {
