@@ -59,8 +59,9 @@ fn closed_meshes_have_euler_two_and_open_ones_have_boundaries() {
     }
 }
 
-/// Signs of the fast query (grid near the surface, BVH beyond) agree with the winding number,
-/// and its distances with parry3d, on the sphere and on the mannequin; a culled query agrees.
+/// Signs of the fast query (grid near the surface, BVH beyond) and its tree of winding numbers
+/// agree with the exact winding number, and its distances with parry3d, on the sphere and on
+/// the mannequin; a culled query agrees.
 #[test]
 fn body_query_signs_match_winding_number() {
     for (name, body) in [("sphere", sphere(0.4, 4)), ("mannequin", mannequin().mesh.clone())] {
@@ -78,9 +79,12 @@ fn body_query_signs_match_winding_number() {
             .collect();
         let fast = q.closest_many(&pts).expect("finite");
         let reference = q.closest_many_parry(&pts).expect("finite");
-        for ((p, a), b) in pts.iter().zip(&fast).zip(&reference) {
+        let inside = q.inside_many(&pts).expect("finite");
+        let culled_inside = BodyQuery::near(&body, &pts[..2], 0.1).expect("body").inside_many(&pts).expect("finite");
+        for (((p, a), b), (i, ci)) in pts.iter().zip(&fast).zip(&reference).zip(inside.iter().zip(&culled_inside)) {
             let w = winding_number(&body, p);
             assert_eq!(a.signed_distance < 0.0, w > 0.5, "{name}: sign at {p:?} (w = {w})");
+            assert_eq!((*i, *ci), (w > 0.5, w > 0.5), "{name}: inside at {p:?} (w = {w})");
             // parry works in f32: agree to its precision.
             assert!((a.signed_distance.abs() - b.signed_distance.abs()).abs() < 1e-5, "{name}");
         }

@@ -53,6 +53,8 @@ pub struct BatchOptions<'a> {
     pub pen_guard: bool,
     pub arap: ArapConfig,
     pub refine: RefineConfig,
+    /// After refinement, move what is left inside the body out ([`DrapeOptions::push_out`]).
+    pub push_out: bool,
 }
 
 /// What a batch did.
@@ -202,6 +204,7 @@ fn drape_job(
     d.arap = opts.arap.clone();
     d.pen_guard = opts.pen_guard;
     d.refine = opts.refine.clone();
+    d.push_out = opts.push_out;
     if let Some(k) = job.refine_iters {
         d.refine.iterations = k;
     }

@@ -10,7 +10,7 @@ use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
 
-use gensim_refine::{RefineConfig, refine};
+use gensim_refine::{RefineConfig, push_out, refine};
 
 use crate::{Alignment, DrapeError, DrapeInput, DrapeReport, PenGuardReport, PenRuntime, Stages, guard_correction};
 
@@ -24,11 +24,20 @@ pub struct DrapeOptions<'a> {
     /// Accept the network's correction only as far as it helps ([`guard_correction`]).
     pub pen_guard: bool,
     pub refine: RefineConfig,
+    /// After refinement, move the vertices left inside the body out of it ([`push_out`]).
+    pub push_out: bool,
 }
 
 impl<'a> DrapeOptions<'a> {
     pub fn new(stages: Stages, pen: Option<&'a PenRuntime>) -> Self {
-        Self { stages, arap: ArapConfig::default(), pen, pen_guard: true, refine: RefineConfig::default() }
+        Self {
+            stages,
+            arap: ArapConfig::default(),
+            pen,
+            pen_guard: true,
+            refine: RefineConfig::default(),
+            push_out: true,
+        }
     }
 }
 
@@ -96,7 +105,12 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
                 let t = Instant::now();
                 // Loose garments have vertices far from the body: the network's features and
                 // the refinement query them.
-                let built = BodyQuery::new(&scene.body_target).inspect(|q| q.prepare_far_queries());
+                let built = BodyQuery::new(&scene.body_target).inspect(|q| {
+                    q.prepare_far_queries();
+                    if stages.refine && opts.push_out {
+                        q.prepare_inside_queries();
+                    }
+                });
                 let took = ms(t);
                 match built {
                     Ok(q) => {
@@ -166,6 +180,12 @@ pub fn correct_and_refine(
         let t = Instant::now();
         positions = refine(scene, &positions, targets()?, body, refine_cfg)?;
         stage_ms.insert("refine".to_string(), ms(t));
+        if opts.push_out {
+            let t = Instant::now();
+            // Where refinement's projection puts a vertex: a third of the collision margin out.
+            push_out(&mut positions, body, refine_cfg.weights.collision_margin_m.max(0.0) / 3.0)?;
+            stage_ms.insert("push_out".to_string(), ms(t));
+        }
     }
     Ok(Corrected { positions, pen_guard: guard_report, stage_ms })
 }
@@ -175,7 +195,7 @@ pub fn correct_and_refine(
 pub struct Corrected {
     pub positions: Vec<Vec3>,
     pub pen_guard: Option<PenGuardReport>,
-    /// Milliseconds of `pen`, `pen_guard` and `refine` (those that ran).
+    /// Milliseconds of `pen`, `pen_guard`, `refine` and `push_out` (those that ran).
     pub stage_ms: BTreeMap<String, f64>,
 }
 

@@ -325,6 +325,7 @@ fn load_body(
     }
     let query = BodyQuery::new(&mesh).map_err(|e| at(e.into()))?;
     query.prepare_far_queries();
+    query.prepare_inside_queries();
     if bodies.generated() {
         write_obj(&mesh, &frames_dir.join(format!("body_{frame:04}.obj"))).map_err(|e| at(e.into()))?;
     }
@@ -422,9 +423,9 @@ fn drape_frame(
     Ok(Draped { frame, warm: warm && !restarted, cut, positions, body: mesh, query, targets, stage_ms, pen_guard })
 }
 
-/// Garment vertices inside the body.
+/// Garment vertices inside the body (by winding number, as the metrics count them).
 fn inside_count(query: &BodyQuery, positions: &[Vec3]) -> Result<usize, DrapeError> {
-    Ok(query.closest_many(positions)?.iter().filter(|c| c.signed_distance < 0.0).count())
+    Ok(query.inside_many(positions)?.iter().filter(|&&v| v).count())
 }
 
 /// Writes a draped frame, measures it and records it for the animation and the jitter.

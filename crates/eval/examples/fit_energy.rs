@@ -94,7 +94,8 @@ fn main() -> anyhow::Result<()> {
             };
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let (e, c) = scores(&x, &reference, &to_reference)?;
-            let inside = gensim_metrics::collision_metrics(&body.closest_many(&x)?).collision_pct;
+            let inside =
+                gensim_metrics::collision_metrics(&body.closest_many(&x)?, &body.inside_many(&x)?).collision_pct;
             sums[k + 1].0 += e;
             sums[k + 1].1 += c;
             sums[k + 1].2 += ms;

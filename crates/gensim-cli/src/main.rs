@@ -315,6 +315,10 @@ struct PipelineArgs {
     /// much of it as lowers the physics energy, and no move into the body).
     #[arg(long)]
     no_pen_guard: bool,
+    /// Leave the vertices refinement left inside the body where they are (by default each
+    /// one within 5 cm of the body's outer surface is moved out onto it).
+    #[arg(long)]
+    no_push_out: bool,
 }
 
 impl PipelineArgs {
@@ -444,6 +448,7 @@ impl SequenceArgs {
         let pen = pen_if(stages.pen, self.pipeline.checkpoint.as_deref(), &self.pipeline.device)?;
         let mut drape = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
         (drape.arap, drape.refine, drape.pen_guard) = self.pipeline.settings()?;
+        drape.push_out = !self.pipeline.no_push_out;
         let mut opts = gensim_drape::SequenceOptions::new(drape);
         opts.independent = self.independent;
         opts.warm_refine_iters = self.warm_refine_iters;
@@ -514,6 +519,7 @@ fn run(cli: Cli) -> Result<()> {
             let pen = pen_if(stages.pen, pipeline.checkpoint.as_deref(), &pipeline.device)?;
             let mut opts = gensim_drape::DrapeOptions::new(stages, pen.as_ref());
             (opts.arap, opts.refine, opts.pen_guard) = pipeline.settings()?;
+            opts.push_out = !pipeline.no_push_out;
             let (report, _) =
                 gensim_drape::drape(&input, &gensim_scene::FabricLibrary::embedded(), &opts, out.as_deref())?;
             if json {
@@ -533,6 +539,7 @@ fn run(cli: Cli) -> Result<()> {
                 pen_guard,
                 arap,
                 refine,
+                push_out: !pipeline.no_push_out,
             };
             let bar = progress_bar(json, "jobs");
             let failed = std::sync::atomic::AtomicUsize::new(0);

@@ -9,7 +9,7 @@ use crate::face_bounds::{FaceBounds, LANES, face_data};
 use crate::face_bvh::FaceBvh;
 use crate::face_geometry::safe_normalize;
 use crate::tri_mesh::bounding_box;
-use crate::{MeshError, TriMesh, Vec3, face_normals};
+use crate::{MeshError, TriMesh, Vec3, WindingTree, face_normals};
 
 /// The closest point of a body surface to a query point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,6 +54,8 @@ pub struct BodyQuery {
     /// Built on the first query far from the surface: the tree and its leaves' rejection data.
     bvh: OnceLock<FarIndex>,
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
+    /// Built on the first winding-number query, over the whole body.
+    winding: OnceLock<WindingTree>,
     /// Set when the structures hold only the faces near a box ([`BodyQuery::near`]).
     cull: Option<Cull>,
 }
@@ -121,6 +123,7 @@ impl BodyQuery {
             origin,
             bvh: OnceLock::new(),
             parry: OnceLock::new(),
+            winding: OnceLock::new(),
             cull: None,
         })
     }
@@ -309,6 +312,87 @@ impl BodyQuery {
     /// Inside test (pseudo-normal sign of the closest feature).
     pub fn is_inside(&self, p: &Vec3) -> bool {
         self.closest(p).signed_distance < 0.0
+    }
+
+    /// Whether each point is inside the body by its generalised winding number ([`WindingTree`]),
+    /// which, unlike the closest feature's sign, holds where the body passes through itself.
+    pub fn inside_many(&self, points: &[Vec3]) -> Result<Vec<bool>, MeshError> {
+        check_queries(points)?;
+        let tree = self.winding_tree();
+        Ok(tree.winding_numbers(points).into_iter().map(|w| w > 0.5).collect())
+    }
+
+    /// The whole body's positions and faces (those of the body a culled query was cut from).
+    fn whole(&self) -> (&[Vec3], &[[u32; 3]]) {
+        match &self.cull {
+            Some(c) => (&c.body.positions, &c.body.faces),
+            None => (&self.positions, &self.faces),
+        }
+    }
+
+    fn winding_tree(&self) -> &WindingTree {
+        self.winding.get_or_init(|| {
+            let (positions, faces) = self.whole();
+            WindingTree::new(positions, faces)
+        })
+    }
+
+    /// Builds the winding-number tree now (it is otherwise built on the first inside query).
+    pub fn prepare_inside_queries(&self) {
+        self.winding_tree();
+    }
+
+    /// The faces of the outer surface of the body near `points` (whole-body face indices): those
+    /// that come within `radius` of one of them (by bounding box) and are not buried in another
+    /// part of the body (just in front of the face's centroid is outside by winding number).
+    pub fn outer_faces_near(&self, points: &[Vec3], radius: f64) -> Result<Vec<u32>, MeshError> {
+        check_queries(points)?;
+        if points.is_empty() || radius.is_nan() || radius <= 0.0 {
+            return Ok(Vec::new());
+        }
+        let (positions, faces) = self.whole();
+        let key = |p: &Vec3| p.map(|c| (c / radius).floor() as i64);
+        let cells: rustc_hash::FxHashSet<[i64; 3]> = points.iter().map(|p| key(p).into()).collect();
+        let near: Vec<u32> = (0..faces.len() as u32)
+            .into_par_iter()
+            .filter(|&f| {
+                let (lo, hi) = bounding_box(&faces[f as usize].map(|v| positions[v as usize]));
+                let (lo, hi) = (key(&(lo - Vec3::repeat(radius))), key(&(hi + Vec3::repeat(radius))));
+                (lo.x..=hi.x).any(|i| (lo.y..=hi.y).any(|j| (lo.z..=hi.z).any(|k| cells.contains(&[i, j, k]))))
+            })
+            .collect();
+        // Just in front of a face: a tenth of a millimetre along its normal.
+        let probes: Vec<Vec3> = near
+            .iter()
+            .map(|&f| {
+                let [a, b, c] = faces[f as usize].map(|v| positions[v as usize]);
+                (a + b + c) / 3.0 + safe_normalize((b - a).cross(&(c - a))) * 1e-4
+            })
+            .collect();
+        let buried = self.winding_tree().winding_numbers(&probes);
+        Ok(near.into_iter().zip(buried).filter(|(_, w)| *w <= 0.5).map(|(f, _)| f).collect())
+    }
+
+    /// A query over some of the whole body's faces (`face_ids`); its answers' `face` is the
+    /// index into `face_ids`. `None` when `face_ids` is empty.
+    pub fn part(&self, face_ids: &[u32]) -> Result<Option<BodyQuery>, MeshError> {
+        let (positions, faces) = self.whole();
+        let mut index = rustc_hash::FxHashMap::default();
+        let mut kept_positions = Vec::new();
+        let mut kept = Vec::with_capacity(face_ids.len());
+        for &f in face_ids {
+            let face = faces.get(f as usize).ok_or(MeshError::NoSuchFace { face: f as usize, n_faces: faces.len() })?;
+            kept.push(face.map(|v| {
+                *index.entry(v).or_insert_with(|| {
+                    kept_positions.push(positions[v as usize]);
+                    (kept_positions.len() - 1) as u32
+                })
+            }));
+        }
+        if kept.is_empty() {
+            return Ok(None);
+        }
+        Ok(Some(Self::new(&TriMesh::new(kept_positions, kept)?)?))
     }
 
     /// The same answers through parry3d's BVH alone (reference path, and benchmark baseline).
@@ -927,7 +1011,7 @@ impl Grid {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// An octahedron-refined sphere of radius r (closed, outward).

@@ -28,6 +28,8 @@ pub enum MeshError {
     EmptyBody,
     #[error("point {index} has a non-finite coordinate")]
     NonFiniteQuery { index: usize },
+    #[error("face {face} asked for, but the body has {n_faces} faces")]
+    NoSuchFace { face: usize, n_faces: usize },
     #[error("{points} query points but {hints} hint faces")]
     HintCount { points: usize, hints: usize },
 }

@@ -22,6 +22,7 @@ mod topology;
 mod tri_mesh;
 mod vertex_mass;
 mod winding_number;
+mod winding_tree;
 
 pub use body_query::{BodyQuery, ClosestPoint};
 pub use boundary_loops::boundary_loops;
@@ -39,6 +40,7 @@ pub use topology::Topology;
 pub use tri_mesh::{TriMesh, bounding_box};
 pub use vertex_mass::{edge_areas, vertex_areas, vertex_masses};
 pub use winding_number::winding_number;
+pub use winding_tree::WindingTree;
 
 /// Positions are f64 3-vectors throughout the geometry crates.
 pub type Vec3 = nalgebra::Vector3<f64>;

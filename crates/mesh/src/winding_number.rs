@@ -5,15 +5,15 @@ use crate::{TriMesh, Vec3};
 /// ≈0 outside, robust to small holes. O(#F) per point: the reference check for the faster
 /// pseudo-normal sign of [`crate::BodyQuery`].
 pub fn winding_number(mesh: &TriMesh, p: &Vec3) -> f64 {
-    let mut total = 0.0;
-    for t in &mesh.faces {
-        let a = mesh.positions[t[0] as usize] - p;
-        let b = mesh.positions[t[1] as usize] - p;
-        let c = mesh.positions[t[2] as usize] - p;
-        let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
-        let det = a.dot(&b.cross(&c));
-        let den = la * lb * lc + a.dot(&b) * lc + b.dot(&c) * la + c.dot(&a) * lb;
-        total += 2.0 * det.atan2(den);
-    }
+    let total: f64 = (0..mesh.n_faces()).map(|f| triangle_solid_angle(&mesh.triangle(f), p)).sum();
     total / (4.0 * std::f64::consts::PI)
+}
+
+/// Signed solid angle of triangle `t` seen from `p` (positive from behind its normal).
+pub(crate) fn triangle_solid_angle(t: &[Vec3; 3], p: &Vec3) -> f64 {
+    let (a, b, c) = (t[0] - p, t[1] - p, t[2] - p);
+    let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
+    let det = a.dot(&b.cross(&c));
+    let den = la * lb * lc + a.dot(&b) * lc + b.dot(&c) * la + c.dot(&a) * lb;
+    2.0 * det.atan2(den)
 }

@@ -44,7 +44,7 @@ pub fn drape_metrics(
     let e = edge_metrics(&Topology::new(rest), &rest.positions, deformed);
     // One body query serves both the collision metrics and the collision term.
     let closest = body.closest_many(deformed)?;
-    let c = collision_metrics(&closest);
+    let c = collision_metrics(&closest, &body.inside_many(deformed)?);
     let contacts: Vec<BodyContact> = closest.iter().map(BodyContact::from).collect();
     let w = LossWeights::default();
     let physics = GarmentPhysics::new(rest, ctx.fabric);
