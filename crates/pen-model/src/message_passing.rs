@@ -46,9 +46,9 @@ impl MessagePassing {
     ) -> (Tensor<2>, Tensor<2>) {
         let sum = self.node_sum.forward(nodes.clone()); // [N, H]
         let mx = self.node_max.forward(nodes.clone()); // [N, H]
-        let pair = sum.clone().select(0, a.clone())
-            + sum.select(0, b.clone())
-            + mx.clone().select(0, a.clone()).max_pair(mx.select(0, b.clone())); // [E, H]
+        // max(p, q) = q + relu(p − q): burn flex's `max_pair` is several times slower.
+        let (ma, mb) = (mx.clone().select(0, a.clone()), mx.select(0, b.clone())); // [E, H] each
+        let pair = sum.clone().select(0, a.clone()) + sum.select(0, b.clone()) + mb.clone() + relu(ma - mb); // [E, H]
         let edges = edges.clone() + self.edge_out.forward(relu(self.edge_in.forward(edges) + pair)); // [E, H]
         let agg = nodes.zeros_like().select_assign(0, a.clone(), edges.clone(), IndexingUpdateOp::Add).select_assign(
             0,
