@@ -10,7 +10,7 @@ use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
 
-use gensim_refine::{RefineConfig, push_out, refine};
+use gensim_refine::{GarmentRefiner, RefineConfig, push_out};
 
 use crate::{Alignment, DrapeError, DrapeInput, DrapeReport, PenGuardReport, PenRuntime, Stages, guard_correction};
 
@@ -137,7 +137,7 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
         // Built on the other core while the alignment ran, so not part of `pen` or `refine`.
         stage_ms.insert("body_query".to_string(), query_ms);
         let found = (stages.pen && opts.pen_guard || stages.refine).then(|| pin_targets(scene)).transpose()?;
-        let finished = correct_and_refine(scene, positions, &body, found.as_deref(), opts, &opts.refine)?;
+        let finished = correct_and_refine(scene, positions, &body, found.as_deref(), opts, &opts.refine, &mut None)?;
         positions = finished.positions;
         guard_report = finished.pen_guard;
         stage_ms.extend(finished.stage_ms);
@@ -148,7 +148,8 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
 /// The stages after the alignment on `aligned` positions: the network with its guard (when
 /// `opts.stages.pen`), then refinement with `refine` (when `opts.stages.refine`), against the
 /// target body's `body` query; `pin_targets` (the pins placed on the target body) is needed by
-/// the guard and the refinement.
+/// the guard and the refinement. `refiner`: the scene garment's refinement from an earlier
+/// drape of it (made here and left there when `None`).
 pub fn correct_and_refine(
     scene: &Scene,
     aligned: Vec<Vec3>,
@@ -156,6 +157,7 @@ pub fn correct_and_refine(
     pin_targets: Option<&[Vec3]>,
     opts: &DrapeOptions<'_>,
     refine_cfg: &RefineConfig,
+    refiner: &mut Option<GarmentRefiner>,
 ) -> Result<Corrected, DrapeError> {
     let mut positions = aligned;
     let mut stage_ms = BTreeMap::new();
@@ -178,7 +180,8 @@ pub fn correct_and_refine(
     }
     if opts.stages.refine {
         let t = Instant::now();
-        positions = refine(scene, &positions, targets()?, body, refine_cfg)?;
+        let refiner = refiner.get_or_insert_with(|| GarmentRefiner::new(&scene.garment, &scene.fabric, &scene.pins));
+        positions = refiner.refine(&positions, targets()?, body, refine_cfg)?;
         stage_ms.insert("refine".to_string(), ms(t));
         if opts.push_out {
             let t = Instant::now();

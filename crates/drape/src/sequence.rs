@@ -8,6 +8,7 @@ use gensim_animation::{AnimatedMesh, MorphAnimation};
 use gensim_arap::{ArapConfig, PreparedArap, place_bindings, prepare_arap, prepare_arap_with_handles, run_arap_on};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{MetricContext, drape_metrics};
+use gensim_refine::GarmentRefiner;
 use gensim_scene::{BodyFrames, FabricLibrary, GarmentType, Scene, SceneConfig};
 
 use crate::drape::ms;
@@ -224,6 +225,8 @@ pub fn drape_sequence(
                 (rows, None)
             });
             let mut carried: Option<Carried> = None;
+            // The garment's physics and last preconditioner, kept from frame to frame.
+            let mut refiner = None;
             let mut failure = None;
             let mut body = Some(first);
             for i in 0..n {
@@ -233,7 +236,7 @@ pub fn drape_sequence(
                     None => next_body(i),
                 };
                 let draped = b.and_then(|b| {
-                    drape_frame(&shared, &mut scene, carried.as_ref(), frame, b)
+                    drape_frame(&shared, &mut scene, carried.as_ref(), &mut refiner, frame, b)
                         .map_err(|e| DrapeError::Frame { frame, message: chain(&e) })
                 });
                 match draped {
@@ -361,6 +364,7 @@ fn drape_frame(
     sh: &Shared<'_>,
     scene: &mut Scene,
     carried: Option<&Carried>,
+    refiner: &mut Option<GarmentRefiner>,
     frame: usize,
     body: FrameBody,
 ) -> Result<Draped, DrapeError> {
@@ -401,7 +405,7 @@ fn drape_frame(
     } else {
         opts.drape.refine.clone()
     };
-    let done = correct_and_refine(scene, aligned, &query, Some(&targets), &opts.drape, &refine_cfg)?;
+    let done = correct_and_refine(scene, aligned, &query, Some(&targets), &opts.drape, &refine_cfg, refiner)?;
     let (mut positions, mut pen_guard) = (done.positions, done.pen_guard);
     stage_ms.extend(done.stage_ms);
     let mut restarted = false;
@@ -412,7 +416,8 @@ fn drape_frame(
         let inside = inside_count(&query, &positions)?;
         if inside as f64 * 100.0 > limit * positions.len() as f64 {
             let again = run_arap_on(sh.template_arap, &mesh, &opts.drape.arap, &query)?.positions;
-            let fresh = correct_and_refine(scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine)?;
+            let fresh =
+                correct_and_refine(scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine, refiner)?;
             if inside_count(&query, &fresh.positions)? < inside {
                 (positions, pen_guard, restarted) = (fresh.positions, fresh.pen_guard, true);
             }

@@ -5,7 +5,7 @@
 
 use gensim_drape::{DrapeOptions, Stages, pin_targets, run_stages};
 use gensim_mesh::BodyQuery;
-use gensim_refine::{RefineConfig, RefineMethod, refine};
+use gensim_refine::{GarmentRefiner, RefineConfig, RefineMethod, refine};
 use gensim_scene::{GarmentType, Scene};
 
 mod common;
@@ -111,4 +111,31 @@ fn refinement_rejects_inputs_of_the_wrong_size() {
     let cfg = RefineConfig::default();
     assert!(refine(&scene, &start[1..], &targets, &body, &cfg).is_err());
     assert!(refine(&scene, &start, &targets[1..], &body, &cfg).is_err());
+}
+
+#[test]
+fn a_kept_preconditioner_refines_the_next_drape_of_the_garment() {
+    // Two poses in a row, as two frames of a sequence: the second refinement starts from the
+    // first one's preconditioner and still lowers its own start's energy, as a fresh one does.
+    let first = scene(GarmentType::SkirtLong, "walk", "cotton");
+    let mut refiner = GarmentRefiner::new(&first.garment, &first.fabric, &first.pins);
+    let cfg = RefineConfig { iterations: 30, ..RefineConfig::default() };
+    for pose in ["walk", "sit"] {
+        let scene = scene(GarmentType::SkirtLong, pose, "cotton");
+        let start = run_stages(&scene, &DrapeOptions::new(Stages::ARAP, None)).expect("arap").positions;
+        let body = BodyQuery::new(&scene.body_target).expect("body");
+        let targets = pin_targets(&scene).expect("pins");
+        let score = |x: &[gensim_mesh::Vec3]| score_with(&scene, x, &body, &cfg.weights).1;
+        let kept = refiner.refine(&start, &targets, &body, &cfg).expect("refine");
+        let fresh = refine(&scene, &start, &targets, &body, &cfg).expect("refine");
+        let (e0, ek, ef) = (score(&start), score(&kept), score(&fresh));
+        assert!(kept.iter().all(|p| p.iter().all(|v| v.is_finite())), "{pose}: non-finite position");
+        assert!(ek < 0.9 * e0, "{pose}: energy {e0} -> {ek} with the kept preconditioner");
+        assert!(ek < 2.0 * ef, "{pose}: energy {ek} with the kept preconditioner, {ef} with a fresh one");
+    }
+    // Another garment's positions are refused.
+    let other = scene(GarmentType::Tank, "walk", "cotton");
+    let body = BodyQuery::new(&other.body_target).expect("body");
+    let targets = pin_targets(&other).expect("pins");
+    assert!(refiner.refine(&other.garment.positions, &targets, &body, &cfg).is_err());
 }

@@ -13,4 +13,6 @@ mod refine;
 pub use error::RefineError;
 pub use preconditioner::Preconditioner;
 pub use push_out::{PUSH_OUT_MAX_M, PushOutReport, push_out};
-pub use refine::{DEFAULT_ITERATIONS, RefineConfig, RefineMethod, refine, refine_garment, refinement_weights};
+pub use refine::{
+    DEFAULT_ITERATIONS, GarmentRefiner, RefineConfig, RefineMethod, refine, refine_garment, refinement_weights,
+};

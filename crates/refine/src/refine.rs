@@ -121,16 +121,57 @@ pub fn refine_garment(
             pins.len()
         )));
     }
-    let physics = GarmentPhysics::new(garment, fabric);
-    let problem = Problem { physics: &physics, pins, pin_targets, body, weights: &cfg.weights };
-    let out = match cfg.method {
-        RefineMethod::Adam => refine_adam(&problem, start, cfg)?,
-        RefineMethod::Lbfgs => refine_lbfgs(&problem, start, cfg)?,
-    };
-    if out.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
-        return Err(RefineError::Invalid("refinement diverged (non-finite positions)".into()));
+    GarmentRefiner::new(garment, fabric, pins).refine(start, pin_targets, body, cfg)
+}
+
+/// One garment's refinement kept from drape to drape (the frames of a sequence): its physics
+/// and the last L-BFGS preconditioner, which the next refinement starts from instead of
+/// assembling and factoring its own (a stale one costs at most the refactoring that a stall
+/// already triggers).
+pub struct GarmentRefiner {
+    physics: GarmentPhysics,
+    pins: Vec<u32>,
+    /// The preconditioner and the weights it was built with.
+    preconditioner: Option<(Preconditioner, LossWeights)>,
+}
+
+impl GarmentRefiner {
+    pub fn new(garment: &TriMesh, fabric: &Fabric, pins: &[u32]) -> Self {
+        Self { physics: GarmentPhysics::new(garment, fabric), pins: pins.to_vec(), preconditioner: None }
     }
-    Ok(out)
+
+    /// [`refine_garment`] of this garment from `start`.
+    pub fn refine(
+        &mut self,
+        start: &[Vec3],
+        pin_targets: &[Vec3],
+        body: &BodyQuery,
+        cfg: &RefineConfig,
+    ) -> Result<Vec<Vec3>, RefineError> {
+        let n = self.physics.n_vertices();
+        if start.len() != n || pin_targets.len() != self.pins.len() {
+            return Err(RefineError::Invalid(format!(
+                "refinement got {} positions and {} pin targets for a garment of {n} vertices and {} pins",
+                start.len(),
+                pin_targets.len(),
+                self.pins.len()
+            )));
+        }
+        let problem = Problem { physics: &self.physics, pins: &self.pins, pin_targets, body, weights: &cfg.weights };
+        let out = match cfg.method {
+            RefineMethod::Adam => refine_adam(&problem, start, cfg)?,
+            RefineMethod::Lbfgs => {
+                let kept = self.preconditioner.take().filter(|(_, w)| *w == cfg.weights).map(|(p, _)| p);
+                let (out, solve) = refine_lbfgs(&problem, start, cfg, kept)?;
+                self.preconditioner = Some((solve, cfg.weights));
+                out
+            }
+        };
+        if out.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(RefineError::Invalid("refinement diverged (non-finite positions)".into()));
+        }
+        Ok(out)
+    }
 }
 
 /// What refinement minimises.
@@ -309,16 +350,26 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
 /// trial's vertices below their floors ([`Problem::floors`]) are lifted onto them, and the
 /// lifted step must lower the energy (the vertices are lifted at each refresh too, the one
 /// place the energy may rise).
-fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Result<Vec<Vec3>, RefineError> {
+/// `kept`: a preconditioner built earlier for this garment and weights (refactored here only on
+/// a stall); returns the result and the preconditioner it ended with.
+fn refine_lbfgs(
+    problem: &Problem<'_>,
+    start: &[Vec3],
+    cfg: &RefineConfig,
+    kept: Option<Preconditioner>,
+) -> Result<(Vec<Vec3>, Preconditioner), RefineError> {
     let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
     let every = cfg.contact_every.max(1);
     let reach = 2.0 * max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
     let max_lift = clearance + MAX_LIFT_STEPS * max_move;
-    let mut solve = Preconditioner::new(problem.physics, start, problem.pins, problem.weights)?;
     // Whether the preconditioner was built at the current positions (after a stall it is built
     // again there once before refinement gives up).
-    let mut fresh = true;
+    let mut fresh = kept.is_none();
+    let mut solve = match kept {
+        Some(p) => p,
+        None => Preconditioner::new(problem.physics, start, problem.pins, problem.weights)?,
+    };
     let flat = |p: &[Vec3]| p.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>();
     let mut x = start.to_vec();
     let mut memory = Lbfgs::new(cfg.memory);
@@ -422,7 +473,7 @@ fn refine_lbfgs(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Re
     if cfg.project_out && cfg.iterations > 0 {
         problem.last_looks(&mut x, reach, clearance, max_lift, &mut outside)?;
     }
-    Ok(x)
+    Ok((x, solve))
 }
 
 /// `v` (flat, 3 per vertex) with the part along each listed vertex's normal removed.
