@@ -31,6 +31,7 @@ pub struct RigidGroup {
 
 /// Everything ARAP needs that does not change while the garment moves: rest geometry, weights,
 /// the factored system (libigl's `arap_precompute`).
+#[derive(Clone)]
 pub struct ArapData {
     pub n_vertices: usize,
     pub roles: Vec<Role>,
@@ -126,13 +127,7 @@ pub fn arap_precompute_with(rest: &TriMesh, handles: &[u32], follow: &[(u32, f64
     }
     let cot = cotan_weights(rest);
     let face_weights: Vec<[f64; 3]> = cot.cot.iter().map(|c| c.map(|x| 0.5 * x.max(ARAP_MIN_COT))).collect();
-    let face_rest_edges: Vec<[Vec3; 3]> = rest
-        .faces
-        .iter()
-        .map(|t| {
-            std::array::from_fn(|k| rest.positions[t[(k + 1) % 3] as usize] - rest.positions[t[(k + 2) % 3] as usize])
-        })
-        .collect();
+    let face_rest_edges = rest_edges(&rest.positions, &rest.faces);
     // L_FF and the free–handle couplings.
     let mut triplets = Vec::new();
     let mut couplings: Vec<Vec<(u32, f64)>> = vec![Vec::new(); free.len()];
@@ -210,6 +205,14 @@ pub fn arap_precompute_with(rest: &TriMesh, handles: &[u32], follow: &[(u32, f64
     })
 }
 
+/// Edge k of each face, from corner k+2 to corner k+1, at `positions`.
+fn rest_edges(positions: &[Vec3], faces: &[[u32; 3]]) -> Vec<[Vec3; 3]> {
+    faces
+        .iter()
+        .map(|t| std::array::from_fn(|k| positions[t[(k + 1) % 3] as usize] - positions[t[(k + 2) % 3] as usize]))
+        .collect()
+}
+
 /// Index in `a`'s values of each diagonal entry (every free vertex has one: its edge weights
 /// are positive).
 fn diagonal_slots(a: &SparseColMat<usize, f64>) -> Vec<usize> {
@@ -218,6 +221,23 @@ fn diagonal_slots(a: &SparseColMat<usize, f64>) -> Vec<usize> {
 }
 
 impl ArapData {
+    /// The same weights, handles and factored system with the rest shape (the edges ARAP keeps
+    /// rigid) taken at `positions`: a garment carried on from an earlier drape of it keeps that
+    /// drape's shape, and nothing is factored again (the cotangent weights stay the template's).
+    pub fn with_rest(&self, positions: &[Vec3]) -> Result<ArapData, ArapError> {
+        if positions.len() != self.n_vertices {
+            return Err(ArapError::Config(format!(
+                "a rest shape of {} vertices for a garment of {}",
+                positions.len(),
+                self.n_vertices
+            )));
+        }
+        if let Some(i) = positions.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(ArapError::Config(format!("rest position of vertex {i} is not finite")));
+        }
+        Ok(ArapData { rest: positions.to_vec(), face_rest_edges: rest_edges(positions, &self.faces), ..self.clone() })
+    }
+
     /// Factors the system with `extra` added to its diagonal: (free index, weight ≥ 0) pairs,
     /// the soft contact pulls of one step. Reuses the symbolic factorisation (the pattern does
     /// not change). `None` when nothing is free.
@@ -289,5 +309,27 @@ mod tests {
         // The extra weights did change the system.
         assert!((0..nf).any(|i| (unchanged[(i, 0)] - b[(i, 0)]).abs() > 1e-6));
         assert!(matches!(plain.factor_with_diagonal(&[(nf as u32, 1.0)]), Err(ArapError::Config(_))));
+    }
+
+    #[test]
+    fn a_new_rest_shape_keeps_the_system_and_takes_its_edges() {
+        let g = patch();
+        let data = arap_precompute(&g, &[0, 1, 2, 3]).expect("precomputes");
+        // The patch bent up along x, as a drape of it might be.
+        let bent: Vec<Vec3> = g.positions.iter().map(|p| Vec3::new(p.x, (p.x * 7.0).sin() * 0.05, p.z)).collect();
+        let carried = data.with_rest(&bent).expect("carries");
+        assert_eq!((carried.handles.clone(), carried.free.clone()), (data.handles.clone(), data.free.clone()));
+        assert_eq!(carried.face_weights, data.face_weights);
+        assert_eq!(carried.rest, bent);
+        for (t, e) in g.faces.iter().zip(&carried.face_rest_edges) {
+            for k in 0..3 {
+                assert_eq!(e[k], bent[t[(k + 1) % 3] as usize] - bent[t[(k + 2) % 3] as usize]);
+            }
+        }
+        assert_ne!(carried.face_rest_edges, data.face_rest_edges);
+        assert!(matches!(data.with_rest(&bent[1..]), Err(ArapError::Config(_))));
+        let mut broken = bent.clone();
+        broken[5].y = f64::NAN;
+        assert!(matches!(data.with_rest(&broken), Err(ArapError::Config(_))));
     }
 }

@@ -25,6 +25,6 @@ pub use fast_rotation::{closest_rotation, closest_rotation_svd};
 pub use handle_binding::{HandleBinding, bind_to_body, bind_to_body_reusing, face_frame, place_bindings};
 pub use lbs_baseline::{lbs_frames, lbs_skinned};
 pub use motion_aware_arap::{
-    ArapResult, NOT_ON_BODY_M, PreparedArap, prepare_arap, prepare_arap_with_handles, run_arap, run_arap_on,
-    run_arap_with, template_query_margin,
+    ArapResult, NOT_ON_BODY_M, PreparedArap, carry_prepared, prepare_arap, prepare_arap_with_handles, run_arap,
+    run_arap_on, run_arap_with, template_query_margin,
 };

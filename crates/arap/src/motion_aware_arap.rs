@@ -89,6 +89,36 @@ pub fn prepare_arap_with_handles(
     prepare_arap_inner(garment, body_template, pins, cfg, Some(handles), body_query)
 }
 
+/// `prep` (a garment prepared on the template) carried on to the garment at `positions` lying on
+/// `body` (an earlier drape and its body, `query` its query): the same handles and factored
+/// system ([`ArapData::with_rest`]), the drape as the rest shape, the handles and followed
+/// vertices bound to `body` where the drape left them. What a sequence's warm frame starts
+/// from; nothing is factored.
+pub fn carry_prepared(
+    prep: &PreparedArap,
+    positions: &[Vec3],
+    body: &TriMesh,
+    query: &BodyQuery,
+) -> Result<PreparedArap, ArapError> {
+    if body.n_vertices() != prep.template_positions.len() || body.faces != prep.body_faces {
+        return Err(ArapError::BodyMismatch { template: prep.template_positions.len(), target: body.n_vertices() });
+    }
+    let data = prep.data.with_rest(positions)?;
+    let garment =
+        TriMesh { positions: positions.to_vec(), faces: data.faces.clone(), uvs: Vec::new(), uv_faces: Vec::new() };
+    let bindings = bind_to_body_reusing(&garment, &data.handles, body, query, &[])?;
+    let follow_vertices: Vec<u32> = data.follow.iter().map(|&(i, _)| data.free[i as usize]).collect();
+    let follow_bindings = bind_to_body_reusing(&garment, &follow_vertices, body, query, &[])?;
+    Ok(PreparedArap {
+        data,
+        bindings,
+        follow_bindings,
+        template_positions: body.positions.clone(),
+        body_faces: body.faces.clone(),
+        garment_rest: garment.positions,
+    })
+}
+
 fn prepare_arap_inner(
     garment: &TriMesh,
     body_template: &TriMesh,

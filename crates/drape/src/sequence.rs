@@ -5,7 +5,7 @@ use std::sync::mpsc::sync_channel;
 use std::time::Instant;
 
 use gensim_animation::{AnimatedMesh, MorphAnimation};
-use gensim_arap::{ArapConfig, PreparedArap, place_bindings, prepare_arap, prepare_arap_with_handles, run_arap_on};
+use gensim_arap::{ArapConfig, PreparedArap, carry_prepared, place_bindings, prepare_arap, run_arap_on};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{MetricContext, drape_metrics};
 use gensim_refine::GarmentRefiner;
@@ -388,11 +388,10 @@ fn drape_frame(
             let steps = (motion.unwrap_or(0.0) / WARM_STEP_M).ceil() as usize;
             let n_steps = steps.clamp(opts.warm_arap_steps, opts.drape.arap.n_steps.max(opts.warm_arap_steps));
             let cfg = ArapConfig { n_steps, ..opts.drape.arap.clone() };
-            let rest = scene.garment.with_positions(prev.positions.clone())?;
-            // The template's handles, bound where the previous drape left them.
-            let handles = &sh.template_arap.data.handles;
+            // The template's handles and factored system, the previous drape as the rest shape,
+            // the handles bound where it left them.
             let tp = Instant::now();
-            let prep = prepare_arap_with_handles(&rest, &prev.body, Some(&prev.query), handles, &scene.pins, &cfg)?;
+            let prep = carry_prepared(sh.template_arap, &prev.positions, &prev.body, &prev.query)?;
             stage_ms.insert("arap_prepare".to_string(), ms(tp));
             run_arap_on(&prep, &mesh, &cfg, &query)?.positions
         }

@@ -125,9 +125,8 @@ pub fn refine_garment(
 }
 
 /// One garment's refinement kept from drape to drape (the frames of a sequence): its physics
-/// and the last L-BFGS preconditioner, which the next refinement starts from instead of
-/// assembling and factoring its own (a stale one costs at most the refactoring that a stall
-/// already triggers).
+/// and the last L-BFGS preconditioner, whose assembly and analysis the next refinement reuses
+/// (it factors it again at its own start: one kept as it was made the t-shirt's clip stiffer).
 pub struct GarmentRefiner {
     physics: GarmentPhysics,
     pins: Vec<u32>,
@@ -350,8 +349,8 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
 /// trial's vertices below their floors ([`Problem::floors`]) are lifted onto them, and the
 /// lifted step must lower the energy (the vertices are lifted at each refresh too, the one
 /// place the energy may rise).
-/// `kept`: a preconditioner built earlier for this garment and weights (refactored here only on
-/// a stall); returns the result and the preconditioner it ended with.
+/// `kept`: a preconditioner built earlier for this garment and weights; returns the result and
+/// the preconditioner it ended with.
 fn refine_lbfgs(
     problem: &Problem<'_>,
     start: &[Vec3],
@@ -363,13 +362,17 @@ fn refine_lbfgs(
     let reach = 2.0 * max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
     let max_lift = clearance + MAX_LIFT_STEPS * max_move;
-    // Whether the preconditioner was built at the current positions (after a stall it is built
-    // again there once before refinement gives up).
-    let mut fresh = kept.is_none();
+    // A kept preconditioner is factored again at the start (its assembly and analysis reused).
     let mut solve = match kept {
-        Some(p) => p,
+        Some(mut p) => {
+            p.factor(problem.physics, start, problem.weights)?;
+            p
+        }
         None => Preconditioner::new(problem.physics, start, problem.pins, problem.weights)?,
     };
+    // Whether the preconditioner was built at the current positions (after a stall it is built
+    // again there once before refinement gives up).
+    let mut fresh = true;
     let flat = |p: &[Vec3]| p.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>();
     let mut x = start.to_vec();
     let mut memory = Lbfgs::new(cfg.memory);
