@@ -88,10 +88,8 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
     // The bounds are for the default resolution, so the quick form keeps it.
     let n = 3000;
     let mut cases: Vec<(String, Expect, SceneMaker)> = Vec::new();
-    // Bounds a user may expect of a drape; the hip flexion's are looser (a known limit: the
-    // thigh passes through the skirt's front, deeper than the push out reaches, and the cloth
-    // moved out of the belly stretches) and the self-intersecting body's too (the body itself
-    // has no outside there).
+    // Bounds a user may expect of a drape, the same for the poses where the body passes through
+    // itself (refinement takes the planes of what starts inside from the body's outer surface).
     // Each 3,000-vertex case takes about a second; 20 s is a hang guard, not a benchmark.
     let drape =
         |max_inside_pct: f64, max_edge_error_mm: f64| Expect::Drape { max_inside_pct, max_edge_error_mm, max_s: 20.0 };
@@ -111,9 +109,9 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
     let crossed = pose(&[(Joint::LHip, [-10.0, 0.0, -28.0]), (Joint::RHip, [10.0, 0.0, 28.0])]);
     let arms = pose(&[(Joint::LShoulder, [0.0, 0.0, -75.0]), (Joint::RShoulder, [0.0, 0.0, 75.0])]);
     for (name, kind, p, expect) in [
-        ("150 degree hip flexion", GarmentType::SkirtLong, hip, drape(3.0, 2.0)),
+        ("150 degree hip flexion", GarmentType::SkirtLong, hip, drape(0.5, 1.5)),
         ("crossed legs", GarmentType::Pants, crossed, drape(0.5, 1.5)),
-        ("arms through the torso (self-intersecting body)", GarmentType::TShirt, arms, drape(1.0, 1.5)),
+        ("arms through the torso (self-intersecting body)", GarmentType::TShirt, arms, drape(0.5, 1.5)),
     ] {
         let fab = fabrics.clone();
         cases.push((name.into(), expect, Box::new(move || scene(kind, n, &p, "cotton", &fab, |_| {}))));

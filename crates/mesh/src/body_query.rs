@@ -352,13 +352,20 @@ impl BodyQuery {
         }
         let (positions, faces) = self.whole();
         let key = |p: &Vec3| p.map(|c| (c / radius).floor() as i64);
-        let cells: rustc_hash::FxHashSet<[i64; 3]> = points.iter().map(|p| key(p).into()).collect();
+        let mut cells: rustc_hash::FxHashMap<[i64; 3], Vec<Vec3>> = rustc_hash::FxHashMap::default();
+        for p in points {
+            cells.entry(key(p).into()).or_default().push(*p);
+        }
         let near: Vec<u32> = (0..faces.len() as u32)
             .into_par_iter()
             .filter(|&f| {
                 let (lo, hi) = bounding_box(&faces[f as usize].map(|v| positions[v as usize]));
-                let (lo, hi) = (key(&(lo - Vec3::repeat(radius))), key(&(hi + Vec3::repeat(radius))));
-                (lo.x..=hi.x).any(|i| (lo.y..=hi.y).any(|j| (lo.z..=hi.z).any(|k| cells.contains(&[i, j, k]))))
+                let (lo, hi) = (lo - Vec3::repeat(radius), hi + Vec3::repeat(radius));
+                let within = |p: &Vec3| (0..3).all(|a| p[a] >= lo[a] && p[a] <= hi[a]);
+                let (a, b) = (key(&lo), key(&hi));
+                (a.x..=b.x).any(|i| {
+                    (a.y..=b.y).any(|j| (a.z..=b.z).any(|k| cells.get(&[i, j, k]).is_some_and(|c| c.iter().any(within))))
+                })
             })
             .collect();
         // Just in front of a face: a tenth of a millimetre along its normal.

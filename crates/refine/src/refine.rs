@@ -57,6 +57,10 @@ pub struct RefineConfig {
     /// is left to that term (pushing it out at once would tear a stiff garment that the body
     /// passes through).
     pub project_out: bool,
+    /// The vertices inside the body at the start (by winding number) take their collision
+    /// planes from the body's outer surface, not their closest point (which can be on a part
+    /// buried in another where the posed body passes through itself).
+    pub outer_planes: bool,
     /// The energy's weights: [`refinement_weights`] by default, not quite the training energy's.
     pub weights: LossWeights,
 }
@@ -80,6 +84,7 @@ impl Default for RefineConfig {
             memory: 10,
             contact_every: 10,
             project_out: true,
+            outer_planes: true,
             weights: refinement_weights(),
         }
     }
@@ -156,7 +161,9 @@ impl GarmentRefiner {
                 self.pins.len()
             )));
         }
-        let problem = Problem { physics: &self.physics, pins: &self.pins, pin_targets, body, weights: &cfg.weights };
+        let deep = if cfg.outer_planes && cfg.iterations > 0 { deep_vertices(body, start)? } else { None };
+        let problem =
+            Problem { physics: &self.physics, pins: &self.pins, pin_targets, body, weights: &cfg.weights, deep };
         let out = match cfg.method {
             RefineMethod::Adam => refine_adam(&problem, start, cfg)?,
             RefineMethod::Lbfgs => {
@@ -180,6 +187,26 @@ struct Problem<'a> {
     pin_targets: &'a [Vec3],
     body: &'a BodyQuery,
     weights: &'a LossWeights,
+    /// The vertices inside the body at the start (by winding number) and the body's outer
+    /// surface near them, whose planes they get instead of their closest body point's.
+    deep: Option<(Vec<usize>, BodyQuery)>,
+}
+
+/// How far from a vertex inside the body at the start its outer-surface plane may lie, metres.
+const OUTER_REACH_M: f64 = 0.05;
+
+/// The vertices of `x` inside the body by winding number and the body's outer surface within
+/// [`OUTER_REACH_M`] of them (`None` when none is inside or no outer face is that near): where
+/// a posed body passes through itself, the closest point of a vertex inside can lie on a part
+/// buried in another, and its plane would hold the vertex inside.
+fn deep_vertices(body: &BodyQuery, x: &[Vec3]) -> Result<Option<(Vec<usize>, BodyQuery)>, RefineError> {
+    let inside: Vec<usize> = body.inside_many(x)?.iter().enumerate().filter_map(|(i, &v)| v.then_some(i)).collect();
+    if inside.is_empty() {
+        return Ok(None);
+    }
+    let points: Vec<Vec3> = inside.iter().map(|&i| x[i]).collect();
+    let faces = body.outer_faces_near(&points, OUTER_REACH_M)?;
+    Ok(body.part(&faces)?.map(|outer| (inside, outer)))
 }
 
 /// Last looks with fresh planes after the iterations (each a query of the body).
@@ -199,7 +226,13 @@ impl Problem<'_> {
     /// collision term's planes); a plane [`FAR_PLANE_M`] below each other vertex. Searching
     /// only within reach costs a fraction of a full query for a loose garment.
     fn contacts(&self, x: &[Vec3], reach: f64) -> Result<Vec<BodyContact>, RefineError> {
-        let near = self.body.closest_many_within(x, reach)?;
+        let mut near = self.body.closest_many_within(x, reach)?;
+        if let Some((deep, outer)) = &self.deep {
+            let points: Vec<Vec3> = deep.iter().map(|&i| x[i]).collect();
+            for (&i, c) in deep.iter().zip(outer.closest_many(&points)?) {
+                near[i] = Some(c);
+            }
+        }
         Ok(near
             .into_iter()
             .zip(x)
