@@ -309,11 +309,6 @@ impl BodyQuery {
         Ok(out)
     }
 
-    /// Inside test (pseudo-normal sign of the closest feature).
-    pub fn is_inside(&self, p: &Vec3) -> bool {
-        self.closest(p).signed_distance < 0.0
-    }
-
     /// Whether each point is inside the body by its generalised winding number ([`WindingTree`]),
     /// which, unlike the closest feature's sign, holds where the body passes through itself.
     pub fn inside_many(&self, points: &[Vec3]) -> Result<Vec<bool>, MeshError> {
