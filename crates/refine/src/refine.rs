@@ -117,15 +117,6 @@ pub fn refine_garment(
     body: &BodyQuery,
     cfg: &RefineConfig,
 ) -> Result<Vec<Vec3>, RefineError> {
-    if start.len() != garment.n_vertices() || pin_targets.len() != pins.len() {
-        return Err(RefineError::Invalid(format!(
-            "refinement got {} positions and {} pin targets for a garment of {} vertices and {} pins",
-            start.len(),
-            pin_targets.len(),
-            garment.n_vertices(),
-            pins.len()
-        )));
-    }
     GarmentRefiner::new(garment, fabric, pins).refine(start, pin_targets, body, cfg)
 }
 
