@@ -359,7 +359,8 @@ impl BodyQuery {
                 let within = |p: &Vec3| (0..3).all(|a| p[a] >= lo[a] && p[a] <= hi[a]);
                 let (a, b) = (key(&lo), key(&hi));
                 (a.x..=b.x).any(|i| {
-                    (a.y..=b.y).any(|j| (a.z..=b.z).any(|k| cells.get(&[i, j, k]).is_some_and(|c| c.iter().any(within))))
+                    (a.y..=b.y)
+                        .any(|j| (a.z..=b.z).any(|k| cells.get(&[i, j, k]).is_some_and(|c| c.iter().any(within))))
                 })
             })
             .collect();
