@@ -1,5 +1,7 @@
 use std::cell::Cell;
 use std::sync::OnceLock;
+use std::sync::atomic::AtomicU8;
+use std::sync::atomic::Ordering::Relaxed;
 
 use rayon::prelude::*;
 
@@ -56,9 +58,17 @@ pub struct BodyQuery {
     parry: OnceLock<Option<parry3d::shape::TriMesh>>,
     /// Built on the first winding-number query, over the whole body.
     winding: OnceLock<WindingTree>,
+    /// Per whole-body face, whether it is on the outer surface (`OUTER`), buried in another
+    /// part (`BURIED`) or not yet tested: [`BodyQuery::outer_faces_near`] tests each face once.
+    outer: OnceLock<Vec<AtomicU8>>,
     /// Set when the structures hold only the faces near a box ([`BodyQuery::near`]).
     cull: Option<Cull>,
 }
+
+/// States of [`BodyQuery`]'s per-face outer-surface cache.
+const UNTESTED: u8 = 0;
+const OUTER: u8 = 1;
+const BURIED: u8 = 2;
 
 /// A culled query: the faces kept, the box they were kept for, and the whole body for the
 /// answers the kept faces cannot vouch for.
@@ -124,6 +134,7 @@ impl BodyQuery {
             bvh: OnceLock::new(),
             parry: OnceLock::new(),
             winding: OnceLock::new(),
+            outer: OnceLock::new(),
             cull: None,
         })
     }
@@ -364,16 +375,21 @@ impl BodyQuery {
                 })
             })
             .collect();
+        let known = self.outer.get_or_init(|| (0..faces.len()).map(|_| AtomicU8::new(UNTESTED)).collect());
+        let untested: Vec<u32> =
+            near.iter().copied().filter(|&f| known[f as usize].load(Relaxed) == UNTESTED).collect();
         // Just in front of a face: a tenth of a millimetre along its normal.
-        let probes: Vec<Vec3> = near
+        let probes: Vec<Vec3> = untested
             .iter()
             .map(|&f| {
                 let [a, b, c] = faces[f as usize].map(|v| positions[v as usize]);
                 (a + b + c) / 3.0 + safe_normalize((b - a).cross(&(c - a))) * 1e-4
             })
             .collect();
-        let buried = self.winding_tree().winding_numbers(&probes);
-        Ok(near.into_iter().zip(buried).filter(|(_, w)| *w <= 0.5).map(|(f, _)| f).collect())
+        for (f, w) in untested.into_iter().zip(self.winding_tree().winding_numbers(&probes)) {
+            known[f as usize].store(if w <= 0.5 { OUTER } else { BURIED }, Relaxed);
+        }
+        Ok(near.into_iter().filter(|&f| known[f as usize].load(Relaxed) == OUTER).collect())
     }
 
     /// A query over some of the whole body's faces (`face_ids`); its answers' `face` is the
@@ -1220,5 +1236,42 @@ pub(crate) mod tests {
             q.closest_many(&[Vec3::new(f64::NAN, 0.0, 0.0)]),
             Err(MeshError::NonFiniteQuery { index: 0 })
         ));
+    }
+
+    #[test]
+    fn outer_faces_leave_out_what_is_buried_and_each_face_is_tested_once() {
+        // Two spheres through each other as one mesh: the big one's faces inside the small one
+        // (and the small one's inside the big one) are not on the outer surface.
+        let (a, b) = (sphere(0.3, 4), sphere(0.2, 4));
+        let shift = Vec3::new(0.35, 0.0, 0.0);
+        let k = a.n_vertices() as u32;
+        let mut positions = a.positions.clone();
+        positions.extend(b.positions.iter().map(|p| p + shift));
+        let mut faces = a.faces.clone();
+        faces.extend(b.faces.iter().map(|f| f.map(|v| v + k)));
+        let body = TriMesh::new(positions, faces).expect("test data");
+        let centroid = |f: u32| body.faces[f as usize].iter().map(|&v| body.positions[v as usize]).sum::<Vec3>() / 3.0;
+        let buried = |f: u32| {
+            let c = centroid(f);
+            if (f as usize) < a.faces.len() { (c - shift).norm() < 0.199 } else { c.norm() < 0.299 }
+        };
+        let near_crease = [Vec3::new(0.25, 0.1, 0.0), Vec3::new(0.3, -0.1, 0.05)];
+        let everywhere = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.35, 0.0, 0.0)];
+        let q = BodyQuery::new(&body).expect("body");
+        let first = q.outer_faces_near(&near_crease, 0.1).expect("faces");
+        let all = q.outer_faces_near(&everywhere, 1.0).expect("faces");
+        let fresh = BodyQuery::new(&body).expect("body").outer_faces_near(&everywhere, 1.0).expect("faces");
+        assert_eq!(all, fresh, "answers after a first call are those of a fresh query");
+        assert!(!first.is_empty() && first.iter().all(|f| all.contains(f)));
+        let n_buried = (0..body.n_faces() as u32).filter(|&f| buried(f)).count();
+        assert!(n_buried > 20, "the spheres overlap: {n_buried} buried faces");
+        assert_eq!(all.len(), body.n_faces() - n_buried);
+        assert!(all.iter().all(|&f| !buried(f)));
+        // Only faces within the radius of a point (by box): the far side of the big sphere is out.
+        assert!(
+            first
+                .iter()
+                .all(|&f| (centroid(f) - near_crease[0]).norm() < 0.25 || (centroid(f) - near_crease[1]).norm() < 0.25)
+        );
     }
 }
