@@ -29,13 +29,11 @@ const PUSH_OUT_ROUNDS: usize = 8;
 /// where it was. A vertex with no spot outside within reach stays. Vertices outside are not
 /// moved.
 pub fn push_out(x: &mut [Vec3], body: &BodyQuery, clearance: f64) -> Result<PushOutReport, RefineError> {
-    let inside: Vec<usize> = body.inside_many(x)?.iter().enumerate().filter_map(|(i, &v)| v.then_some(i)).collect();
+    let (inside, mut faces) = inside_and_outer_faces(body, x, PUSH_OUT_MAX_M)?;
     let mut report = PushOutReport { inside_before: inside.len(), inside_after: inside.len() };
     if inside.is_empty() {
         return Ok(report);
     }
-    let from: Vec<Vec3> = inside.iter().map(|&i| x[i]).collect();
-    let mut faces = body.outer_faces_near(&from, PUSH_OUT_MAX_M)?;
     let mut left: Vec<usize> = inside.clone();
     for _ in 0..PUSH_OUT_ROUNDS {
         let Some(outer) = body.part(&faces)? else { break };
@@ -57,6 +55,22 @@ pub fn push_out(x: &mut [Vec3], body: &BodyQuery, clearance: f64) -> Result<Push
     }
     report.inside_after = left.len();
     Ok(report)
+}
+
+/// The vertices of `x` inside the body (by winding number) and the faces of the body's outer
+/// surface within `radius` of them ([`BodyQuery::outer_faces_near`]; none when none is inside).
+pub(crate) fn inside_and_outer_faces(
+    body: &BodyQuery,
+    x: &[Vec3],
+    radius: f64,
+) -> Result<(Vec<usize>, Vec<u32>), RefineError> {
+    let inside: Vec<usize> = body.inside_many(x)?.iter().enumerate().filter_map(|(i, &v)| v.then_some(i)).collect();
+    if inside.is_empty() {
+        return Ok((inside, Vec::new()));
+    }
+    let points: Vec<Vec3> = inside.iter().map(|&i| x[i]).collect();
+    let faces = body.outer_faces_near(&points, radius)?;
+    Ok((inside, faces))
 }
 
 /// Tries spots on the way out of each vertex `left[k]` past its closest outer point `cps[k]`

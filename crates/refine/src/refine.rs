@@ -5,6 +5,7 @@ use gensim_scene::{Fabric, Scene};
 use crate::RefineError;
 use crate::lbfgs::{Lbfgs, dot};
 use crate::preconditioner::Preconditioner;
+use crate::push_out::inside_and_outer_faces;
 
 /// How refinement minimises the energy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -191,12 +192,10 @@ const OUTER_REACH_M: f64 = 0.05;
 /// a posed body passes through itself, the closest point of a vertex inside can lie on a part
 /// buried in another, and its plane would hold the vertex inside.
 fn deep_vertices(body: &BodyQuery, x: &[Vec3]) -> Result<Option<(Vec<usize>, BodyQuery)>, RefineError> {
-    let inside: Vec<usize> = body.inside_many(x)?.iter().enumerate().filter_map(|(i, &v)| v.then_some(i)).collect();
+    let (inside, faces) = inside_and_outer_faces(body, x, OUTER_REACH_M)?;
     if inside.is_empty() {
         return Ok(None);
     }
-    let points: Vec<Vec3> = inside.iter().map(|&i| x[i]).collect();
-    let faces = body.outer_faces_near(&points, OUTER_REACH_M)?;
     Ok(body.part(&faces)?.map(|outer| (inside, outer)))
 }
 
