@@ -162,6 +162,7 @@ pub fn correct_and_refine(
     let mut positions = aligned;
     let mut stage_ms = BTreeMap::new();
     let mut guard_report = None;
+    let mut inside = None;
     let targets = || pin_targets.ok_or_else(|| DrapeError::Invalid("the pins' targets were not given".into()));
     if opts.stages.pen {
         let rt = opts.pen.ok_or_else(|| DrapeError::Invalid("stages include pen but no model was given".into()))?;
@@ -186,11 +187,12 @@ pub fn correct_and_refine(
         if opts.push_out {
             let t = Instant::now();
             // Where refinement's projection puts a vertex: a third of the collision margin out.
-            push_out(&mut positions, body, refine_cfg.weights.collision_margin_m.max(0.0) / 3.0)?;
+            let pushed = push_out(&mut positions, body, refine_cfg.weights.collision_margin_m.max(0.0) / 3.0)?;
+            inside = Some(pushed.inside_after);
             stage_ms.insert("push_out".to_string(), ms(t));
         }
     }
-    Ok(Corrected { positions, pen_guard: guard_report, stage_ms })
+    Ok(Corrected { positions, pen_guard: guard_report, stage_ms, inside })
 }
 
 /// What [`correct_and_refine`] produced.
@@ -200,6 +202,9 @@ pub struct Corrected {
     pub pen_guard: Option<PenGuardReport>,
     /// Milliseconds of `pen`, `pen_guard`, `refine` and `push_out` (those that ran).
     pub stage_ms: BTreeMap<String, f64>,
+    /// The vertices of `positions` inside the body by winding number, when the push out ran
+    /// (it tests them).
+    pub inside: Option<Vec<usize>>,
 }
 
 /// The alignment stage: (positions, number of handles, ARAP step energies).

@@ -7,13 +7,14 @@ use std::time::Instant;
 use gensim_animation::{AnimatedMesh, MorphAnimation};
 use gensim_arap::{ArapConfig, PreparedArap, carry_prepared, place_bindings, prepare_arap, run_arap_on};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
-use gensim_metrics::{MetricContext, drape_metrics};
+use gensim_metrics::{DrapeMeter, MetricContext};
 use gensim_refine::GarmentRefiner;
 use gensim_scene::{BodyFrames, FabricLibrary, GarmentType, Scene, SceneConfig};
 
 use crate::drape::ms;
 use crate::{
-    Alignment, DrapeError, DrapeOptions, FrameReport, SequenceReport, TemporalJitter, correct_and_refine, pin_bindings,
+    Alignment, DrapeError, DrapeOptions, FrameReport, SequenceReport, Stages, TemporalJitter, correct_and_refine,
+    pin_bindings,
 };
 
 /// Where `gensim sequence` writes each frame's garment (`garment_NNNN.obj`) and generated body.
@@ -51,6 +52,10 @@ pub struct SequenceOptions<'a> {
     pub drape: DrapeOptions<'a>,
     /// Drape every frame from the template instead of from the previous frame's drape.
     pub independent: bool,
+    /// Run the network on frames warm-started from the previous one too. Off by default: there
+    /// the guard kept little of its correction and the jitter was higher with it
+    /// (`docs/measurements/sequence.md`); the first frame and cuts use `drape.stages`.
+    pub warm_pen: bool,
     /// Refinement iterations on a frame warm-started from the previous one.
     pub warm_refine_iters: usize,
     /// Motion-aware ARAP steps that carry the previous drape to the next body.
@@ -65,10 +70,17 @@ pub struct SequenceOptions<'a> {
 }
 
 impl<'a> SequenceOptions<'a> {
+    /// The stages of a frame warm-started from the previous one: `drape.stages`, without the
+    /// network unless `warm_pen`.
+    pub fn warm_stages(&self) -> Stages {
+        Stages { pen: self.drape.stages.pen && self.warm_pen, ..self.drape.stages }
+    }
+
     pub fn new(drape: DrapeOptions<'a>) -> Self {
         Self {
             drape,
             independent: false,
+            warm_pen: false,
             warm_refine_iters: 15,
             warm_arap_steps: 1,
             restart_inside_pct: None,
@@ -203,7 +215,9 @@ pub fn drape_sequence(
         let template_arap = prepare_arap(&base.garment, &base.body_template, &base.pins, &opts.drape.arap)
             .map_err(|e| at0(e.into()))?;
         let bindings = pin_bindings(&base).map_err(at0)?;
-        let shared = Shared { base: &base, template_arap: &template_arap, pin_bindings: &bindings, opts, out };
+        let meter = DrapeMeter::new(&base.garment, &base.fabric);
+        let shared =
+            Shared { base: &base, template_arap: &template_arap, pin_bindings: &bindings, meter: &meter, opts, out };
         // The draping thread's scene: the template's, its target replaced by each frame's body.
         let mut scene = base.clone();
         // Each draped frame is written and measured on its own thread while the next drapes.
@@ -341,6 +355,7 @@ struct Shared<'a> {
     base: &'a Scene,
     template_arap: &'a PreparedArap,
     pin_bindings: &'a [gensim_arap::HandleBinding],
+    meter: &'a DrapeMeter,
     opts: &'a SequenceOptions<'a>,
     out: &'a Path,
 }
@@ -356,6 +371,8 @@ struct Draped {
     targets: Vec<Vec3>,
     stage_ms: BTreeMap<String, f64>,
     pen_guard: Option<crate::PenGuardReport>,
+    /// The vertices inside the body, when the push out found them.
+    inside: Option<Vec<usize>>,
 }
 
 /// Drapes one frame: from the previous frame's drape (`carried`) when warm, else from the
@@ -399,36 +416,55 @@ fn drape_frame(
     };
     stage_ms.insert("arap".to_string(), ms(ta));
     let targets = place_bindings(sh.pin_bindings, &mesh.positions, &mesh.faces);
-    let refine_cfg = if warm {
-        crate::RefineConfig { iterations: opts.warm_refine_iters, ..opts.drape.refine.clone() }
+    let (refine_cfg, warm_drape);
+    let drape_opts = if warm {
+        refine_cfg = crate::RefineConfig { iterations: opts.warm_refine_iters, ..opts.drape.refine.clone() };
+        warm_drape = DrapeOptions { stages: opts.warm_stages(), ..opts.drape.clone() };
+        &warm_drape
     } else {
-        opts.drape.refine.clone()
+        refine_cfg = opts.drape.refine.clone();
+        &opts.drape
     };
-    let done = correct_and_refine(scene, aligned, &query, Some(&targets), &opts.drape, &refine_cfg, refiner)?;
-    let (mut positions, mut pen_guard) = (done.positions, done.pen_guard);
+    let done = correct_and_refine(scene, aligned, &query, Some(&targets), drape_opts, &refine_cfg, refiner)?;
+    let (mut positions, mut pen_guard, mut inside) = (done.positions, done.pen_guard, done.inside);
     stage_ms.extend(done.stage_ms);
     let mut restarted = false;
     if warm && let Some(limit) = opts.restart_inside_pct {
         // Cloth carried inside the body stays there from frame to frame: past the limit, the
         // frame is draped again from the template, and the drape with fewer vertices inside kept.
         let tr = Instant::now();
-        let inside = inside_count(&query, &positions)?;
-        if inside as f64 * 100.0 > limit * positions.len() as f64 {
+        let n_inside = inside_count(&query, &positions, inside.as_deref())?;
+        if n_inside as f64 * 100.0 > limit * positions.len() as f64 {
             let again = run_arap_on(sh.template_arap, &mesh, &opts.drape.arap, &query)?.positions;
             let fresh =
                 correct_and_refine(scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine, refiner)?;
-            if inside_count(&query, &fresh.positions)? < inside {
-                (positions, pen_guard, restarted) = (fresh.positions, fresh.pen_guard, true);
+            if inside_count(&query, &fresh.positions, fresh.inside.as_deref())? < n_inside {
+                (positions, pen_guard, inside, restarted) = (fresh.positions, fresh.pen_guard, fresh.inside, true);
             }
         }
         stage_ms.insert("restart".to_string(), ms(tr));
     }
     stage_ms.insert("drape".to_string(), ms(t));
-    Ok(Draped { frame, warm: warm && !restarted, cut, positions, body: mesh, query, targets, stage_ms, pen_guard })
+    Ok(Draped {
+        frame,
+        warm: warm && !restarted,
+        cut,
+        positions,
+        body: mesh,
+        query,
+        targets,
+        stage_ms,
+        pen_guard,
+        inside,
+    })
 }
 
-/// Garment vertices inside the body (by winding number, as the metrics count them).
-fn inside_count(query: &BodyQuery, positions: &[Vec3]) -> Result<usize, DrapeError> {
+/// Garment vertices inside the body (by winding number, as the metrics count them): `known`'s
+/// length when the push out found them.
+fn inside_count(query: &BodyQuery, positions: &[Vec3], known: Option<&[usize]>) -> Result<usize, DrapeError> {
+    if let Some(known) = known {
+        return Ok(known.len());
+    }
     Ok(query.inside_many(positions)?.iter().filter(|&&v| v).count())
 }
 
@@ -442,7 +478,7 @@ fn finish_frame(sh: &Shared<'_>, record: &mut Record, d: Draped) -> Result<Frame
     stage_ms.insert("write".to_string(), ms(tw));
     let tm = Instant::now();
     let ctx = MetricContext { fabric: &base.fabric, pins: &base.pins, pin_targets: &d.targets };
-    let metrics = drape_metrics(&base.garment, &draped.positions, &d.query, &ctx)?;
+    let metrics = sh.meter.measure(&draped.positions, &d.query, &ctx, d.inside.as_deref())?;
     match record.jitter.as_mut() {
         None => record.jitter = Some(TemporalJitter::new(&base.garment, &draped.positions, &d.body, &d.query)?),
         Some(j) if d.cut => j.cut(&base.garment, &draped.positions, &d.body, &d.query)?,

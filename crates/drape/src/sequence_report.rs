@@ -38,6 +38,8 @@ pub struct SequenceReport {
     pub stages: String,
     /// `warm` (each frame from the previous one) or `independent` (each from the template).
     pub mode: String,
+    /// The stages of a frame started from the previous frame's drape.
+    pub warm_stages: String,
     pub warm_refine_iters: usize,
     pub n_vertices: usize,
     pub body_vertices: usize,
@@ -73,6 +75,7 @@ impl SequenceReport {
         Self {
             stages: opts.drape.stages.name(),
             mode: if opts.independent { "independent" } else { "warm" }.into(),
+            warm_stages: opts.warm_stages().name(),
             warm_refine_iters: opts.warm_refine_iters,
             n_vertices,
             body_vertices,

@@ -377,6 +377,10 @@ struct SequenceArgs {
     /// Drape every frame from the template, not from the previous frame's drape.
     #[arg(long)]
     independent: bool,
+    /// Run the network (when --stages has it) on frames started from the previous frame's drape
+    /// too, not only on the first frame and after cuts.
+    #[arg(long)]
+    warm_pen: bool,
     /// Refinement iterations on a frame started from the previous frame's drape.
     #[arg(long, default_value_t = 15)]
     warm_refine_iters: usize,
@@ -451,6 +455,7 @@ impl SequenceArgs {
         drape.push_out = !self.pipeline.no_push_out;
         let mut opts = gensim_drape::SequenceOptions::new(drape);
         opts.independent = self.independent;
+        opts.warm_pen = self.warm_pen;
         opts.warm_refine_iters = self.warm_refine_iters;
         opts.warm_arap_steps = self.warm_arap_steps;
         opts.restart_inside_pct = self.restart_inside_pct;

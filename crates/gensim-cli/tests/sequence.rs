@@ -84,6 +84,10 @@ fn own_body_sequence_drapes_into_frames_an_animation_and_a_report() {
     assert_eq!(frames.len(), 4);
     assert_eq!(frames[0]["warm"], false, "the first frame starts from the template");
     assert!(frames[1..].iter().all(|f| f["warm"] == true));
+    // The network drapes the first frame; warm frames are carried and refined without it.
+    assert_eq!(printed["warm_stages"], "arap+refine");
+    assert!(frames[0]["stage_ms"].get("pen").is_some(), "{}", frames[0]["stage_ms"]);
+    assert!(frames[1..].iter().all(|f| f["stage_ms"].get("pen").is_none() && f["stage_ms"].get("refine").is_some()));
     for (k, f) in frames.iter().enumerate() {
         assert!(out.join(format!("frames/garment_{k:04}.obj")).is_file());
         assert!(f["metrics"]["collision_pct"].as_f64().expect("metric") < 0.5, "frame {k}: {f}");

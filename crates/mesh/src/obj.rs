@@ -129,9 +129,17 @@ pub fn write_obj(mesh: &TriMesh, path: &Path) -> Result<(), MeshError> {
 /// Writes OBJ text to any writer; see [`write_obj`].
 pub fn write_obj_to(mesh: &TriMesh, w: &mut impl Write) -> std::io::Result<()> {
     writeln!(w, "# gensim-rs: {} vertices, {} faces", mesh.n_vertices(), mesh.n_faces())?;
+    let mut line = Vec::with_capacity(64);
     for p in &mesh.positions {
-        // 9 significant decimals of a metre = a nanometre: enough for round trips of real meshes.
-        writeln!(w, "v {:.9} {:.9} {:.9}", p.x, p.y, p.z)?;
+        // 9 decimals of a metre = a nanometre: enough for round trips of real meshes.
+        line.clear();
+        line.push(b'v');
+        for c in [p.x, p.y, p.z] {
+            line.push(b' ');
+            push_fixed9(&mut line, c);
+        }
+        line.push(b'\n');
+        w.write_all(&line)?;
     }
     let with_uv = !mesh.uv_faces.is_empty();
     if with_uv {
@@ -139,15 +147,44 @@ pub fn write_obj_to(mesh: &TriMesh, w: &mut impl Write) -> std::io::Result<()> {
             writeln!(w, "vt {:.6} {:.6}", t[0], t[1])?;
         }
     }
+    let mut int = itoa::Buffer::new();
     for (k, f) in mesh.faces.iter().enumerate() {
-        if with_uv {
-            let t = mesh.uv_faces[k];
-            writeln!(w, "f {}/{} {}/{} {}/{}", f[0] + 1, t[0] + 1, f[1] + 1, t[1] + 1, f[2] + 1, t[2] + 1)?;
-        } else {
-            writeln!(w, "f {} {} {}", f[0] + 1, f[1] + 1, f[2] + 1)?;
+        line.clear();
+        line.push(b'f');
+        for c in 0..3 {
+            line.push(b' ');
+            line.extend_from_slice(int.format(f[c] as u64 + 1).as_bytes());
+            if with_uv {
+                line.push(b'/');
+                line.extend_from_slice(int.format(mesh.uv_faces[k][c] as u64 + 1).as_bytes());
+            }
         }
+        line.push(b'\n');
+        w.write_all(&line)?;
     }
     Ok(())
+}
+
+/// Appends `x` with 9 decimals, as `{:.9}` writes it (up to the last decimal's rounding, which
+/// goes through `x · 10⁹` here: half away from zero, and off by one in rare ties).
+fn push_fixed9(out: &mut Vec<u8>, x: f64) {
+    const SCALE: f64 = 1e9;
+    let scaled = (x.abs() * SCALE).round();
+    if !(scaled < 9e18) {
+        out.extend_from_slice(format!("{x:.9}").as_bytes());
+        return;
+    }
+    let n = scaled as u64;
+    if x.is_sign_negative() {
+        out.push(b'-');
+    }
+    let mut int = itoa::Buffer::new();
+    out.extend_from_slice(int.format(n / 1_000_000_000).as_bytes());
+    out.push(b'.');
+    let frac = n % 1_000_000_000;
+    let digits = int.format(frac).as_bytes();
+    out.extend(std::iter::repeat_n(b'0', 9 - digits.len()));
+    out.extend_from_slice(digits);
 }
 
 #[cfg(test)]
@@ -156,6 +193,36 @@ mod tests {
 
     fn parse(s: &str) -> Result<TriMesh, MeshError> {
         parse_obj(&mut s.as_bytes())
+    }
+
+    #[test]
+    fn coordinates_are_written_as_with_nine_decimals() {
+        let values =
+            [0.0, -0.0, 1.0, -1.5, 0.123456789, -2.000000001, 1e-12, -3e-10, 0.9999999996, 123.25, 1e30, f64::NAN];
+        for x in values {
+            let mut out = Vec::new();
+            push_fixed9(&mut out, x);
+            assert_eq!(String::from_utf8(out).expect("ascii"), format!("{x:.9}"), "{x}");
+        }
+        // Any coordinate: the same text, or its last decimal one off.
+        let mut state = 0x2545f4914f6cdd1du64;
+        let mut differ = 0;
+        for _ in 0..100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0;
+            let mut out = Vec::new();
+            push_fixed9(&mut out, x);
+            let ours = String::from_utf8(out).expect("ascii");
+            let std = format!("{x:.9}");
+            if ours != std {
+                differ += 1;
+                let (a, b): (f64, f64) = (ours.parse().expect("number"), std.parse().expect("number"));
+                assert!((a - b).abs() < 1.5e-9, "{ours} against {std}");
+            }
+        }
+        assert!(differ < 10, "{differ} of 100000 differ");
     }
 
     #[test]

@@ -23,9 +23,16 @@ struct Node {
     /// Area-weighted centroid and the sum of the faces' area vectors (½ (b − a) × (c − a)).
     centre: Vec3,
     area_normal: Vec3,
-    /// Largest distance from `centre` to a corner of the cluster's faces.
-    radius: f64,
+    /// (FAR_RATIO × the largest distance from `centre` to a corner of the cluster's faces)².
+    far_sq: f64,
     kind: NodeKind,
+}
+
+/// A face's area vector (½ (b − a) × (c − a)), its length and the face's centroid.
+struct FaceData {
+    area_normal: Vec3,
+    area: f64,
+    centroid: Vec3,
 }
 
 /// A leaf holds the faces `tris[start..end]`; an inner node its two children's indices.
@@ -39,36 +46,46 @@ impl WindingTree {
     /// mesh for the numbers to mean inside and outside).
     pub fn new(positions: &[Vec3], faces: &[[u32; 3]]) -> Self {
         let tris: Vec<[Vec3; 3]> = faces.iter().map(|f| f.map(|v| positions[v as usize])).collect();
-        let centroids: Vec<Vec3> = tris.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
+        // Per face, once: its area vector, its area and its centroid.
+        let faces: Vec<FaceData> = tris
+            .iter()
+            .map(|&[a, b, c]| {
+                let area_normal = (b - a).cross(&(c - a)) * 0.5;
+                FaceData { area_normal, area: area_normal.norm(), centroid: (a + b + c) / 3.0 }
+            })
+            .collect();
         let mut order: Vec<usize> = (0..tris.len()).collect();
         let mut tree = WindingTree { nodes: Vec::new(), tris: Vec::with_capacity(tris.len()) };
         if !tris.is_empty() {
-            tree.build(&tris, &centroids, &mut order);
+            tree.build(&tris, &faces, &mut order);
         }
         tree
     }
 
     /// Builds the node over the faces `ids`; returns its index.
-    fn build(&mut self, tris: &[[Vec3; 3]], centroids: &[Vec3], ids: &mut [usize]) -> usize {
+    fn build(&mut self, tris: &[[Vec3; 3]], faces: &[FaceData], ids: &mut [usize]) -> usize {
         let mut area_normal = Vec3::zeros();
         let mut weighted = Vec3::zeros();
         let mut area = 0.0;
         for &f in ids.iter() {
-            let [a, b, c] = tris[f];
-            let n = (b - a).cross(&(c - a)) * 0.5;
-            let w = n.norm();
-            area_normal += n;
-            weighted += centroids[f] * w;
-            area += w;
+            let d = &faces[f];
+            area_normal += d.area_normal;
+            weighted += d.centroid * d.area;
+            area += d.area;
         }
         let centre = if area > 0.0 {
             weighted / area
         } else {
-            ids.iter().map(|&f| centroids[f]).sum::<Vec3>() / ids.len() as f64
+            ids.iter().map(|&f| faces[f].centroid).sum::<Vec3>() / ids.len() as f64
         };
-        let radius = ids.iter().flat_map(|&f| tris[f]).map(|p| (p - centre).norm()).fold(0.0, f64::max);
+        let radius = ids.iter().flat_map(|&f| tris[f]).map(|p| (p - centre).norm_squared()).fold(0.0, f64::max).sqrt();
         let index = self.nodes.len();
-        self.nodes.push(Node { centre, area_normal, radius, kind: NodeKind::Leaf { start: 0, end: 0 } });
+        self.nodes.push(Node {
+            centre,
+            area_normal,
+            far_sq: (FAR_RATIO * radius).powi(2),
+            kind: NodeKind::Leaf { start: 0, end: 0 },
+        });
         let kind = if ids.len() <= LEAF_FACES {
             let start = self.tris.len();
             self.tris.extend(ids.iter().map(|&f| tris[f]));
@@ -77,15 +94,15 @@ impl WindingTree {
             // Split at the median centroid along the widest axis of the centroids' box.
             let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
             for &f in ids.iter() {
-                lo = lo.inf(&centroids[f]);
-                hi = hi.sup(&centroids[f]);
+                lo = lo.inf(&faces[f].centroid);
+                hi = hi.sup(&faces[f].centroid);
             }
             let axis = (hi - lo).imax();
             let mid = ids.len() / 2;
-            ids.select_nth_unstable_by(mid, |&a, &b| centroids[a][axis].total_cmp(&centroids[b][axis]));
+            ids.select_nth_unstable_by(mid, |&a, &b| faces[a].centroid[axis].total_cmp(&faces[b].centroid[axis]));
             let (l, r) = ids.split_at_mut(mid);
-            let left = self.build(tris, centroids, l);
-            let right = self.build(tris, centroids, r);
+            let left = self.build(tris, faces, l);
+            let right = self.build(tris, faces, r);
             NodeKind::Inner { left, right }
         };
         self.nodes[index].kind = kind;
@@ -98,12 +115,25 @@ impl WindingTree {
             return 0.0;
         }
         let mut total = 0.0;
-        let mut stack = vec![0usize];
-        while let Some(i) = stack.pop() {
+        // The tree is balanced (median splits): its depth is about log2 of its leaves, so a
+        // fixed stack holds any body; a deeper one falls back to a growable stack.
+        let mut fixed = [0usize; 64];
+        let mut top = 1;
+        let mut spill: Vec<usize> = Vec::new();
+        loop {
+            let i = if let Some(i) = spill.pop() {
+                i
+            } else if top > 0 {
+                top -= 1;
+                fixed[top]
+            } else {
+                break;
+            };
             let node = &self.nodes[i];
             let d = node.centre - p;
-            let r = d.norm();
-            if r > FAR_RATIO * node.radius {
+            let r2 = d.norm_squared();
+            if r2 > node.far_sq {
+                let r = r2.sqrt();
                 total += node.area_normal.dot(&d) / (r * r * r);
                 continue;
             }
@@ -112,8 +142,14 @@ impl WindingTree {
                     total += self.tris[start..end].iter().map(|t| triangle_solid_angle(t, p)).sum::<f64>();
                 }
                 NodeKind::Inner { left, right } => {
-                    stack.push(left);
-                    stack.push(right);
+                    for child in [left, right] {
+                        if top < fixed.len() {
+                            fixed[top] = child;
+                            top += 1;
+                        } else {
+                            spill.push(child);
+                        }
+                    }
                 }
             }
         }

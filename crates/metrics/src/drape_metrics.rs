@@ -41,24 +41,63 @@ pub fn drape_metrics(
     body: &BodyQuery,
     ctx: &MetricContext<'_>,
 ) -> Result<DrapeMetrics, MeshError> {
-    let e = edge_metrics(&Topology::new(rest), &rest.positions, deformed);
-    // One body query serves both the collision metrics and the collision term.
-    let closest = body.closest_many(deformed)?;
-    let c = collision_metrics(&closest, &body.inside_many(deformed)?);
-    let contacts: Vec<BodyContact> = closest.iter().map(BodyContact::from).collect();
-    let w = LossWeights::default();
-    let physics = GarmentPhysics::new(rest, ctx.fabric);
-    let input =
-        EnergyInput { x: deformed, pins: ctx.pins, pin_targets: ctx.pin_targets, contacts: &contacts, weights: &w };
-    let terms = physics.terms(&input);
-    Ok(DrapeMetrics {
-        edge_error_mm: e.edge_error_mm,
-        stretch_p99: e.stretch_p99,
-        smoothness: terms.smoothing,
-        collision_pct: c.collision_pct,
-        penetration_mm_max: c.penetration_mm_max,
-        bending: physics.mean_dihedral_change(deformed),
-        energy_total: terms.weighted_sum(&w.gamma),
-        energy: terms,
-    })
+    DrapeMeter::new(rest, ctx.fabric).measure(deformed, body, ctx, None)
+}
+
+/// What [`drape_metrics`] needs of a garment besides its positions (its topology and physics),
+/// made once to measure many drapes of it (the frames of a sequence).
+pub struct DrapeMeter {
+    rest: Vec<Vec3>,
+    topology: Topology,
+    physics: GarmentPhysics,
+}
+
+impl DrapeMeter {
+    pub fn new(rest: &TriMesh, fabric: &Fabric) -> Self {
+        let topology = Topology::new(rest);
+        let physics = GarmentPhysics::with_topology(rest, &topology, fabric);
+        Self { rest: rest.positions.clone(), topology, physics }
+    }
+
+    /// The metrics of `deformed` (`ctx.fabric` is the meter's). `inside`: the vertices inside the
+    /// body by winding number at `deformed` when already known (the push out's), else found here.
+    pub fn measure(
+        &self,
+        deformed: &[Vec3],
+        body: &BodyQuery,
+        ctx: &MetricContext<'_>,
+        inside: Option<&[usize]>,
+    ) -> Result<DrapeMetrics, MeshError> {
+        let e = edge_metrics(&self.topology, &self.rest, deformed);
+        // One body query serves both the collision metrics and the collision term.
+        let closest = body.closest_many(deformed)?;
+        let inside = match inside {
+            Some(list) => {
+                let mut flags = vec![false; deformed.len()];
+                for &i in list {
+                    if let Some(f) = flags.get_mut(i) {
+                        *f = true;
+                    }
+                }
+                flags
+            }
+            None => body.inside_many(deformed)?,
+        };
+        let c = collision_metrics(&closest, &inside);
+        let contacts: Vec<BodyContact> = closest.iter().map(BodyContact::from).collect();
+        let w = LossWeights::default();
+        let input =
+            EnergyInput { x: deformed, pins: ctx.pins, pin_targets: ctx.pin_targets, contacts: &contacts, weights: &w };
+        let terms = self.physics.terms(&input);
+        Ok(DrapeMetrics {
+            edge_error_mm: e.edge_error_mm,
+            stretch_p99: e.stretch_p99,
+            smoothness: terms.smoothing,
+            collision_pct: c.collision_pct,
+            penetration_mm_max: c.penetration_mm_max,
+            bending: self.physics.mean_dihedral_change(deformed),
+            energy_total: terms.weighted_sum(&w.gamma),
+            energy: terms,
+        })
+    }
 }

@@ -10,6 +10,6 @@ mod edge_metrics;
 mod vertex_distance;
 
 pub use collision_metrics::{CollisionMetrics, collision_metrics};
-pub use drape_metrics::{DrapeMetrics, MetricContext, drape_metrics};
+pub use drape_metrics::{DrapeMeter, DrapeMetrics, MetricContext, drape_metrics};
 pub use edge_metrics::{EdgeMetrics, edge_metrics};
 pub use vertex_distance::{VertexDistance, vertex_distance};

@@ -10,11 +10,13 @@ pub const PUSH_OUT_MAX_M: f64 = 0.05;
 const PUSH_OUT_STEP_M: f64 = 0.003;
 
 /// What [`push_out`] did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct PushOutReport {
-    /// Vertices inside the body before, and after.
+    /// Vertices inside the body before.
     pub inside_before: usize,
-    pub inside_after: usize,
+    /// The vertices inside the body after, by the same winding-number test (every vertex moved
+    /// was tested outside where it went), ascending.
+    pub inside_after: Vec<usize>,
 }
 
 /// Rounds of [`push_out`]: each leaves out the outer faces that led the vertices it could not
@@ -30,7 +32,7 @@ const PUSH_OUT_ROUNDS: usize = 8;
 /// moved.
 pub fn push_out(x: &mut [Vec3], body: &BodyQuery, clearance: f64) -> Result<PushOutReport, RefineError> {
     let (inside, mut faces) = inside_and_outer_faces(body, x, PUSH_OUT_MAX_M)?;
-    let mut report = PushOutReport { inside_before: inside.len(), inside_after: inside.len() };
+    let mut report = PushOutReport { inside_before: inside.len(), inside_after: Vec::new() };
     if inside.is_empty() {
         return Ok(report);
     }
@@ -53,7 +55,8 @@ pub fn push_out(x: &mut [Vec3], body: &BodyQuery, clearance: f64) -> Result<Push
         }
         faces.retain(|f| !dead.contains(f));
     }
-    report.inside_after = left.len();
+    left.sort_unstable();
+    report.inside_after = left;
     Ok(report)
 }
 
@@ -150,7 +153,11 @@ mod tests {
         // Just under the top face; deep in the middle; outside.
         let mut x = vec![Vec3::new(0.5, 0.99, 0.5), Vec3::new(0.5, 0.5, 0.5), Vec3::new(0.5, 1.2, 0.5)];
         let r = push_out(&mut x, &body, 0.001).expect("test data");
-        assert_eq!(r, PushOutReport { inside_before: 2, inside_after: 1 });
+        assert_eq!(r, PushOutReport { inside_before: 2, inside_after: vec![1] });
+        // The vertices it reports inside are those the winding test finds inside afterwards.
+        let now: Vec<usize> =
+            body.inside_many(&x).expect("test data").iter().enumerate().filter(|v| *v.1).map(|v| v.0).collect();
+        assert_eq!(now, r.inside_after);
         assert!((x[0] - Vec3::new(0.5, 1.001, 0.5)).norm() < 1e-9, "{:?}", x[0]);
         assert_eq!(x[1], Vec3::new(0.5, 0.5, 0.5));
         assert_eq!(x[2], Vec3::new(0.5, 1.2, 0.5));
@@ -203,7 +210,7 @@ mod tests {
         assert!(body.inside_many(&naive).expect("test data").iter().all(|&v| v), "along its normal, 3 cm stay inside");
         let mut x = vec![start];
         let r = push_out(&mut x, &body, 0.001).expect("test data");
-        assert_eq!(r, PushOutReport { inside_before: 1, inside_after: 0 });
+        assert_eq!(r, PushOutReport { inside_before: 1, inside_after: Vec::new() });
         assert!(!body.inside_many(&x).expect("test data")[0]);
         assert!((x[0] - start).norm() < 0.03, "{:?}", x[0]);
     }

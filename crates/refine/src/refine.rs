@@ -295,11 +295,13 @@ impl Problem<'_> {
     fn last_looks(
         &self,
         x: &mut [Vec3],
-        reach: f64,
         clearance: f64,
         max_lift: f64,
         outside: &mut [bool],
     ) -> Result<(), RefineError> {
+        // A look lifts only vertices within the clearance in front of their planes or at most
+        // `max_lift` behind them: the body farther away needs no search.
+        let reach = max_lift + clearance;
         for _ in 0..FINAL_PASSES {
             let contacts = self.contacts(x, reach)?;
             let floors = Problem::floors(x, &contacts, clearance, max_lift, outside);
@@ -357,7 +359,7 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
         }
     }
     if cfg.project_out && cfg.iterations > 0 {
-        problem.last_looks(&mut x, reach, clearance, max_lift, &mut outside)?;
+        problem.last_looks(&mut x, clearance, max_lift, &mut outside)?;
     }
     Ok(x)
 }
@@ -497,7 +499,7 @@ fn refine_lbfgs(
         (x, f, g) = (xn, fnew, gnew);
     }
     if cfg.project_out && cfg.iterations > 0 {
-        problem.last_looks(&mut x, reach, clearance, max_lift, &mut outside)?;
+        problem.last_looks(&mut x, clearance, max_lift, &mut outside)?;
     }
     Ok((x, solve))
 }
