@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use gensim_physics::{BodyContact, EnergyInput, GarmentPhysics, LossWeights, Terms};
 
-use crate::{collision_metrics, edge_metrics};
+use crate::{CollisionMetrics, edge_metrics};
 
 /// The metrics object of `gensim drape --json` (keys are stable; later stages add more).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -44,6 +44,13 @@ pub fn drape_metrics(
     DrapeMeter::new(rest, ctx.fabric).measure(deformed, body, ctx, None)
 }
 
+/// The metrics search the body this far from each vertex (and farther only for vertices inside):
+/// the collision term is zero beyond its margin, metres.
+const METRIC_REACH_M: f64 = 0.05;
+
+/// How far below a vertex beyond reach its collision plane is put, metres.
+const FAR_PLANE_M: f64 = 1e3;
+
 /// What [`drape_metrics`] needs of a garment besides its positions (its topology and physics),
 /// made once to measure many drapes of it (the frames of a sequence).
 pub struct DrapeMeter {
@@ -70,7 +77,7 @@ impl DrapeMeter {
     ) -> Result<DrapeMetrics, MeshError> {
         let e = edge_metrics(&self.topology, &self.rest, deformed);
         // One body query serves both the collision metrics and the collision term.
-        let closest = body.closest_many(deformed)?;
+        let mut closest = body.closest_many_within(deformed, METRIC_REACH_M)?;
         let inside = match inside {
             Some(list) => {
                 let mut flags = vec![false; deformed.len()];
@@ -83,8 +90,27 @@ impl DrapeMeter {
             }
             None => body.inside_many(deformed)?,
         };
-        let c = collision_metrics(&closest, &inside);
-        let contacts: Vec<BodyContact> = closest.iter().map(BodyContact::from).collect();
+        // A vertex inside with no surface within reach: its depth needs the whole search.
+        let deep: Vec<usize> = (0..deformed.len()).filter(|&i| inside[i] && closest[i].is_none()).collect();
+        let found = body.closest_many(&deep.iter().map(|&i| deformed[i]).collect::<Vec<_>>())?;
+        for (&i, c) in deep.iter().zip(found) {
+            closest[i] = Some(c);
+        }
+        let depths =
+            || closest.iter().zip(&inside).filter(|(_, i)| **i).filter_map(|(c, _)| c.map(|c| c.signed_distance.abs()));
+        let c = CollisionMetrics {
+            collision_pct: 100.0 * inside.iter().filter(|&&v| v).count() as f64 / deformed.len().max(1) as f64,
+            penetration_mm_max: 1e3 * depths().fold(0.0, f64::max),
+        };
+        // Beyond reach (outside), a plane far below: no collision term, as against the body.
+        let contacts: Vec<BodyContact> = closest
+            .iter()
+            .zip(deformed)
+            .map(|(c, p)| match c {
+                Some(c) => BodyContact::from(c),
+                None => BodyContact { point: p - Vec3::y() * FAR_PLANE_M, normal: Vec3::y() },
+            })
+            .collect();
         let w = LossWeights::default();
         let input =
             EnergyInput { x: deformed, pins: ctx.pins, pin_targets: ctx.pin_targets, contacts: &contacts, weights: &w };

@@ -384,7 +384,9 @@ fn refine_lbfgs(
 ) -> Result<(Vec<Vec3>, Preconditioner), RefineError> {
     let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
     let every = cfg.contact_every.max(1);
-    let reach = 2.0 * max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
+    // No step moves a vertex more than max_move: one farther than this cannot come within the
+    // margin before the next refresh.
+    let reach = max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
     let max_lift = clearance + MAX_LIFT_STEPS * max_move;
     // A kept preconditioner is factored again at the start (its assembly and analysis reused).
