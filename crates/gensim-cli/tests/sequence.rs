@@ -136,6 +136,20 @@ fn independent_frames_drape_from_the_template() {
 }
 
 #[test]
+fn warm_pen_runs_the_network_on_warm_frames_too() {
+    let dir = scratch("warm-pen");
+    let (template, garment, bodies) = own_bodies(&dir, 3);
+    let pattern = format!("{}/*.obj", s(&bodies));
+    let out = dir.join("out");
+    let mut args = sequence_args(&template, &garment, &pattern, &out);
+    args.push("--warm-pen");
+    let report: Value = serde_json::from_str(&ok(&gensim(&args))).expect("JSON");
+    assert_eq!(report["warm_stages"], "arap+pen+refine");
+    let frames = report["frames"].as_array().expect("frames");
+    assert!(frames[1..].iter().all(|f| f["warm"] == true && f["stage_ms"].get("pen").is_some()), "{report}");
+}
+
+#[test]
 fn a_bad_frame_is_an_error_naming_it_and_keeps_the_frames_before() {
     let dir = scratch("bad");
     let (template, garment, bodies) = own_bodies(&dir, 4);
