@@ -404,7 +404,9 @@ fn drape_frame(
             // One step per WARM_STEP_M of motion, as the template's drape takes n_itr steps.
             let steps = (motion.unwrap_or(0.0) / WARM_STEP_M).ceil() as usize;
             let n_steps = steps.clamp(opts.warm_arap_steps, opts.drape.arap.n_steps.max(opts.warm_arap_steps));
-            let cfg = ArapConfig { n_steps, ..opts.drape.arap.clone() };
+            // Without body contact: the previous drape lies outside its body, and refinement and
+            // the push out keep it so; ARAP's contact pulls only fought refinement there.
+            let cfg = ArapConfig { n_steps, contact_weight: 0.0, ..opts.drape.arap.clone() };
             // The template's handles and factored system, the previous drape as the rest shape,
             // the handles bound where it left them.
             let tp = Instant::now();
