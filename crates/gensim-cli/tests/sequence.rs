@@ -121,15 +121,22 @@ fn gensim_obj_positions(path: &Path) -> Vec<[f64; 3]> {
         .collect()
 }
 
-#[test]
-fn independent_frames_drape_from_the_template() {
-    let dir = scratch("independent");
+/// Drapes three of [`own_bodies`] with `extra` flags into `out` under a scratch dir `name`;
+/// the printed report and `out`.
+fn drape_three(name: &str, extra: &[&str]) -> (Value, PathBuf) {
+    let dir = scratch(name);
     let (template, garment, bodies) = own_bodies(&dir, 3);
     let pattern = format!("{}/*.obj", s(&bodies));
     let out = dir.join("out");
     let mut args = sequence_args(&template, &garment, &pattern, &out);
-    args.extend(["--independent", "--stages", "arap+refine", "--contact-sheet", "2"]);
-    let report: Value = serde_json::from_str(&ok(&gensim(&args))).expect("JSON");
+    args.extend(extra);
+    (serde_json::from_str(&ok(&gensim(&args))).expect("JSON"), out)
+}
+
+#[test]
+fn independent_frames_drape_from_the_template() {
+    let (report, out) =
+        drape_three("independent", &["--independent", "--stages", "arap+refine", "--contact-sheet", "2"]);
     assert_eq!(report["mode"], "independent");
     assert!(report["frames"].as_array().expect("frames").iter().all(|f| f["warm"] == false));
     assert!(out.join("contact_sheet.png").is_file());
@@ -137,13 +144,7 @@ fn independent_frames_drape_from_the_template() {
 
 #[test]
 fn warm_pen_runs_the_network_on_warm_frames_too() {
-    let dir = scratch("warm-pen");
-    let (template, garment, bodies) = own_bodies(&dir, 3);
-    let pattern = format!("{}/*.obj", s(&bodies));
-    let out = dir.join("out");
-    let mut args = sequence_args(&template, &garment, &pattern, &out);
-    args.push("--warm-pen");
-    let report: Value = serde_json::from_str(&ok(&gensim(&args))).expect("JSON");
+    let (report, _) = drape_three("warm-pen", &["--warm-pen"]);
     assert_eq!(report["warm_stages"], "arap+pen+refine");
     let frames = report["frames"].as_array().expect("frames");
     assert!(frames[1..].iter().all(|f| f["warm"] == true && f["stage_ms"].get("pen").is_some()), "{report}");

@@ -48,9 +48,6 @@ pub fn drape_metrics(
 /// the collision term is zero beyond its margin, metres.
 const METRIC_REACH_M: f64 = 0.05;
 
-/// How far below a vertex beyond reach its collision plane is put, metres.
-const FAR_PLANE_M: f64 = 1e3;
-
 /// What [`drape_metrics`] needs of a garment besides its positions (its topology and physics),
 /// made once to measure many drapes of it (the frames of a sequence).
 pub struct DrapeMeter {
@@ -108,7 +105,7 @@ impl DrapeMeter {
             .zip(deformed)
             .map(|(c, p)| match c {
                 Some(c) => BodyContact::from(c),
-                None => BodyContact { point: p - Vec3::y() * FAR_PLANE_M, normal: Vec3::y() },
+                None => BodyContact::far_below(p),
             })
             .collect();
         let w = LossWeights::default();

@@ -19,6 +19,18 @@ pub struct BodyContact {
     pub normal: Vec3,
 }
 
+/// How far below a vertex [`BodyContact::far_below`] puts its plane, metres.
+const FAR_PLANE_M: f64 = 1e3;
+
+impl BodyContact {
+    /// The plane of a vertex at `p` with no body within reach: far below it, so that no move
+    /// before the next search brings it within the collision margin (its term stays zero, as
+    /// against a body that far).
+    pub fn far_below(p: &Vec3) -> Self {
+        Self { point: p - Vec3::y() * FAR_PLANE_M, normal: Vec3::y() }
+    }
+}
+
 impl From<&gensim_mesh::ClosestPoint> for BodyContact {
     fn from(c: &gensim_mesh::ClosestPoint) -> Self {
         Self { point: c.point, normal: c.normal }

@@ -206,14 +206,9 @@ const FINAL_PASSES: usize = 3;
 /// moves (see [`Problem::floors`]).
 const MAX_LIFT_STEPS: f64 = 4.0;
 
-/// How far below a vertex the collision plane of a vertex beyond reach lies: no move before the
-/// next refresh brings it within the margin, so its collision term stays zero, as it would
-/// against its closest body point.
-const FAR_PLANE_M: f64 = 1e3;
-
 impl Problem<'_> {
     /// The closest body point and outward normal of each vertex within `reach` of the body (the
-    /// collision term's planes); a plane [`FAR_PLANE_M`] below each other vertex. Searching
+    /// collision term's planes); a plane far below each other vertex ([`BodyContact::far_below`]). Searching
     /// only within reach costs a fraction of a full query for a loose garment.
     fn contacts(&self, x: &[Vec3], reach: f64) -> Result<Vec<BodyContact>, RefineError> {
         let mut near = self.body.closest_many_within(x, reach)?;
@@ -228,7 +223,7 @@ impl Problem<'_> {
             .zip(x)
             .map(|(c, p)| match c {
                 Some(c) => BodyContact::from(&c),
-                None => BodyContact { point: p - Vec3::y() * FAR_PLANE_M, normal: Vec3::y() },
+                None => BodyContact::far_below(p),
             })
             .collect())
     }
