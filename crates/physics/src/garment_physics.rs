@@ -28,6 +28,9 @@ pub struct GarmentPhysics {
     pub(crate) hinges: Vec<Hinge>,
     pub(crate) faces: Vec<[u32; 3]>,
     pub(crate) cot: Vec<[f64; 3]>,
+    /// Per edge of `edges`: its cotangent Laplacian weight, ½ Σ cot over its faces (the same
+    /// operator as `laplacian`'s face loop, one pass over the edges).
+    pub(crate) edge_cot: Vec<f64>,
     pub(crate) boundary: Vec<bool>,
 }
 
@@ -35,6 +38,11 @@ pub struct GarmentPhysics {
 pub(crate) struct Hinge {
     pub(crate) edge: [usize; 2],
     pub(crate) opposite: [usize; 2],
+    /// The two faces, and ±1 for each: the hinge's normals n0 = (b−a)×(c−a) and
+    /// n1 = (a−b)×(d−b) are these faces' area normals times these signs (−1 only where the
+    /// mesh's orientation flips across the edge).
+    pub(crate) faces: [usize; 2],
+    pub(crate) face_sign: [f64; 2],
     pub(crate) rest_cos_sin: (f64, f64),
     pub(crate) stiffness: f64,
 }
@@ -59,14 +67,30 @@ impl GarmentPhysics {
                 let [a, b] = h.edge.map(|i| i as usize);
                 let [c, d] = h.opposite.map(|i| i as usize);
                 let area = areas[h.faces[0] as usize] + areas[h.faces[1] as usize];
+                let faces = h.faces.map(|f| f as usize);
+                // Whether a face runs through `from` then `to` (counter-clockwise there).
+                let runs = |f: usize, from: usize, to: usize| {
+                    let t = rest.faces[f].map(|i| i as usize);
+                    (0..3).any(|k| t[k] == from && t[(k + 1) % 3] == to)
+                };
+                let sign = |ok: bool| if ok { 1.0 } else { -1.0 };
                 Hinge {
                     edge: [a, b],
                     opposite: [c, d],
+                    faces,
+                    face_sign: [sign(runs(faces[0], a, b)), sign(runs(faces[1], b, a))],
                     rest_cos_sin: hinge_cos_sin(r[a], r[b], r[c], r[d]),
                     stiffness: hinge_stiffness(fabric.bending_stiffness_nm, (r[b] - r[a]).norm_squared(), area),
                 }
             })
             .collect();
+        let cot = cotan_weights(rest).cot;
+        let mut edge_cot = vec![0.0; topo.edges.len()];
+        for (fe, c) in topo.face_edges.iter().zip(&cot) {
+            for k in 0..3 {
+                edge_cot[fe[k] as usize] += 0.5 * c[k];
+            }
+        }
         Self {
             rest_y: r.iter().map(|p| p.y).collect(),
             weight_n,
@@ -78,7 +102,8 @@ impl GarmentPhysics {
             stretch_std: fabric.stretch_std,
             hinges,
             faces: rest.faces.clone(),
-            cot: cotan_weights(rest).cot,
+            cot,
+            edge_cot,
             boundary: boundary_vertices(rest, topo),
         }
     }
@@ -174,6 +199,19 @@ impl GarmentPhysics {
         }
         lap
     }
+
+    /// [`GarmentPhysics::laplacian`] summed edge by edge: equal up to rounding, half the work
+    /// (the gradient's two products).
+    pub(crate) fn edge_laplacian(&self, x: &[Vec3]) -> Vec<Vec3> {
+        let mut lap = vec![Vec3::zeros(); x.len()];
+        for (&[i, j], &w) in self.edges.iter().zip(&self.edge_cot) {
+            let (i, j) = (i as usize, j as usize);
+            let d = (x[j] - x[i]) * w;
+            lap[i] += d;
+            lap[j] -= d;
+        }
+        lap
+    }
 }
 
 /// A flat nx × ny sheet of 2 cm squares at y = 0.3 m, two triangles a square (tests).
@@ -190,4 +228,28 @@ pub(crate) fn grid_sheet(nx: usize, ny: usize) -> TriMesh {
         }
     }
     TriMesh::new(positions, faces).expect("a valid sheet")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gensim_scene::FabricLibrary;
+
+    #[test]
+    fn edge_laplacian_is_the_face_laplacian() {
+        let rest = grid_sheet(6, 5);
+        let physics = GarmentPhysics::new(&rest, &FabricLibrary::embedded().get("silk").expect("silk"));
+        let x: Vec<Vec3> = rest
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(k, p)| p + Vec3::new(0.003 * (k as f64).sin(), 0.01 * (k as f64 * 0.7).cos(), 0.002))
+            .collect();
+        let (faces, edges) = (physics.laplacian(&x), physics.edge_laplacian(&x));
+        let scale = faces.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        assert!(scale > 0.0);
+        for (i, (a, b)) in faces.iter().zip(&edges).enumerate() {
+            assert!((a - b).norm() <= 1e-12 * scale, "vertex {i}: {a:?} against {b:?}");
+        }
+    }
 }

@@ -1,6 +1,5 @@
 use gensim_mesh::Vec3;
 
-use crate::hinge_frame::HingeFrame;
 use crate::{
     EnergyInput, GarmentPhysics, LossWeights, NORMAL_PRODUCT_FLOOR, PIN_SCALE_M, stretch_cost, stretch_cost_slope,
 };
@@ -67,7 +66,7 @@ impl GarmentPhysics {
 
         // Smoothing: Σ_i c_i |(Lx)_i|², c_i = A_i / (4 A_i² Σ A) over interior vertices; L is
         // symmetric, so the gradient is 2 L (c ⊙ Lx).
-        let lap = self.laplacian(x);
+        let lap = self.edge_laplacian(x);
         let den: f64 =
             (0..n).filter(|&i| !self.boundary[i] && self.vertex_area[i] > 0.0).map(|i| self.vertex_area[i]).sum();
         if den > 0.0 {
@@ -81,7 +80,7 @@ impl GarmentPhysics {
                 total += ci * lap[i].norm_squared();
                 u[i] = lap[i] * (2.0 * ci);
             }
-            for (i, g) in self.laplacian(&u).into_iter().enumerate() {
+            for (i, g) in self.edge_laplacian(&u).into_iter().enumerate() {
                 grad[i] += g;
             }
         }
@@ -101,9 +100,22 @@ impl GarmentPhysics {
         (total, grad)
     }
 
-    /// The weighted bending term and its gradient.
+    /// The weighted bending term and its gradient. Each face's area normal is computed once
+    /// and shared by its hinges; each hinge's derivative lands on its two normals, and each
+    /// face's on its three vertices (`HingeFrame::chain`, regrouped by face).
     fn bending_and_gradient(&self, x: &[Vec3], weights: &LossWeights) -> (f64, Vec<Vec3>) {
-        let mut grad = vec![Vec3::zeros(); x.len()];
+        // Per face: N = (p1 − p0) × (p2 − p0) and |N|.
+        let normals: Vec<(Vec3, f64)> = self
+            .faces
+            .iter()
+            .map(|t| {
+                let p0 = x[t[0] as usize];
+                let n = (x[t[1] as usize] - p0).cross(&(x[t[2] as usize] - p0));
+                (n, n.norm())
+            })
+            .collect();
+        // Per face: the derivative of the bending energy with respect to its normal N.
+        let mut dn = vec![Vec3::zeros(); self.faces.len()];
         let mut total = 0.0;
         // Bending: Σ_h k_h 2(1 − cos(θ − θ̂)), θ the signed dihedral angle of n0 = (b−a)×(c−a)
         // and n1 = (a−b)×(d−b) about a→b. With C = n0·n1 and S = (n0×n1)·ê, cos θ = C/l and
@@ -112,29 +124,40 @@ impl GarmentPhysics {
         // ∂θ/∂n0 = (C (n1×ê) − S n1)/l², ∂θ/∂n1 = (C (ê×n0) − S n0)/l²; floored (l fixed at
         // the floor), E = 2k(1 − (C cos θ̂ + S sin θ̂)/floor) is linear in C and S.
         for h in &self.hinges {
-            let ([a, b], [c, d]) = (h.edge, h.opposite);
-            let f = HingeFrame::new(x, h.edge, h.opposite);
-            let l = f.l.max(NORMAL_PRODUCT_FLOOR);
-            let (cos1, sin1) = (f.c / l, f.s / l);
+            let [a, b] = h.edge;
+            let [f0, f1] = h.faces;
+            let [s0, s1] = h.face_sign;
+            let ((n0, m0), (n1, m1)) = (normals[f0], normals[f1]);
+            let (n0, n1) = (n0 * s0, n1 * s1);
+            let u = x[b] - x[a];
+            let e = u / u.norm().max(1e-12);
+            let (c, s, l_raw) = (n0.dot(&n1), n0.cross(&n1).dot(&e), m0 * m1);
+            let l = l_raw.max(NORMAL_PRODUCT_FLOOR);
+            let (cos1, sin1) = (c / l, s / l);
             let (cos0, sin0) = h.rest_cos_sin;
             let k = weights.gamma.bending * h.stiffness;
             total += k * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0));
-            let (dc, ds) = if f.l > NORMAL_PRODUCT_FLOOR {
+            let (dc, ds) = if l_raw > NORMAL_PRODUCT_FLOOR {
                 // dE/dθ · ∂θ/∂(C, S), with ∂θ/∂C = −S/l², ∂θ/∂S = C/l².
                 let de = 2.0 * k * (sin1 * cos0 - cos1 * sin0);
-                (-de * f.s / (l * l), de * f.c / (l * l))
+                (-de * s / (l * l), de * c / (l * l))
             } else {
                 (-2.0 * k * cos0 / l, -2.0 * k * sin0 / l)
             };
-            let [du0, dv0, du1, dv1] = f.chain(dc, ds);
-            grad[b] += du0;
-            grad[c] += dv0;
-            grad[a] -= du0 + dv0;
-            grad[a] += du1;
-            grad[d] += dv1;
-            grad[b] -= du1 + dv1;
+            // ∂C/∂n0 = n1, ∂S/∂n0 = n1×ê; ∂C/∂n1 = n0, ∂S/∂n1 = ê×n0.
+            dn[f0] += (n1 * dc + n1.cross(&e) * ds) * s0;
+            dn[f1] += (n0 * dc + e.cross(&n0) * ds) * s1;
         }
-
+        // N = u × v (u = p1 − p0, v = p2 − p0): ∂(g·N)/∂u = v×g, ∂(g·N)/∂v = g×u.
+        let mut grad = vec![Vec3::zeros(); x.len()];
+        for (t, g) in self.faces.iter().zip(&dn) {
+            let [i0, i1, i2] = t.map(|i| i as usize);
+            let (u, v) = (x[i1] - x[i0], x[i2] - x[i0]);
+            let (du, dv) = (v.cross(g), g.cross(&u));
+            grad[i1] += du;
+            grad[i2] += dv;
+            grad[i0] -= du + dv;
+        }
         (total, grad)
     }
 }
@@ -143,11 +166,15 @@ impl GarmentPhysics {
 mod tests {
     use super::*;
     use crate::BodyContact;
+    use gensim_mesh::TriMesh;
     use gensim_scene::FabricLibrary;
 
     /// A wavy, pinned 7×6 sheet, stretched and folded so that every term is active.
     fn case() -> (GarmentPhysics, Vec<Vec3>, Vec<u32>, Vec<Vec3>, Vec<BodyContact>) {
-        let rest = crate::garment_physics::grid_sheet(7, 6);
+        case_on(crate::garment_physics::grid_sheet(7, 6))
+    }
+
+    fn case_on(rest: TriMesh) -> (GarmentPhysics, Vec<Vec3>, Vec<u32>, Vec<Vec3>, Vec<BodyContact>) {
         let positions = rest.positions.clone();
         let fabric = FabricLibrary::embedded().get("denim").expect("denim is in the library");
         let physics = GarmentPhysics::new(&rest, &fabric);
@@ -200,6 +227,27 @@ mod tests {
             }
         }
         assert!(worst <= 1e-5 * scale, "largest difference {worst} against a gradient scale of {scale}");
+    }
+
+    #[test]
+    fn faces_wound_against_their_neighbours_change_nothing() {
+        // Bending shares each face's normal among its hinges; a face wound the other way gives
+        // its hinges the opposite normal, and the energy must not see it.
+        let (physics, x, pins, targets, contacts) = case();
+        let mut flipped = crate::garment_physics::grid_sheet(7, 6);
+        for f in [7, 8, 20] {
+            flipped.faces[f].swap(1, 2);
+        }
+        let (other, ..) = case_on(flipped);
+        assert!(other.hinges.iter().any(|h| h.face_sign.contains(&-1.0)), "no hinge crosses a flipped face");
+        let w = LossWeights::default();
+        let input = EnergyInput { x: &x, pins: &pins, pin_targets: &targets, contacts: &contacts, weights: &w };
+        let ((e0, g0), (e1, g1)) = (physics.total_and_gradient(&input), other.total_and_gradient(&input));
+        let scale = g0.iter().map(|g| g.norm()).fold(0.0, f64::max);
+        assert!((e0 - e1).abs() <= 1e-12 * e0.abs(), "{e0} against {e1}");
+        for (i, (a, b)) in g0.iter().zip(&g1).enumerate() {
+            assert!((a - b).norm() <= 1e-9 * scale, "vertex {i}: {a:?} against {b:?}");
+        }
     }
 
     #[test]
