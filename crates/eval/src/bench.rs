@@ -195,6 +195,16 @@ pub fn bench_query(points: usize, body_vertices: usize, runs: usize) -> Result<V
             std::hint::black_box(q.closest_many(garment)?);
             t.entry(name).or_default().push(ms(t9));
         }
+        // Inside by winding number: the tree's build, then points near the surface.
+        let t10 = Instant::now();
+        q.prepare_inside_queries();
+        t.entry("inside_build").or_default().push(ms(t10));
+        let t11 = Instant::now();
+        std::hint::black_box(q.inside_many(&on_faces)?);
+        t.entry("inside_near_faces").or_default().push(ms(t11));
+        let t12 = Instant::now();
+        std::hint::black_box(q.inside_many(&skirt)?);
+        t.entry("inside_garment_skirt_long").or_default().push(ms(t12));
     }
     Ok(vec![BenchRow {
         vertices: points,

@@ -1,6 +1,6 @@
 use rayon::prelude::*;
 
-use crate::{Vec3, winding_number::triangle_solid_angle};
+use crate::{Vec3, winding_number::triangle_solid_angle_fast};
 
 /// Faces per leaf.
 const LEAF_FACES: usize = 8;
@@ -139,7 +139,7 @@ impl WindingTree {
             }
             match node.kind {
                 NodeKind::Leaf { start, end } => {
-                    total += self.tris[start..end].iter().map(|t| triangle_solid_angle(t, p)).sum::<f64>();
+                    total += self.tris[start..end].iter().map(|t| triangle_solid_angle_fast(t, p)).sum::<f64>();
                 }
                 NodeKind::Inner { left, right } => {
                     for child in [left, right] {
