@@ -211,16 +211,27 @@ impl Problem<'_> {
     /// collision term's planes); a plane far below each other vertex ([`BodyContact::far_below`]). Searching
     /// only within reach costs a fraction of a full query for a loose garment.
     fn contacts(&self, x: &[Vec3], reach: f64) -> Result<Vec<BodyContact>, RefineError> {
-        let mut near = self.body.closest_many_within(x, reach)?;
+        let all: Vec<usize> = (0..x.len()).collect();
+        self.contacts_of(x, &all, reach)
+    }
+
+    /// [`Problem::contacts`] of the vertices `ids` only (in that order).
+    fn contacts_of(&self, x: &[Vec3], ids: &[usize], reach: f64) -> Result<Vec<BodyContact>, RefineError> {
+        let points: Vec<Vec3> = ids.iter().map(|&i| x[i]).collect();
+        let mut near = self.body.closest_many_within(&points, reach)?;
         if let Some((deep, outer)) = &self.deep {
-            let points: Vec<Vec3> = deep.iter().map(|&i| x[i]).collect();
-            for (&i, c) in deep.iter().zip(outer.closest_many(&points)?) {
-                near[i] = Some(c);
+            // `deep` is in ascending order.
+            let at: Vec<usize> = (0..ids.len()).filter(|&k| deep.binary_search(&ids[k]).is_ok()).collect();
+            if !at.is_empty() {
+                let deep_points: Vec<Vec3> = at.iter().map(|&k| points[k]).collect();
+                for (&k, c) in at.iter().zip(outer.closest_many(&deep_points)?) {
+                    near[k] = Some(c);
+                }
             }
         }
         Ok(near
             .into_iter()
-            .zip(x)
+            .zip(&points)
             .map(|(c, p)| match c {
                 Some(c) => BodyContact::from(&c),
                 None => BodyContact::far_below(p),
@@ -272,16 +283,20 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// Lifts each vertex below its floor onto it, along its plane's normal.
-    fn project(x: &mut [Vec3], contacts: &[BodyContact], floors: &[Option<f64>]) {
-        for ((x, c), floor) in x.iter_mut().zip(contacts).zip(floors) {
+    /// Lifts each vertex below its floor onto it, along its plane's normal; returns those it
+    /// lifted.
+    fn project(x: &mut [Vec3], contacts: &[BodyContact], floors: &[Option<f64>]) -> Vec<usize> {
+        let mut lifted = Vec::new();
+        for (i, ((x, c), floor)) in x.iter_mut().zip(contacts).zip(floors).enumerate() {
             if let Some(floor) = *floor {
                 let height = (*x - c.point).dot(&c.normal);
                 if height < floor {
                     *x += c.normal * (floor - height);
+                    lifted.push(i);
                 }
             }
         }
+        lifted
     }
 
     /// After the iterations: the planes of the last refresh miss where the body is concave (a
@@ -297,10 +312,18 @@ impl Problem<'_> {
         // A look lifts only vertices within the clearance in front of their planes or at most
         // `max_lift` behind them: the body farther away needs no search.
         let reach = max_lift + clearance;
-        for _ in 0..FINAL_PASSES {
-            let contacts = self.contacts(x, reach)?;
+        let mut contacts = self.contacts(x, reach)?;
+        for pass in 0..FINAL_PASSES {
             let floors = Problem::floors(x, &contacts, clearance, max_lift, outside);
-            Problem::project(x, &contacts, &floors);
+            let lifted = Problem::project(x, &contacts, &floors);
+            // A vertex's plane depends on its position alone: only those just lifted can have
+            // new ones (the others' planes, floors and heights stay as they were).
+            if lifted.is_empty() || pass + 1 == FINAL_PASSES {
+                break;
+            }
+            for (i, c) in lifted.iter().zip(self.contacts_of(x, &lifted, reach)?) {
+                contacts[*i] = c;
+            }
         }
         Ok(())
     }
