@@ -153,14 +153,24 @@ impl GarmentRefiner {
                 self.pins.len()
             )));
         }
-        let deep = if cfg.outer_planes && cfg.iterations > 0 { deep_vertices(body, start)? } else { None };
-        let problem =
-            Problem { physics: &self.physics, pins: &self.pins, pin_targets, body, weights: &cfg.weights, deep };
+        let find_deep = || if cfg.outer_planes && cfg.iterations > 0 { deep_vertices(body, start) } else { Ok(None) };
         let out = match cfg.method {
-            RefineMethod::Adam => refine_adam(&problem, start, cfg)?,
+            RefineMethod::Adam => {
+                let problem = self.problem(pin_targets, body, cfg, find_deep()?);
+                refine_adam(&problem, start, cfg)?
+            }
             RefineMethod::Lbfgs => {
+                // The preconditioner (factored on one core) and the winding test of the deep
+                // vertices (on the other), side by side.
                 let kept = self.preconditioner.take().filter(|(_, w)| *w == cfg.weights).map(|(p, _)| p);
-                let (out, solve) = refine_lbfgs(&problem, start, cfg, kept)?;
+                let (physics, pins, weights) = (&self.physics, &self.pins, &cfg.weights);
+                let (deep, solve) = rayon::join(find_deep, || match kept {
+                    // A kept one is factored again at the start (its assembly and analysis reused).
+                    Some(mut p) => p.factor(physics, start, weights).map(|()| p),
+                    None => Preconditioner::new(physics, start, pins, weights),
+                });
+                let problem = self.problem(pin_targets, body, cfg, deep?);
+                let (out, solve) = refine_lbfgs(&problem, start, cfg, solve?)?;
                 self.preconditioner = Some((solve, cfg.weights));
                 out
             }
@@ -169,6 +179,18 @@ impl GarmentRefiner {
             return Err(RefineError::Invalid("refinement diverged (non-finite positions)".into()));
         }
         Ok(out)
+    }
+}
+
+impl GarmentRefiner {
+    fn problem<'a>(
+        &'a self,
+        pin_targets: &'a [Vec3],
+        body: &'a BodyQuery,
+        cfg: &'a RefineConfig,
+        deep: Option<(Vec<usize>, BodyQuery)>,
+    ) -> Problem<'a> {
+        Problem { physics: &self.physics, pins: &self.pins, pin_targets, body, weights: &cfg.weights, deep }
     }
 }
 
@@ -392,13 +414,13 @@ fn refine_adam(problem: &Problem<'_>, start: &[Vec3], cfg: &RefineConfig) -> Res
 /// trial's vertices below their floors ([`Problem::floors`]) are lifted onto them, and the
 /// lifted step must lower the energy (the vertices are lifted at each refresh too, the one
 /// place the energy may rise).
-/// `kept`: a preconditioner built earlier for this garment and weights; returns the result and
-/// the preconditioner it ended with.
+/// `solve`: the preconditioner factored at `start`; returns the result and the preconditioner
+/// it ended with.
 fn refine_lbfgs(
     problem: &Problem<'_>,
     start: &[Vec3],
     cfg: &RefineConfig,
-    kept: Option<Preconditioner>,
+    mut solve: Preconditioner,
 ) -> Result<(Vec<Vec3>, Preconditioner), RefineError> {
     let max_move = if cfg.max_move_m.is_finite() && cfg.max_move_m > 0.0 { cfg.max_move_m } else { 5e-3 };
     let every = cfg.contact_every.max(1);
@@ -407,14 +429,6 @@ fn refine_lbfgs(
     let reach = max_move * every as f64 + problem.weights.collision_margin_m.max(0.0);
     let clearance = problem.weights.collision_margin_m.max(0.0) / 3.0;
     let max_lift = clearance + MAX_LIFT_STEPS * max_move;
-    // A kept preconditioner is factored again at the start (its assembly and analysis reused).
-    let mut solve = match kept {
-        Some(mut p) => {
-            p.factor(problem.physics, start, problem.weights)?;
-            p
-        }
-        None => Preconditioner::new(problem.physics, start, problem.pins, problem.weights)?,
-    };
     // Whether the preconditioner was built at the current positions (after a stall it is built
     // again there once before refinement gives up).
     let mut fresh = true;
