@@ -362,11 +362,17 @@ impl BodyQuery {
         for p in points {
             cells.entry(key(p).into()).or_default().push(*p);
         }
+        // The points' own box: a face's box apart from it needs no cell lookups (a few inside
+        // vertices are usually in one place).
+        let (all_lo, all_hi) = bounding_box(points);
         let near: Vec<u32> = (0..faces.len() as u32)
             .into_par_iter()
             .filter(|&f| {
                 let (lo, hi) = bounding_box(&faces[f as usize].map(|v| positions[v as usize]));
                 let (lo, hi) = (lo - Vec3::repeat(radius), hi + Vec3::repeat(radius));
+                if (0..3).any(|a| hi[a] < all_lo[a] || lo[a] > all_hi[a]) {
+                    return false;
+                }
                 let within = |p: &Vec3| (0..3).all(|a| p[a] >= lo[a] && p[a] <= hi[a]);
                 let (a, b) = (key(&lo), key(&hi));
                 (a.x..=b.x).any(|i| {

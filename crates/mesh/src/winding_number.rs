@@ -20,6 +20,7 @@ pub(crate) fn triangle_solid_angle(t: &[Vec3; 3], p: &Vec3) -> f64 {
 
 /// [`triangle_solid_angle`] with a polynomial arctangent (within 1e-7 rad of it; the winding
 /// tree's near leaves, where the library's `atan2` was most of the cost).
+#[inline]
 pub(crate) fn triangle_solid_angle_fast(t: &[Vec3; 3], p: &Vec3) -> f64 {
     let (a, b, c) = (t[0] - p, t[1] - p, t[2] - p);
     let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
