@@ -15,27 +15,40 @@ impl GarmentPhysics {
     ///
     /// Panics when `input.x` does not hold one position per vertex, as `terms` does.
     pub fn total_and_gradient(&self, input: &EnergyInput<'_>) -> (f64, Vec<Vec3>) {
+        self.total_with::<true>(input)
+    }
+
+    /// The value of [`GarmentPhysics::total_and_gradient`] alone, bit for bit (the same
+    /// arithmetic in the same order, the gradient's left out): for line-search trials.
+    pub fn total(&self, input: &EnergyInput<'_>) -> f64 {
+        self.total_with::<false>(input).0
+    }
+
+    /// The total, and with `GRAD` its gradient (else an empty vector).
+    fn total_with<const GRAD: bool>(&self, input: &EnergyInput<'_>) -> (f64, Vec<Vec3>) {
         let (x, weights) = (input.x, input.weights);
         assert_eq!(x.len(), self.n_vertices(), "one position per garment vertex");
         // Bending (the largest part) on one core, the other terms on the other.
         let ((total, mut grad), (bending, bending_grad)) =
-            rayon::join(|| self.other_terms(input), || self.bending_and_gradient(x, weights));
+            rayon::join(|| self.other_terms::<GRAD>(input), || self.bending_and_gradient::<GRAD>(x, weights));
         grad.iter_mut().zip(bending_grad).for_each(|(g, b)| *g += b);
         (total + bending, grad)
     }
 
-    /// Gravity, restrain, pin, smoothing and collision: (weighted sum, gradient).
-    fn other_terms(&self, input: &EnergyInput<'_>) -> (f64, Vec<Vec3>) {
+    /// Gravity, restrain, pin, smoothing and collision: (weighted sum, gradient if `GRAD`).
+    fn other_terms<const GRAD: bool>(&self, input: &EnergyInput<'_>) -> (f64, Vec<Vec3>) {
         let EnergyInput { x, pins, pin_targets, contacts, weights } = *input;
         let gamma = &weights.gamma;
         let n = x.len();
-        let mut grad = vec![Vec3::zeros(); n];
+        let mut grad = if GRAD { vec![Vec3::zeros(); n] } else { Vec::new() };
         let mut total = 0.0;
 
         // Gravity: Σ m_i g (y_i − ŷ_i).
         for i in 0..n {
             total += gamma.gravity * self.weight_n[i] * (x[i].y - self.rest_y[i]);
-            grad[i].y += gamma.gravity * self.weight_n[i];
+            if GRAD {
+                grad[i].y += gamma.gravity * self.weight_n[i];
+            }
         }
 
         // Restrain: Σ_e ½ k_s a_e c(φ_e), c = stretch_cost.
@@ -47,7 +60,7 @@ impl GarmentPhysics {
             let phi = (l - l0) / l0;
             let w = gamma.restrain * w;
             total += w * stretch_cost(phi, mu, sigma);
-            if l > 0.0 {
+            if GRAD && l > 0.0 {
                 let g = e * (w * stretch_cost_slope(phi, mu, sigma) / (l0 * l));
                 grad[a] += g;
                 grad[b] -= g;
@@ -60,7 +73,9 @@ impl GarmentPhysics {
             for (&p, t) in pins.iter().zip(pin_targets) {
                 let d = x[p as usize] - t;
                 total += per_pin * d.norm_squared();
-                grad[p as usize] += d * (2.0 * per_pin);
+                if GRAD {
+                    grad[p as usize] += d * (2.0 * per_pin);
+                }
             }
         }
 
@@ -70,7 +85,7 @@ impl GarmentPhysics {
         let den: f64 =
             (0..n).filter(|&i| !self.boundary[i] && self.vertex_area[i] > 0.0).map(|i| self.vertex_area[i]).sum();
         if den > 0.0 {
-            let mut u = vec![Vec3::zeros(); n];
+            let mut u = if GRAD { vec![Vec3::zeros(); n] } else { Vec::new() };
             for i in 0..n {
                 let area = self.vertex_area[i];
                 if self.boundary[i] || area <= 0.0 {
@@ -78,10 +93,14 @@ impl GarmentPhysics {
                 }
                 let ci = gamma.smoothing * area / (4.0 * area.max(1e-18).powi(2) * den);
                 total += ci * lap[i].norm_squared();
-                u[i] = lap[i] * (2.0 * ci);
+                if GRAD {
+                    u[i] = lap[i] * (2.0 * ci);
+                }
             }
-            for (i, g) in self.edge_laplacian(&u).into_iter().enumerate() {
-                grad[i] += g;
+            if GRAD {
+                for (i, g) in self.edge_laplacian(&u).into_iter().enumerate() {
+                    grad[i] += g;
+                }
             }
         }
 
@@ -93,17 +112,19 @@ impl GarmentPhysics {
                 let depth = (eps - (x[i] - c.point).dot(&c.normal)).max(0.0);
                 if depth > 0.0 {
                     total += per_vertex * depth * depth;
-                    grad[i] -= c.normal * (2.0 * per_vertex * depth);
+                    if GRAD {
+                        grad[i] -= c.normal * (2.0 * per_vertex * depth);
+                    }
                 }
             }
         }
         (total, grad)
     }
 
-    /// The weighted bending term and its gradient. Each face's area normal is computed once
-    /// and shared by its hinges; each hinge's derivative lands on its two normals, and each
-    /// face's on its three vertices (`HingeFrame::chain`, regrouped by face).
-    fn bending_and_gradient(&self, x: &[Vec3], weights: &LossWeights) -> (f64, Vec<Vec3>) {
+    /// The weighted bending term and, if `GRAD`, its gradient. Each face's area normal is
+    /// computed once and shared by its hinges; each hinge's derivative lands on its two
+    /// normals, and each face's on its three vertices (`HingeFrame::chain`, regrouped by face).
+    fn bending_and_gradient<const GRAD: bool>(&self, x: &[Vec3], weights: &LossWeights) -> (f64, Vec<Vec3>) {
         // Per face: N = (p1 − p0) × (p2 − p0) and |N|.
         let normals: Vec<(Vec3, f64)> = self
             .faces
@@ -115,7 +136,7 @@ impl GarmentPhysics {
             })
             .collect();
         // Per face: the derivative of the bending energy with respect to its normal N.
-        let mut dn = vec![Vec3::zeros(); self.faces.len()];
+        let mut dn = if GRAD { vec![Vec3::zeros(); self.faces.len()] } else { Vec::new() };
         let mut total = 0.0;
         // Bending: Σ_h k_h 2(1 − cos(θ − θ̂)), θ the signed dihedral angle of n0 = (b−a)×(c−a)
         // and n1 = (a−b)×(d−b) about a→b. With C = n0·n1 and S = (n0×n1)·ê, cos θ = C/l and
@@ -137,6 +158,9 @@ impl GarmentPhysics {
             let (cos0, sin0) = h.rest_cos_sin;
             let k = weights.gamma.bending * h.stiffness;
             total += k * 2.0 * (1.0 - (cos1 * cos0 + sin1 * sin0));
+            if !GRAD {
+                continue;
+            }
             let (dc, ds) = if l_raw > NORMAL_PRODUCT_FLOOR {
                 // dE/dθ · ∂θ/∂(C, S), with ∂θ/∂C = −S/l², ∂θ/∂S = C/l².
                 let de = 2.0 * k * (sin1 * cos0 - cos1 * sin0);
@@ -149,7 +173,7 @@ impl GarmentPhysics {
             dn[f1] += (n0 * dc + e.cross(&n0) * ds) * s1;
         }
         // N = u × v (u = p1 − p0, v = p2 − p0): ∂(g·N)/∂u = v×g, ∂(g·N)/∂v = g×u.
-        let mut grad = vec![Vec3::zeros(); x.len()];
+        let mut grad = if GRAD { vec![Vec3::zeros(); x.len()] } else { Vec::new() };
         for (t, g) in self.faces.iter().zip(&dn) {
             let [i0, i1, i2] = t.map(|i| i as usize);
             let (u, v) = (x[i1] - x[i0], x[i2] - x[i0]);
@@ -205,6 +229,16 @@ mod tests {
         let expected = terms.weighted_sum(&w.gamma);
         assert!(terms.restrain > 0.0 && terms.bending > 0.0 && terms.collision > 0.0 && terms.smoothing > 0.0);
         assert!((total - expected).abs() <= 1e-12 * expected.abs(), "{total} against {expected}");
+    }
+
+    #[test]
+    fn value_alone_is_the_value_with_the_gradient_bit_for_bit() {
+        let (physics, x, pins, targets, contacts) = case();
+        let w = LossWeights::default();
+        for contacts in [&contacts[..], &[]] {
+            let input = EnergyInput { x: &x, pins: &pins, pin_targets: &targets, contacts, weights: &w };
+            assert_eq!(physics.total(&input).to_bits(), physics.total_and_gradient(&input).0.to_bits());
+        }
     }
 
     #[test]

@@ -350,6 +350,17 @@ impl Problem<'_> {
         Ok(())
     }
 
+    /// The energy alone at x (bit for bit [`Problem::energy`]'s value).
+    fn value(&self, x: &[Vec3], contacts: &[BodyContact]) -> f64 {
+        self.physics.total(&EnergyInput {
+            x,
+            pins: self.pins,
+            pin_targets: self.pin_targets,
+            contacts,
+            weights: self.weights,
+        })
+    }
+
     /// Energy and gradient at x with the collision planes of `contacts`.
     fn energy(&self, x: &[Vec3], contacts: &[BodyContact]) -> (f64, Vec<Vec3>) {
         self.physics.total_and_gradient(&EnergyInput {
@@ -490,7 +501,7 @@ fn refine_lbfgs(
             1.0f64.min(max_move / largest)
         };
         let mut accepted = None;
-        for _ in 0..12 {
+        for trial in 0..12 {
             let mut xn: Vec<Vec3> =
                 x.iter().zip(d.chunks_exact(3)).map(|(p, d)| p + Vec3::new(d[0], d[1], d[2]) * t).collect();
             // A projected search: the step taken is the projected one, and it must lower the
@@ -505,10 +516,21 @@ fn refine_lbfgs(
             } else {
                 t * slope
             };
-            let (fnew, gnew) = problem.energy(&xn, &contacts);
-            if fnew <= f + 1e-4 * along.min(0.0) {
-                accepted = Some((xn, fnew, gnew));
-                break;
+            // The first, full-length trial usually fails (the next, half as long, usually
+            // passes): its value alone decides, and the gradient is taken only if it passes.
+            let enough = |fnew: f64| fnew <= f + 1e-4 * along.min(0.0);
+            if trial == 0 {
+                if enough(problem.value(&xn, &contacts)) {
+                    let (fnew, gnew) = problem.energy(&xn, &contacts);
+                    accepted = Some((xn, fnew, gnew));
+                    break;
+                }
+            } else {
+                let (fnew, gnew) = problem.energy(&xn, &contacts);
+                if enough(fnew) {
+                    accepted = Some((xn, fnew, gnew));
+                    break;
+                }
             }
             t *= 0.5;
         }
