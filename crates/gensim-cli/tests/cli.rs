@@ -1,16 +1,13 @@
 //! The `gensim` binary as a user meets it: help, scenes, drapes, and clear errors on bad input.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
 mod common;
-use common::gensim;
+use common::{Scratch, gensim};
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gensim-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("cli-{name}"))
 }
 
 fn fails_with(out: &Output, needle: &str) {

@@ -11,17 +11,14 @@ use std::process::Command;
 use serde_json::Value;
 
 mod common;
-use common::{failed, gensim, ok};
+use common::{Scratch, failed, gensim, ok};
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gensim-sequence-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
+fn scratch(name: &str) -> Scratch {
+    Scratch::new(&format!("sequence-{name}"))
 }
 
 /// A template mannequin, a short skirt on it, and `n` bodies of one motion: the same random
@@ -122,20 +119,20 @@ fn gensim_obj_positions(path: &Path) -> Vec<[f64; 3]> {
 }
 
 /// Drapes three of [`own_bodies`] with `extra` flags into `out` under a scratch dir `name`;
-/// the printed report and `out`.
-fn drape_three(name: &str, extra: &[&str]) -> (Value, PathBuf) {
+/// the printed report, `out` and the scratch dir (removed when dropped).
+fn drape_three(name: &str, extra: &[&str]) -> (Value, PathBuf, Scratch) {
     let dir = scratch(name);
     let (template, garment, bodies) = own_bodies(&dir, 3);
     let pattern = format!("{}/*.obj", s(&bodies));
     let out = dir.join("out");
     let mut args = sequence_args(&template, &garment, &pattern, &out);
     args.extend(extra);
-    (serde_json::from_str(&ok(&gensim(&args))).expect("JSON"), out)
+    (serde_json::from_str(&ok(&gensim(&args))).expect("JSON"), out, dir)
 }
 
 #[test]
 fn independent_frames_drape_from_the_template() {
-    let (report, out) =
+    let (report, out, _dir) =
         drape_three("independent", &["--independent", "--stages", "arap+refine", "--contact-sheet", "2"]);
     assert_eq!(report["mode"], "independent");
     assert!(report["frames"].as_array().expect("frames").iter().all(|f| f["warm"] == false));
@@ -144,7 +141,7 @@ fn independent_frames_drape_from_the_template() {
 
 #[test]
 fn warm_pen_runs_the_network_on_warm_frames_too() {
-    let (report, _) = drape_three("warm-pen", &["--warm-pen"]);
+    let (report, _, _dir) = drape_three("warm-pen", &["--warm-pen"]);
     assert_eq!(report["warm_stages"], "arap+pen+refine");
     let frames = report["frames"].as_array().expect("frames");
     assert!(frames[1..].iter().all(|f| f["warm"] == true && f["stage_ms"].get("pen").is_some()), "{report}");
