@@ -42,22 +42,48 @@ impl Lbfgs {
         true
     }
 
-    /// The quasi-Newton direction −H g, with `h0(q)` the initial inverse applied to q.
+    /// The quasi-Newton direction −H g, with `h0(q)` the initial inverse applied to q. Each
+    /// pass that updates the vector also takes the next pair's dot product with it (the same
+    /// sums in the same order as apart, in half the passes).
     pub fn direction(&self, g: &[f64], h0: impl FnOnce(&[f64]) -> Vec<f64>) -> Vec<f64> {
+        let n = self.pairs.len();
         let mut q = g.to_vec();
-        let mut alpha = Vec::with_capacity(self.pairs.len());
-        for (s, y, rho) in self.pairs.iter().rev() {
-            let a = rho * dot(s, &q);
-            axpy(-a, y, &mut q);
-            alpha.push(a);
+        let mut alpha = vec![0.0; n];
+        // Newest to oldest: a_k = ρ_k s_k·q, then q −= a_k y_k.
+        let mut sq = self.pairs.back().map_or(0.0, |(s, _, _)| dot(s, &q));
+        for k in (0..n).rev() {
+            let (_, y, rho) = &self.pairs[k];
+            alpha[k] = rho * sq;
+            sq = axpy_dot(-alpha[k], y, &mut q, k.checked_sub(1).map(|j| self.pairs[j].0.as_slice()));
         }
         let mut r = h0(&q);
-        for ((s, y, rho), a) in self.pairs.iter().zip(alpha.into_iter().rev()) {
-            let b = rho * dot(y, &r);
-            axpy(a - b, s, &mut r);
+        // Oldest to newest: b = ρ_k y_k·r, then r += (a_k − b) s_k.
+        let mut yr = self.pairs.front().map_or(0.0, |(_, y, _)| dot(y, &r));
+        for k in 0..n {
+            let (s, _, rho) = &self.pairs[k];
+            let b = rho * yr;
+            yr = axpy_dot(alpha[k] - b, s, &mut r, self.pairs.get(k + 1).map(|p| p.1.as_slice()));
         }
         r.iter_mut().for_each(|v| *v = -*v);
         r
+    }
+}
+
+/// y += a x, and then z · y (0 without z), summed in index order as [`dot`] sums.
+fn axpy_dot(a: f64, x: &[f64], y: &mut [f64], z: Option<&[f64]>) -> f64 {
+    match z {
+        None => {
+            axpy(a, x, y);
+            0.0
+        }
+        Some(z) => {
+            let mut sum = -0.0;
+            for ((y, x), z) in y.iter_mut().zip(x).zip(z) {
+                *y += a * x;
+                sum += z * *y;
+            }
+            sum
+        }
     }
 }
 
