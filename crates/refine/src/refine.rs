@@ -180,9 +180,8 @@ impl GarmentRefiner {
         }
         Ok(out)
     }
-}
 
-impl GarmentRefiner {
+    /// What this garment's refinement minimises towards `pin_targets` on `body`.
     fn problem<'a>(
         &'a self,
         pin_targets: &'a [Vec3],
