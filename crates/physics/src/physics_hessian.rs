@@ -49,6 +49,10 @@ impl GarmentPhysics {
                 continue;
             }
             let ci = weights.gamma.smoothing * area / (4.0 * area.max(1e-18).powi(2) * den);
+            if ci == 0.0 {
+                // No smoothing weight: no entries (its 2-ring pattern would fill a factor).
+                continue;
+            }
             for &(j, lj) in row.iter() {
                 for &(k, lk) in row.iter() {
                     if j >= k {
@@ -142,6 +146,19 @@ mod tests {
             let q: f64 = (0..n).map(|i| v[i] * (0..n).map(|j| m[i][j] * v[j]).sum::<f64>()).sum();
             assert!(q >= -1e-9, "vᵀHv = {q}");
         }
+    }
+
+    #[test]
+    fn without_smoothing_only_edges_are_coupled() {
+        let (physics, _) = sheet();
+        let d = LossWeights::default();
+        let w = LossWeights { gamma: crate::Terms { smoothing: 0.0, ..d.gamma }, ..d };
+        let edges: std::collections::HashSet<[u32; 2]> =
+            physics.edges.iter().map(|&[a, b]| [a.max(b), a.min(b)]).collect();
+        let t = physics.hessian_triplets(&[], &w);
+        assert!(t.iter().all(|&(i, j, _)| i == j || edges.contains(&[i, j])));
+        // With smoothing, its 2-ring couples vertices that share no edge.
+        assert!(physics.hessian_triplets(&[], &d).iter().any(|&(i, j, _)| i != j && !edges.contains(&[i, j])));
     }
 
     #[test]

@@ -3,12 +3,12 @@ use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
 use gensim_mesh::Vec3;
-use gensim_physics::{GarmentPhysics, LossWeights};
+use gensim_physics::{GarmentPhysics, LossWeights, Terms};
 
 use crate::RefineError;
 
 /// Refinement's preconditioner: (H + δI) for the approximate Hessian H of
-/// [`GarmentPhysics::hessian_triplets`] (assembled and analysed once: its pattern and its
+/// [`GarmentPhysics::hessian_triplets`] without its smoothing part (`system_weights`; assembled and analysed once: its pattern and its
 /// position-free parts never change) plus [`GarmentPhysics::bending_hessian_diagonal`] at the
 /// positions of the last [`Preconditioner::factor`], factored by faer's sparse Cholesky. δ, a
 /// millionth of the first factorisation's mean diagonal, keeps the directions H leaves free (a
@@ -26,7 +26,7 @@ impl Preconditioner {
     /// Assembles and factors H at `x`.
     pub fn new(physics: &GarmentPhysics, x: &[Vec3], pins: &[u32], weights: &LossWeights) -> Result<Self, RefineError> {
         let n = x.len();
-        let mut t = physics.hessian_triplets(pins, weights);
+        let mut t = physics.hessian_triplets(pins, &system_weights(weights));
         // Every diagonal entry is in the pattern, so the bending part can be added in place.
         t.extend((0..n as u32).map(|i| (i, i, 0.0)));
         // The lower triangle, as `hessian_triplets` gives it.
@@ -77,6 +77,13 @@ impl Preconditioner {
     }
 }
 
+/// The weights whose approximate Hessian is factored: `weights` without smoothing, a weak
+/// regulariser orders of magnitude below the springs, whose 2-ring pattern would fill the
+/// factor far beyond the springs' edges (`docs/measurements/refinement.md`).
+fn system_weights(weights: &LossWeights) -> LossWeights {
+    LossWeights { gamma: Terms { smoothing: 0.0, ..weights.gamma }, ..*weights }
+}
+
 fn fail(e: impl std::fmt::Debug) -> RefineError {
     RefineError::Invalid(format!("refinement preconditioner: {e:?}"))
 }
@@ -119,7 +126,7 @@ mod tests {
         assert!(diff <= 1e-3 * scale, "{diff} against {scale}");
         // H (x solved) = q, checked through the triplets (without δ, a millionth of the mean
         // diagonal: to 1e-4 of q).
-        let mut t = physics.hessian_triplets(&scene.pins, &w);
+        let mut t = physics.hessian_triplets(&scene.pins, &system_weights(&w));
         let bending = physics.bending_hessian_diagonal(&x1, &w);
         t.extend(bending.iter().enumerate().map(|(i, &v)| (i as u32, i as u32, v)));
         let mut hq = vec![0.0; q.len()];
