@@ -13,8 +13,8 @@ pub enum RefineMethod {
     /// Adam with the fixed step `step_m`, as in training.
     Adam,
     /// L-BFGS preconditioned by a fixed approximate Hessian
-    /// ([`GarmentPhysics::hessian_triplets`], factored once), with a backtracking line search
-    /// and no vertex moving more than `max_move_m` a step.
+    /// ([`GarmentPhysics::hessian_triplets`] without smoothing, factored once), with a
+    /// backtracking line search and no vertex moving more than `max_move_m` a step.
     Lbfgs,
 }
 
