@@ -11,21 +11,25 @@ pub fn winding_number(mesh: &TriMesh, p: &Vec3) -> f64 {
 
 /// Signed solid angle of triangle `t` seen from `p` (positive from behind its normal).
 pub(crate) fn triangle_solid_angle(t: &[Vec3; 3], p: &Vec3) -> f64 {
+    let (det, den) = half_angle_tangent(t, p);
+    2.0 * det.atan2(den)
+}
+
+/// Van Oosterom & Strackee's numerator and denominator: the solid angle is 2 atan2 of them.
+#[inline]
+fn half_angle_tangent(t: &[Vec3; 3], p: &Vec3) -> (f64, f64) {
     let (a, b, c) = (t[0] - p, t[1] - p, t[2] - p);
     let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
     let det = a.dot(&b.cross(&c));
     let den = la * lb * lc + a.dot(&b) * lc + b.dot(&c) * la + c.dot(&a) * lb;
-    2.0 * det.atan2(den)
+    (det, den)
 }
 
 /// [`triangle_solid_angle`] with a polynomial arctangent (within 1e-7 rad of it; the winding
 /// tree's near leaves, where the library's `atan2` was most of the cost).
 #[inline]
 pub(crate) fn triangle_solid_angle_fast(t: &[Vec3; 3], p: &Vec3) -> f64 {
-    let (a, b, c) = (t[0] - p, t[1] - p, t[2] - p);
-    let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
-    let det = a.dot(&b.cross(&c));
-    let den = la * lb * lc + a.dot(&b) * lc + b.dot(&c) * la + c.dot(&a) * lb;
+    let (det, den) = half_angle_tangent(t, p);
     2.0 * atan2_poly(det, den)
 }
 

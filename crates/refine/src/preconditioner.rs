@@ -8,8 +8,8 @@ use gensim_physics::{GarmentPhysics, LossWeights, Terms};
 use crate::RefineError;
 
 /// Refinement's preconditioner: (H + δI) for the approximate Hessian H of
-/// [`GarmentPhysics::hessian_triplets`] without its smoothing part (`system_weights`; assembled and analysed once: its pattern and its
-/// position-free parts never change) plus [`GarmentPhysics::bending_hessian_diagonal`] at the
+/// [`GarmentPhysics::hessian_triplets`] without its smoothing part (`system_weights`;
+/// assembled and analysed once: its pattern and its position-free parts never change) plus [`GarmentPhysics::bending_hessian_diagonal`] at the
 /// positions of the last [`Preconditioner::factor`], factored by faer's sparse Cholesky. δ, a
 /// millionth of the first factorisation's mean diagonal, keeps the directions H leaves free (a
 /// garment's translation without pins) solvable.
