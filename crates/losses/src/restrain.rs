@@ -17,7 +17,7 @@ pub(crate) fn edge_lengths(graph: &GarmentGraph, x: Tensor<2>) -> Tensor<1> {
 /// Restrain: `Σ_e ½ k_s a_e c(φ_e)` per garment (J), φ_e = (l_e − l̂_e)/l̂_e, k_s the fabric's
 /// membrane stiffness, a_e a third of the rest area of the edge's faces, and
 /// c(φ) = φ² + (S − 1) relu(|φ − μ| − σ)² (`gensim_physics::stretch_cost`): an elastic
-/// membrane at rest at φ = 0 that stiffens S-fold beyond the fabric's band μ ± σ. Rest lengths
+/// membrane at rest at φ = 0, S-fold stiffer beyond the fabric's band μ ± σ (S = 1: linear). Rest lengths
 /// are floored at 1e-9 m.
 ///
 /// # Shapes

@@ -55,7 +55,8 @@ pub fn hinge_stiffness(bending_stiffness_nm: f64, edge_len_sq: f64, area: f64) -
 /// - `gravity` = Σ_i m_i g (y_i − ŷ_i), J (ŷ: template heights, so the template scores 0).
 /// - `restrain` = Σ_e ½ k_s a_e c(φ_e), φ_e = (l_e − l̂_e)/l̂_e, J: an elastic membrane of the
 ///   fabric's stiffness k_s, a_e a third of the rest area of the edge's faces, with
-///   c = [`stretch_cost`](crate::stretch_cost), ten times stiffer beyond the band μ ± σ.
+///   c = [`stretch_cost`](crate::stretch_cost) (stiffer beyond the band μ ± σ by
+///   [`STRAIN_LIMIT_STIFFENING`](crate::STRAIN_LIMIT_STIFFENING)).
 /// - `pin` = mean_p |x_p − t_p|² / (1 cm)² (0 without pins).
 /// - `bending` = Σ_h k_h · 2(1 − cos(θ_h − θ̂_h)), k_h = 3B|ê_h|²/(Â_0 + Â_1) (discrete shells,
 ///   Grinspun et al. 2003, with 2(1 − cos Δθ) ≈ Δθ² that stays smooth at folds θ ≈ π), J.
