@@ -35,6 +35,14 @@ pub struct ArapConfig {
     pub contact_margin_m: f64,
     /// Body contact queries the body every this many steps (and at the last step).
     pub contact_every_steps: usize,
+    /// Handle release: handles with an edge that an alignment without body contact stretched or
+    /// compressed by more than this (relative length change) are let go before the alignment
+    /// that counts: cloth slides where the skin under it stretches (an armpit under a raised
+    /// arm) rather than stretch with it.
+    pub release_strain: f64,
+    /// How many such probes may let handles go; 0: none (every handle follows the body, GenSim's
+    /// motion-aware ARAP).
+    pub release_rounds: usize,
 }
 
 impl Default for ArapConfig {
@@ -50,6 +58,8 @@ impl Default for ArapConfig {
             contact_weight: 1.0,
             contact_margin_m: 0.003,
             contact_every_steps: 1,
+            release_strain: 0.2,
+            release_rounds: 1,
         }
     }
 }
@@ -85,6 +95,12 @@ impl ArapConfig {
             return Err(ArapError::Config(format!(
                 "contact_weight = {} must be in 0..=1e6 and contact_margin_m = {} in 0..=0.05",
                 self.contact_weight, self.contact_margin_m
+            )));
+        }
+        if !(0.0..=10.0).contains(&self.release_strain) || self.release_rounds > 100 {
+            return Err(ArapError::Config(format!(
+                "release_strain = {} must be in 0..=10 and release_rounds = {} in 0..=100",
+                self.release_strain, self.release_rounds
             )));
         }
         if self.contact_every_steps == 0 {

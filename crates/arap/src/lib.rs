@@ -13,6 +13,7 @@ mod body_contact;
 mod error;
 mod fast_rotation;
 mod handle_binding;
+mod handle_release;
 mod lbs_baseline;
 mod motion_aware_arap;
 
@@ -23,8 +24,9 @@ pub use body_contact::{CONTACT_REACH_M, CONTACT_STEP_REACH_M, STEP_MOTION_M, det
 pub use error::ArapError;
 pub use fast_rotation::{closest_rotation, closest_rotation_svd};
 pub use handle_binding::{HandleBinding, bind_to_body, bind_to_body_reusing, face_frame, place_bindings};
+pub use handle_release::holding_handles;
 pub use lbs_baseline::{lbs_frames, lbs_skinned};
 pub use motion_aware_arap::{
-    ArapResult, NOT_ON_BODY_M, PreparedArap, carry_prepared, prepare_arap, prepare_arap_with_handles, run_arap,
-    run_arap_on, run_arap_with, template_query_margin,
+    ArapResult, NOT_ON_BODY_M, PreparedArap, align_releasing, carry_prepared, prepare_arap, prepare_arap_with_handles,
+    run_arap, run_arap_on, run_arap_with, template_query_margin,
 };

@@ -5,7 +5,8 @@ use nalgebra::UnitQuaternion;
 
 use crate::{
     ArapConfig, ArapData, ArapError, ArapState, CONTACT_REACH_M, CONTACT_STEP_REACH_M, HandleBinding, STEP_MOTION_M,
-    arap_precompute_with, arap_solve, bind_to_body_reusing, detect_contacts, kabsch, place_bindings, push_out_of_body,
+    arap_precompute_with, arap_solve, bind_to_body_reusing, detect_contacts, holding_handles, kabsch, place_bindings,
+    push_out_of_body,
 };
 
 /// A garment prepared for motion-aware ARAP against one template body: handle bindings and the
@@ -232,6 +233,40 @@ pub fn run_arap_with(
     target_query: Option<&OnceLock<Option<BodyQuery>>>,
 ) -> Result<ArapResult, ArapError> {
     run_arap_inner(prep, body_target, cfg, &|| target_query.and_then(|c| c.wait().as_ref()))
+}
+
+/// Motion-aware ARAP with handle release, from the template: finds the handles
+/// ([`prepare_arap`]), then up to `cfg.release_rounds` times aligns without body contact (a
+/// probe), lets go of the handles whose edges that stretched or compressed beyond
+/// `cfg.release_strain` ([`holding_handles`]) and prepares again without them; the last
+/// preparation is aligned with `cfg`'s body contact ([`run_arap_with`], `target_query` as
+/// there). `pins` always hold, and a garment whose every handle would go keeps them all.
+/// Returns that preparation and its alignment.
+pub fn align_releasing(
+    garment: &TriMesh,
+    body_template: &TriMesh,
+    pins: &[u32],
+    body_target: &TriMesh,
+    cfg: &ArapConfig,
+    target_query: Option<&OnceLock<Option<BodyQuery>>>,
+) -> Result<(PreparedArap, ArapResult), ArapError> {
+    cfg.validate()?;
+    let query = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
+    let mut prep = prepare_arap_inner(garment, body_template, pins, cfg, None, Some(&query))?;
+    let probe_cfg = ArapConfig { contact_weight: 0.0, ..cfg.clone() };
+    for _ in 0..cfg.release_rounds {
+        let probe = run_arap_with(&prep, body_target, &probe_cfg, None)?;
+        if probe.step_energies.is_empty() {
+            break; // the body did not move
+        }
+        let kept = holding_handles(&prep, &probe.positions, pins, cfg.release_strain);
+        if kept.len() == prep.data.handles.len() || kept.is_empty() {
+            break;
+        }
+        prep = prepare_arap_inner(garment, body_template, pins, cfg, Some(&kept), Some(&query))?;
+    }
+    let result = run_arap_with(&prep, body_target, cfg, target_query)?;
+    Ok((prep, result))
 }
 
 /// [`run_arap`] whose last step queries `body_query`, a query of `body_target` already built.

@@ -3,9 +3,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use gensim_arap::{
-    ArapConfig, HandleBinding, bind_to_body, lbs_frames, lbs_skinned, place_bindings, prepare_arap, run_arap_with,
-};
+use gensim_arap::{ArapConfig, HandleBinding, align_releasing, bind_to_body, lbs_frames, lbs_skinned, place_bindings};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMetrics, MetricContext, drape_metrics};
 use gensim_scene::{FabricLibrary, Scene};
@@ -243,8 +241,14 @@ fn align(
             (positions, 0, None)
         }
         Alignment::Arap => {
-            let prep = prepare_arap(&scene.garment, &scene.body_template, &scene.pins, &opts.arap)?;
-            let result = run_arap_with(&prep, &scene.body_target, &opts.arap, target_query)?;
+            let (prep, result) = align_releasing(
+                &scene.garment,
+                &scene.body_template,
+                &scene.pins,
+                &scene.body_target,
+                &opts.arap,
+                target_query,
+            )?;
             (result.positions, prep.data.handles.len(), Some(result.step_energies))
         }
     })

@@ -1,7 +1,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use gensim_arap::{bind_to_body, place_bindings, prepare_arap, run_arap};
+use gensim_arap::{align_releasing, bind_to_body, place_bindings};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use gensim_pen::{PenConfig, PenSample, SampleFeatures};
 use gensim_refine::{RefineConfig, refine_garment};
@@ -80,8 +80,7 @@ pub fn build_samples(
             let aligned = match cache.get(&key, g.mesh.n_vertices()) {
                 Some(a) => a,
                 None => {
-                    let prep = prepare_arap(&g.mesh, &template, &g.pins, &config.arap)?;
-                    let a = run_arap(&prep, &body, &config.arap)?.positions;
+                    let a = align_releasing(&g.mesh, &template, &g.pins, &body, &config.arap, None)?.1.positions;
                     let _ = cache.put(&key, &a);
                     a
                 }
