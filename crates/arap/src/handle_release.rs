@@ -64,7 +64,7 @@ mod tests {
         let prep =
             prepare_arap_with_handles(&g, &body, None, &[1, 2, 3], &[0], &ArapConfig::default()).expect("prepares");
         assert_eq!(holding_handles(&prep, &g.positions, &[0], 0.1), vec![0, 1, 2, 3], "at rest every handle holds");
-        // Vertex 3 pulled 5 cm away: the edges 3-1 and 3-2 stretch by 25-50 %, so 1, 2 and 3 go.
+        // Vertex 3 pulled 5 cm away: the edges 3-1 and 3-2 stretch by 12 and 50 %, so 1, 2 and 3 go.
         let mut x = g.positions.clone();
         x[3].x += 0.05;
         assert_eq!(holding_handles(&prep, &x, &[0], 0.1), vec![0]);
