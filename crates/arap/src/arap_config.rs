@@ -40,8 +40,9 @@ pub struct ArapConfig {
     /// that counts: cloth slides where the skin under it stretches (an armpit under a raised
     /// arm) rather than stretch with it.
     pub release_strain: f64,
-    /// How many such probes may let handles go; 0: none (every handle follows the body, GenSim's
-    /// motion-aware ARAP).
+    /// How many such probes may let handles go (the first runs the whole motion, each later one
+    /// settles the previous probe on the target with the handles left); 0: none (every handle
+    /// follows the body, GenSim's motion-aware ARAP).
     pub release_rounds: usize,
 }
 
@@ -59,7 +60,7 @@ impl Default for ArapConfig {
             contact_margin_m: 0.003,
             contact_every_steps: 1,
             release_strain: 0.2,
-            release_rounds: 1,
+            release_rounds: 2,
         }
     }
 }

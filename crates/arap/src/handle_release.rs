@@ -93,4 +93,25 @@ mod tests {
         assert!(len(&plain.positions) > 0.14, "{}", len(&plain.positions));
         assert!((len(&slid.positions) - 0.1).abs() < 1e-3, "{}", len(&slid.positions));
     }
+
+    /// A later release round starts from the previous probe, rotations included: settling a
+    /// probe of a rigidly turned body with the same handles leaves it where it was.
+    #[test]
+    fn a_later_round_starts_where_the_probe_ended() {
+        use crate::motion_aware_arap::{run_arap_inner, settle_on_target};
+        let (g, body) = strip();
+        let turn = nalgebra::Rotation3::from_axis_angle(&Vec3::x_axis(), 1.2);
+        let mut target = body.clone();
+        for p in &mut target.positions {
+            *p = turn * *p + Vec3::new(0.1, 0.0, 0.0);
+        }
+        let cfg = ArapConfig { contact_weight: 0.0, ..ArapConfig::default() };
+        let prep = prepare_arap_with_handles(&g, &body, None, &[1, 2], &[0], &cfg).expect("prepares");
+        let (probe, rotations) = run_arap_inner(&prep, &target, &cfg, &|| None).expect("probes");
+        let expected: Vec<Vec3> = g.positions.iter().map(|p| turn * p + Vec3::new(0.1, 0.0, 0.0)).collect();
+        let (settled, _) = settle_on_target(&prep, &target, probe.positions.clone(), rotations, &cfg).expect("settles");
+        for (k, (s, e)) in settled.iter().zip(&expected).enumerate() {
+            assert!((s - e).norm() < 1e-9, "vertex {k}: {s:?} against {e:?}");
+        }
+    }
 }

@@ -4,9 +4,9 @@ use gensim_mesh::{BodyQuery, TriMesh, Vec3};
 use nalgebra::UnitQuaternion;
 
 use crate::{
-    ArapConfig, ArapData, ArapError, ArapState, CONTACT_REACH_M, CONTACT_STEP_REACH_M, HandleBinding, STEP_MOTION_M,
-    arap_precompute_with, arap_solve, bind_to_body_reusing, detect_contacts, holding_handles, kabsch, place_bindings,
-    push_out_of_body,
+    ArapConfig, ArapData, ArapError, ArapState, CONTACT_REACH_M, CONTACT_STEP_REACH_M, EnergyReport, HandleBinding,
+    STEP_MOTION_M, arap_precompute_with, arap_solve, bind_to_body_reusing, detect_contacts, holding_handles, kabsch,
+    place_bindings, push_out_of_body,
 };
 
 /// A garment prepared for motion-aware ARAP against one template body: handle bindings and the
@@ -232,7 +232,7 @@ pub fn run_arap_with(
     cfg: &ArapConfig,
     target_query: Option<&OnceLock<Option<BodyQuery>>>,
 ) -> Result<ArapResult, ArapError> {
-    run_arap_inner(prep, body_target, cfg, &|| target_query.and_then(|c| c.wait().as_ref()))
+    run_arap_inner(prep, body_target, cfg, &|| target_query.and_then(|c| c.wait().as_ref())).map(|(r, _)| r)
 }
 
 /// Motion-aware ARAP with handle release, from the template: finds the handles
@@ -254,16 +254,25 @@ pub fn align_releasing(
     let query = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
     let mut prep = prepare_arap_inner(garment, body_template, pins, cfg, None, Some(&query))?;
     let probe_cfg = ArapConfig { contact_weight: 0.0, ..cfg.clone() };
+    // The previous round's probe (positions, rotations), where later rounds start.
+    let mut warm: Option<(Vec<Vec3>, Vec<UnitQuaternion<f64>>)> = None;
     for _ in 0..cfg.release_rounds {
-        let probe = run_arap_with(&prep, body_target, &probe_cfg, None)?;
-        if probe.step_energies.is_empty() {
-            break; // the body did not move
-        }
-        let kept = holding_handles(&prep, &probe.positions, pins, cfg.release_strain);
+        let (positions, rotations) = match warm.take() {
+            None => {
+                let (probe, rotations) = run_arap_inner(&prep, body_target, &probe_cfg, &|| None)?;
+                if probe.step_energies.is_empty() {
+                    break; // the body did not move
+                }
+                (probe.positions, rotations)
+            }
+            Some((x, rotations)) => settle_on_target(&prep, body_target, x, rotations, cfg)?,
+        };
+        let kept = holding_handles(&prep, &positions, pins, cfg.release_strain);
         if kept.len() == prep.data.handles.len() || kept.is_empty() {
             break;
         }
         prep = prepare_arap_inner(garment, body_template, pins, cfg, Some(&kept), Some(&query))?;
+        warm = Some((positions, rotations));
     }
     let result = run_arap_with(&prep, body_target, cfg, target_query)?;
     Ok((prep, result))
@@ -276,16 +285,17 @@ pub fn run_arap_on(
     cfg: &ArapConfig,
     body_query: &BodyQuery,
 ) -> Result<ArapResult, ArapError> {
-    run_arap_inner(prep, body_target, cfg, &|| Some(body_query))
+    run_arap_inner(prep, body_target, cfg, &|| Some(body_query)).map(|(r, _)| r)
 }
 
 /// `target_query` gives the target body's query when there is one (waiting for it if need be).
-fn run_arap_inner<'q>(
+/// Also returns the per-vertex rotations of the last local step.
+pub(crate) fn run_arap_inner<'q>(
     prep: &PreparedArap,
     body_target: &TriMesh,
     cfg: &ArapConfig,
     target_query: &dyn Fn() -> Option<&'q BodyQuery>,
-) -> Result<ArapResult, ArapError> {
+) -> Result<(ArapResult, Vec<UnitQuaternion<f64>>), ArapError> {
     cfg.validate()?;
     if body_target.n_vertices() != prep.template_positions.len() || body_target.faces != prep.body_faces {
         return Err(ArapError::BodyMismatch {
@@ -297,7 +307,8 @@ fn run_arap_inner<'q>(
     let still = body_target.positions.iter().zip(&prep.template_positions).all(|(a, b)| (a - b).norm() < 1e-12);
     if still {
         // The body does not move: the garment stays where it is, nothing to solve.
-        return Ok(ArapResult { positions: x, step_energies: Vec::new(), iteration_energies: Vec::new() });
+        let result = ArapResult { positions: x, step_energies: Vec::new(), iteration_energies: Vec::new() };
+        return Ok((result, vec![UnitQuaternion::identity(); prep.garment_rest.len()]));
     }
     let pairs: Vec<(Vec3, Vec3)> =
         prep.template_positions.iter().copied().zip(body_target.positions.iter().copied()).collect();
@@ -396,5 +407,27 @@ fn run_arap_inner<'q>(
         step_energies.push(e.last().copied().unwrap_or(0.0));
         iteration_energies.push(e);
     }
-    Ok(ArapResult { positions: x, step_energies, iteration_energies })
+    Ok((ArapResult { positions: x, step_energies, iteration_energies }, state.rotations))
+}
+
+/// ARAP without body contact at the target body only, from `x` and `rotations` (a probe of
+/// an earlier handle set): `cfg.iterations_per_step + cfg.final_iterations` iterations, a
+/// fraction of a probe's path through every step. Returns the positions and rotations.
+pub(crate) fn settle_on_target(
+    prep: &PreparedArap,
+    body_target: &TriMesh,
+    mut x: Vec<Vec3>,
+    rotations: Vec<UnitQuaternion<f64>>,
+    cfg: &ArapConfig,
+) -> Result<(Vec<Vec3>, Vec<UnitQuaternion<f64>>), ArapError> {
+    let mut state = ArapState::new(&prep.data);
+    state.rotations = rotations;
+    state.follow_targets = place_bindings(&prep.follow_bindings, &body_target.positions, &prep.body_faces);
+    let handles = place_bindings(&prep.bindings, &body_target.positions, &prep.body_faces);
+    let iterations = cfg.iterations_per_step + cfg.final_iterations;
+    arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, EnergyReport::None).map_err(|e| match e {
+        ArapError::NonFinite { .. } => ArapError::NonFinite { step: cfg.n_steps },
+        other => other,
+    })?;
+    Ok((x, state.rotations))
 }

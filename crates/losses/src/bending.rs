@@ -4,7 +4,7 @@ use crate::GarmentGraph;
 
 use gensim_physics::NORMAL_PRODUCT_FLOOR;
 
-/// Bending: `Σ_h k_h · 2(1 − cos(θ_h − θ̂_h))` per garment (J), k_h = 3B|ê_h|²/(Â_0 + Â_1)
+/// Bending: `Σ_h k_h · 2(1 − cos(θ_h − θ̂_h))` per garment (J), k_h = 1.5B|ê_h|²/(Â_0 + Â_1)
 /// (discrete shells, Grinspun et al. 2003; B the fabric's bending stiffness). 2(1 − cos Δθ)
 /// equals Δθ² for small changes and, unlike Δθ² through atan2, stays smooth at folds (θ ≈ π).
 /// cos θ = n0·n1/(|n0||n1|), sin θ = (n0×n1)·ê/(|n0||n1|) with the unnormalised face normals.
