@@ -44,9 +44,6 @@ pub struct ArapConfig {
     /// settles the previous probe on the target with the handles left); 0: none (every handle
     /// follows the body, GenSim's motion-aware ARAP).
     pub release_rounds: usize,
-    /// Steps of the first release probe's motion (fewer than `n_steps`: it only finds the
-    /// handles to let go).
-    pub release_probe_steps: usize,
 }
 
 impl Default for ArapConfig {
@@ -64,7 +61,6 @@ impl Default for ArapConfig {
             contact_every_steps: 1,
             release_strain: 0.2,
             release_rounds: 2,
-            release_probe_steps: 5,
         }
     }
 }
@@ -116,12 +112,6 @@ impl ArapConfig {
         }
         if self.n_steps == 0 || self.n_steps > 10_000 {
             return Err(ArapError::Config(format!("n_steps = {} must be in 1..=10000", self.n_steps)));
-        }
-        if self.release_probe_steps == 0 || self.release_probe_steps > 10_000 {
-            return Err(ArapError::Config(format!(
-                "release_probe_steps = {} must be in 1..=10000",
-                self.release_probe_steps
-            )));
         }
         if self.iterations_per_step + self.final_iterations == 0 || self.iterations_per_step > 10_000 {
             return Err(ArapError::Config("iterations_per_step must be in 1..=10000".into()));

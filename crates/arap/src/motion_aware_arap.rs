@@ -237,8 +237,7 @@ pub fn run_arap_with(
 
 /// Motion-aware ARAP with handle release, from the template: finds the handles
 /// ([`prepare_arap`]), then up to `cfg.release_rounds` times aligns without body contact (a
-/// probe: the first over `cfg.release_probe_steps` steps, later ones settled on the target from
-/// the previous probe), lets go of the handles whose edges that stretched or compressed beyond
+/// probe), lets go of the handles whose edges that stretched or compressed beyond
 /// `cfg.release_strain` ([`holding_handles`]) and prepares again without them; the last
 /// preparation is aligned with `cfg`'s body contact ([`run_arap_with`], `target_query` as
 /// there). `pins` always hold, and a garment whose every handle would go keeps them all.
@@ -254,7 +253,7 @@ pub fn align_releasing(
     cfg.validate()?;
     let query = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
     let mut prep = prepare_arap_inner(garment, body_template, pins, cfg, None, Some(&query))?;
-    let probe_cfg = ArapConfig { contact_weight: 0.0, n_steps: cfg.release_probe_steps, ..cfg.clone() };
+    let probe_cfg = ArapConfig { contact_weight: 0.0, ..cfg.clone() };
     // The previous round's probe (positions, rotations), where later rounds start.
     let mut warm: Option<(Vec<Vec3>, Vec<UnitQuaternion<f64>>)> = None;
     for _ in 0..cfg.release_rounds {
