@@ -107,7 +107,7 @@ mod tests {
         }
         let cfg = ArapConfig { contact_weight: 0.0, ..ArapConfig::default() };
         let prep = prepare_arap_with_handles(&g, &body, None, &[1, 2], &[0], &cfg).expect("prepares");
-        let (probe, rotations) = run_arap_inner(&prep, &target, &cfg, &|| None).expect("probes");
+        let (probe, rotations) = run_arap_inner(&prep, &target, &cfg, cfg.energy_report(), &|| None).expect("probes");
         let expected: Vec<Vec3> = g.positions.iter().map(|p| turn * p + Vec3::new(0.1, 0.0, 0.0)).collect();
         let (settled, _) = settle_on_target(&prep, &target, probe.positions.clone(), rotations, &cfg).expect("settles");
         for (k, (s, e)) in settled.iter().zip(&expected).enumerate() {

@@ -232,7 +232,8 @@ pub fn run_arap_with(
     cfg: &ArapConfig,
     target_query: Option<&OnceLock<Option<BodyQuery>>>,
 ) -> Result<ArapResult, ArapError> {
-    run_arap_inner(prep, body_target, cfg, &|| target_query.and_then(|c| c.wait().as_ref())).map(|(r, _)| r)
+    run_arap_inner(prep, body_target, cfg, cfg.energy_report(), &|| target_query.and_then(|c| c.wait().as_ref()))
+        .map(|(r, _)| r)
 }
 
 /// Motion-aware ARAP with handle release, from the template: finds the handles
@@ -259,7 +260,8 @@ pub fn align_releasing(
     for _ in 0..cfg.release_rounds {
         let (positions, rotations) = match warm.take() {
             None => {
-                let (probe, rotations) = run_arap_inner(&prep, body_target, &probe_cfg, &|| None)?;
+                // A probe's energies are never read: none are evaluated.
+                let (probe, rotations) = run_arap_inner(&prep, body_target, &probe_cfg, EnergyReport::None, &|| None)?;
                 if probe.step_energies.is_empty() {
                     break; // the body did not move
                 }
@@ -285,15 +287,17 @@ pub fn run_arap_on(
     cfg: &ArapConfig,
     body_query: &BodyQuery,
 ) -> Result<ArapResult, ArapError> {
-    run_arap_inner(prep, body_target, cfg, &|| Some(body_query)).map(|(r, _)| r)
+    run_arap_inner(prep, body_target, cfg, cfg.energy_report(), &|| Some(body_query)).map(|(r, _)| r)
 }
 
 /// `target_query` gives the target body's query when there is one (waiting for it if need be).
-/// Also returns the per-vertex rotations of the last local step.
+/// Also returns the per-vertex rotations of the last local step; `report` says which energies
+/// the result records.
 pub(crate) fn run_arap_inner<'q>(
     prep: &PreparedArap,
     body_target: &TriMesh,
     cfg: &ArapConfig,
+    report: EnergyReport,
     target_query: &dyn Fn() -> Option<&'q BodyQuery>,
 ) -> Result<(ArapResult, Vec<UnitQuaternion<f64>>), ArapError> {
     cfg.validate()?;
@@ -375,7 +379,7 @@ pub(crate) fn run_arap_inner<'q>(
         let before: Vec<Vec3> =
             if detect_here { prep.data.free.iter().map(|&v| x[v as usize]).collect() } else { Vec::new() };
         let (solved, step_query_built) = rayon::join(
-            || arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, cfg.energy_report()),
+            || arap_solve(&prep.data, &handles, &mut x, &mut state, iterations, report),
             || detect_here.then(|| BodyQuery::near(&body_t, &before, CONTACT_STEP_REACH_M + STEP_MOTION_M)),
         );
         let mut e = solved.map_err(fail_at(s))?;
@@ -387,7 +391,7 @@ pub(crate) fn run_arap_inner<'q>(
                 }
                 set_contacts(&prep.data, &mut state, &contacts, &body_t, cfg)?;
                 e.extend(
-                    arap_solve(&prep.data, &handles, &mut x, &mut state, cfg.iterations_per_step, cfg.energy_report())
+                    arap_solve(&prep.data, &handles, &mut x, &mut state, cfg.iterations_per_step, report)
                         .map_err(fail_at(s))?,
                 );
                 let known: std::collections::HashSet<u32> = contacts.iter().map(|c| c.0).collect();
