@@ -28,5 +28,5 @@ pub use handle_release::holding_handles;
 pub use lbs_baseline::{lbs_frames, lbs_skinned};
 pub use motion_aware_arap::{
     ArapResult, NOT_ON_BODY_M, PreparedArap, align_releasing, carry_prepared, prepare_arap, prepare_arap_with_handles,
-    run_arap, run_arap_on, run_arap_with, template_query_margin,
+    release_handles, run_arap, run_arap_on, run_arap_with, template_query_margin,
 };

@@ -236,13 +236,9 @@ pub fn run_arap_with(
         .map(|(r, _)| r)
 }
 
-/// Motion-aware ARAP with handle release, from the template: finds the handles
-/// ([`prepare_arap`]), then up to `cfg.release_rounds` times aligns without body contact (a
-/// probe), lets go of the handles whose edges that stretched or compressed beyond
-/// `cfg.release_strain` ([`holding_handles`]) and prepares again without them; the last
-/// preparation is aligned with `cfg`'s body contact ([`run_arap_with`], `target_query` as
-/// there). `pins` always hold, and a garment whose every handle would go keeps them all.
-/// Returns that preparation and its alignment.
+/// Motion-aware ARAP with handle release, from the template: [`release_handles`], then that
+/// preparation aligned with `cfg`'s body contact ([`run_arap_with`], `target_query` as there).
+/// Returns the preparation and its alignment.
 pub fn align_releasing(
     garment: &TriMesh,
     body_template: &TriMesh,
@@ -251,6 +247,24 @@ pub fn align_releasing(
     cfg: &ArapConfig,
     target_query: Option<&OnceLock<Option<BodyQuery>>>,
 ) -> Result<(PreparedArap, ArapResult), ArapError> {
+    let prep = release_handles(garment, body_template, pins, body_target, cfg)?;
+    let result = run_arap_with(&prep, body_target, cfg, target_query)?;
+    Ok((prep, result))
+}
+
+/// The garment prepared for `body_target` with handle release: finds the handles
+/// ([`prepare_arap`]), then up to `cfg.release_rounds` times aligns without body contact (a
+/// probe: the first over the whole motion, later ones settled on the target from the previous
+/// probe), lets go of the handles whose edges that stretched or compressed beyond
+/// `cfg.release_strain` ([`holding_handles`]) and prepares again without them. `pins` always
+/// hold, and a garment whose every handle would go keeps them all.
+pub fn release_handles(
+    garment: &TriMesh,
+    body_template: &TriMesh,
+    pins: &[u32],
+    body_target: &TriMesh,
+    cfg: &ArapConfig,
+) -> Result<PreparedArap, ArapError> {
     cfg.validate()?;
     let query = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
     let mut prep = prepare_arap_inner(garment, body_template, pins, cfg, None, Some(&query))?;
@@ -276,8 +290,7 @@ pub fn align_releasing(
         prep = prepare_arap_inner(garment, body_template, pins, cfg, Some(&kept), Some(&query))?;
         warm = Some((positions, rotations));
     }
-    let result = run_arap_with(&prep, body_target, cfg, target_query)?;
-    Ok((prep, result))
+    Ok(prep)
 }
 
 /// [`run_arap`] whose last step queries `body_query`, a query of `body_target` already built.

@@ -5,7 +5,7 @@ use std::sync::mpsc::sync_channel;
 use std::time::Instant;
 
 use gensim_animation::{AnimatedMesh, MorphAnimation};
-use gensim_arap::{ArapConfig, PreparedArap, carry_prepared, place_bindings, prepare_arap, run_arap_on};
+use gensim_arap::{ArapConfig, PreparedArap, carry_prepared, place_bindings, release_handles, run_arap_on};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMeter, MetricContext};
 use gensim_refine::GarmentRefiner;
@@ -111,6 +111,8 @@ struct Carried {
     positions: Vec<Vec3>,
     body: Arc<TriMesh>,
     query: Arc<BodyQuery>,
+    /// The preparation of the last frame draped from the template, which warm frames carry.
+    arap: Arc<PreparedArap>,
 }
 
 /// The frames as they are draped, for the animation, the contact sheet and the jitter.
@@ -212,12 +214,14 @@ pub fn drape_sequence(
             None,
         )
         .map_err(|e| at0(e.into()))?;
-        let template_arap = prepare_arap(&base.garment, &base.body_template, &base.pins, &opts.drape.arap)
-            .map_err(|e| at0(e.into()))?;
+        // The first frame's ARAP preparation (its handles released for its body).
+        let mut first_arap = Some(Arc::new(
+            release_handles(&base.garment, &base.body_template, &base.pins, &first.mesh, &opts.drape.arap)
+                .map_err(|e| at0(e.into()))?,
+        ));
         let bindings = pin_bindings(&base).map_err(at0)?;
         let meter = DrapeMeter::new(&base.garment, &base.fabric);
-        let shared =
-            Shared { base: &base, template_arap: &template_arap, pin_bindings: &bindings, meter: &meter, opts, out };
+        let shared = Shared { base: &base, pin_bindings: &bindings, meter: &meter, opts, out };
         // The draping thread's scene: the template's, its target replaced by each frame's body.
         let mut scene = base.clone();
         // Each draped frame is written and measured on its own thread while the next drapes.
@@ -250,7 +254,7 @@ pub fn drape_sequence(
                     None => next_body(i),
                 };
                 let draped = b.and_then(|b| {
-                    drape_frame(&shared, &mut scene, carried.as_ref(), &mut refiner, frame, b)
+                    drape_frame(&shared, &mut scene, carried.as_ref(), &mut refiner, frame, b, first_arap.take())
                         .map_err(|e| DrapeError::Frame { frame, message: chain(&e) })
                 });
                 match draped {
@@ -259,6 +263,7 @@ pub fn drape_sequence(
                             positions: d.positions.clone(),
                             body: d.body.clone(),
                             query: d.query.clone(),
+                            arap: d.arap.clone(),
                         });
                         if to_writer.send(d).is_err() {
                             break;
@@ -349,11 +354,10 @@ fn load_body(
     Ok(FrameBody { mesh: Arc::new(mesh), query: Arc::new(query), load_ms: ms(t) })
 }
 
-/// What every frame reuses: the template scene (its target is the first frame's body), ARAP
-/// prepared on the template (the first frame, cuts and independent frames), the pins' bindings.
+/// What every frame reuses: the template scene (its target is the first frame's body) and the
+/// pins' bindings.
 struct Shared<'a> {
     base: &'a Scene,
-    template_arap: &'a PreparedArap,
     pin_bindings: &'a [gensim_arap::HandleBinding],
     meter: &'a DrapeMeter,
     opts: &'a SequenceOptions<'a>,
@@ -368,6 +372,8 @@ struct Draped {
     positions: Vec<Vec3>,
     body: Arc<TriMesh>,
     query: Arc<BodyQuery>,
+    /// The ARAP preparation the frame was aligned with (a warm frame: the one it carried).
+    arap: Arc<PreparedArap>,
     targets: Vec<Vec3>,
     stage_ms: BTreeMap<String, f64>,
     pen_guard: Option<crate::PenGuardReport>,
@@ -376,7 +382,8 @@ struct Draped {
 }
 
 /// Drapes one frame: from the previous frame's drape (`carried`) when warm, else from the
-/// template.
+/// template with its handles released for this frame's body (`ready`: that preparation, when
+/// already made).
 fn drape_frame(
     sh: &Shared<'_>,
     scene: &mut Scene,
@@ -384,6 +391,7 @@ fn drape_frame(
     refiner: &mut Option<GarmentRefiner>,
     frame: usize,
     body: FrameBody,
+    ready: Option<Arc<PreparedArap>>,
 ) -> Result<Draped, DrapeError> {
     let t = Instant::now();
     let opts = sh.opts;
@@ -399,7 +407,11 @@ fn drape_frame(
     let cut = motion.is_some_and(|m| m > CUT_M);
     let warm = !opts.independent && motion.is_some() && !cut;
     let ta = Instant::now();
-    let aligned = match carried {
+    let base = sh.base;
+    let release = |mesh: &TriMesh| -> Result<Arc<PreparedArap>, DrapeError> {
+        Ok(Arc::new(release_handles(&base.garment, &base.body_template, &base.pins, mesh, &opts.drape.arap)?))
+    };
+    let (aligned, mut arap) = match carried {
         Some(prev) if warm => {
             // One step per WARM_STEP_M of motion, as the template's drape takes n_itr steps.
             let steps = (motion.unwrap_or(0.0) / WARM_STEP_M).ceil() as usize;
@@ -410,11 +422,17 @@ fn drape_frame(
             // The template's handles and factored system, the previous drape as the rest shape,
             // the handles bound where it left them.
             let tp = Instant::now();
-            let prep = carry_prepared(sh.template_arap, &prev.positions, &prev.body, &prev.query)?;
+            let prep = carry_prepared(&prev.arap, &prev.positions, &prev.body, &prev.query)?;
             stage_ms.insert("arap_prepare".to_string(), ms(tp));
-            run_arap_on(&prep, &mesh, &cfg, &query)?.positions
+            (run_arap_on(&prep, &mesh, &cfg, &query)?.positions, prev.arap.clone())
         }
-        _ => run_arap_on(sh.template_arap, &mesh, &opts.drape.arap, &query)?.positions,
+        _ => {
+            let prep = match ready {
+                Some(p) => p,
+                None => release(&mesh)?,
+            };
+            (run_arap_on(&prep, &mesh, &opts.drape.arap, &query)?.positions, prep)
+        }
     };
     stage_ms.insert("arap".to_string(), ms(ta));
     let targets = place_bindings(sh.pin_bindings, &mesh.positions, &mesh.faces);
@@ -437,11 +455,13 @@ fn drape_frame(
         let tr = Instant::now();
         let n_inside = inside_count(&query, &positions, inside.as_deref())?;
         if n_inside as f64 * 100.0 > limit * positions.len() as f64 {
-            let again = run_arap_on(sh.template_arap, &mesh, &opts.drape.arap, &query)?.positions;
+            let prep = release(&mesh)?;
+            let again = run_arap_on(&prep, &mesh, &opts.drape.arap, &query)?.positions;
             let fresh =
                 correct_and_refine(scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine, refiner)?;
             if inside_count(&query, &fresh.positions, fresh.inside.as_deref())? < n_inside {
                 (positions, pen_guard, inside, restarted) = (fresh.positions, fresh.pen_guard, fresh.inside, true);
+                arap = prep;
             }
         }
         stage_ms.insert("restart".to_string(), ms(tr));
@@ -454,6 +474,7 @@ fn drape_frame(
         positions,
         body: mesh,
         query,
+        arap,
         targets,
         stage_ms,
         pen_guard,

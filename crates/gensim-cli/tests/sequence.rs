@@ -130,6 +130,41 @@ fn drape_three(name: &str, extra: &[&str]) -> (Value, PathBuf, Scratch) {
     (serde_json::from_str(&ok(&gensim(&args))).expect("JSON"), out, dir)
 }
 
+/// A sequence's first frame is the drape `gensim drape` makes of its body, handle release
+/// included (a raised leg lets some of the skirt's handles go).
+#[test]
+fn the_first_frame_is_the_single_drape_of_its_body() {
+    let dir = scratch("first-frame");
+    let template = dir.join("template.obj");
+    ok(&gensim(&["body", "--pose", "a-pose", "--out", s(&template)]));
+    let garment = dir.join("skirt.obj");
+    ok(&gensim(&["garment", "--garment", "skirt-short", "--vertices", "500", "--out", s(&garment)]));
+    let bodies = dir.join("bodies");
+    std::fs::create_dir_all(&bodies).expect("bodies dir");
+    let body = bodies.join("pose_00.obj");
+    ok(&gensim(&["body", "--pose", "leg-raised", "--out", s(&body)]));
+    let single = dir.join("single.obj");
+    let no_release = dir.join("arap.toml");
+    std::fs::write(&no_release, "release_rounds = 0\n").expect("config");
+    let drape = |extra: &[&str]| -> Value {
+        let mut args = vec!["drape", "--garment", s(&garment), "--body-template", s(&template)];
+        args.extend(["--body-target", s(&body), "--garment-type", "skirt-short", "--stages", "arap+refine"]);
+        args.extend(["-o", s(&single), "--json"]);
+        args.extend(extra);
+        serde_json::from_str(&ok(&gensim(&args))).expect("JSON")
+    };
+    let held = drape(&["--arap-config", s(&no_release)])["n_handles"].as_u64().expect("handles");
+    let released = drape(&[])["n_handles"].as_u64().expect("handles");
+    assert!(released < held, "the raised leg lets handles go: {released} of {held}");
+    let pattern = format!("{}/*.obj", s(&bodies));
+    let out = dir.join("out");
+    let mut args = sequence_args(&template, &garment, &pattern, &out);
+    args.extend(["--stages", "arap+refine"]);
+    ok(&gensim(&args));
+    let first = std::fs::read_to_string(out.join("frames/garment_0000.obj")).expect("frame");
+    assert!(first == std::fs::read_to_string(&single).expect("drape"), "the first frame differs from the drape");
+}
+
 #[test]
 fn independent_frames_drape_from_the_template() {
     let (report, out, _dir) =
