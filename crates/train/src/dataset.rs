@@ -13,10 +13,12 @@ use crate::{ArapCache, CacheKey, TrainConfig, TrainError};
 
 /// Part of every ARAP cache key: bump it when the alignment's code changes its results for the
 /// same inputs and config (the key hashes only those), so stale entries are not reused.
-/// "contact-1": body contact in motion-aware ARAP (2026-12-15).
-const ARAP_CACHE_VERSION: &str = "contact-1";
+/// "contact-1": body contact in motion-aware ARAP (2026-12-15); "release-2": release rounds
+/// after the first settle the previous probe (2026-12-21).
+const ARAP_CACHE_VERSION: &str = "release-2";
 /// Part of every minimiser's cache key, beside its ARAP key, the energy's weights and K.
-const MINIMISER_CACHE_VERSION: &str = "minimiser-1";
+/// "minimiser-2": bending at the reference simulator's strength (2026-12-21).
+const MINIMISER_CACHE_VERSION: &str = "minimiser-2";
 
 /// One training or validation scene, with everything the network and the losses need.
 #[derive(Debug, Clone)]
