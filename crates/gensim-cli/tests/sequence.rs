@@ -24,15 +24,21 @@ fn scratch(name: &str) -> Scratch {
 /// A template mannequin, a short skirt on it, and `n` bodies of one motion: the same random
 /// pose blended in from the rest pose, a little more each frame.
 fn own_bodies(dir: &Path, n: usize) -> (PathBuf, PathBuf, PathBuf) {
+    let poses: Vec<String> = (0..n).map(|k| format!("random:7@{:.2}", 0.05 * (k + 1) as f64)).collect();
+    posed_bodies(dir, &poses)
+}
+
+/// A template mannequin, a short skirt on it, and a body in each of `poses`, in order:
+/// (template, garment, the bodies' folder).
+fn posed_bodies(dir: &Path, poses: &[String]) -> (PathBuf, PathBuf, PathBuf) {
     let template = dir.join("template.obj");
     ok(&gensim(&["body", "--pose", "a-pose", "--out", s(&template)]));
     let garment = dir.join("skirt.obj");
     ok(&gensim(&["garment", "--garment", "skirt-short", "--vertices", "500", "--out", s(&garment)]));
     let bodies = dir.join("bodies");
     std::fs::create_dir_all(&bodies).expect("bodies dir");
-    for k in 0..n {
-        let pose = format!("random:7@{:.2}", 0.05 * (k + 1) as f64);
-        ok(&gensim(&["body", "--pose", &pose, "--out", s(&bodies.join(format!("pose_{k:02}.obj")))]));
+    for (k, pose) in poses.iter().enumerate() {
+        ok(&gensim(&["body", "--pose", pose, "--out", s(&bodies.join(format!("pose_{k:02}.obj")))]));
     }
     (template, garment, bodies)
 }
@@ -135,14 +141,8 @@ fn drape_three(name: &str, extra: &[&str]) -> (Value, PathBuf, Scratch) {
 #[test]
 fn the_first_frame_is_the_single_drape_of_its_body() {
     let dir = scratch("first-frame");
-    let template = dir.join("template.obj");
-    ok(&gensim(&["body", "--pose", "a-pose", "--out", s(&template)]));
-    let garment = dir.join("skirt.obj");
-    ok(&gensim(&["garment", "--garment", "skirt-short", "--vertices", "500", "--out", s(&garment)]));
-    let bodies = dir.join("bodies");
-    std::fs::create_dir_all(&bodies).expect("bodies dir");
+    let (template, garment, bodies) = posed_bodies(&dir, &["leg-raised".to_string()]);
     let body = bodies.join("pose_00.obj");
-    ok(&gensim(&["body", "--pose", "leg-raised", "--out", s(&body)]));
     let single = dir.join("single.obj");
     let no_release = dir.join("arap.toml");
     std::fs::write(&no_release, "release_rounds = 0\n").expect("config");
