@@ -419,8 +419,8 @@ fn drape_frame(
             // Without body contact: the previous drape lies outside its body, and refinement and
             // the push out keep it so; ARAP's contact pulls only fought refinement there.
             let cfg = ArapConfig { n_steps, contact_weight: 0.0, ..opts.drape.arap.clone() };
-            // The template's handles and factored system, the previous drape as the rest shape,
-            // the handles bound where it left them.
+            // The handles and factored system of the last frame draped from the template, the
+            // previous drape as the rest shape, the handles bound where it left them.
             let tp = Instant::now();
             let prep = carry_prepared(&prev.arap, &prev.positions, &prev.body, &prev.query)?;
             stage_ms.insert("arap_prepare".to_string(), ms(tp));
