@@ -247,7 +247,7 @@ pub fn align_releasing(
     cfg: &ArapConfig,
     target_query: Option<&OnceLock<Option<BodyQuery>>>,
 ) -> Result<(PreparedArap, ArapResult), ArapError> {
-    let prep = release_handles(garment, body_template, pins, body_target, cfg)?;
+    let prep = release_handles(garment, body_template, pins, body_target, cfg, None)?;
     let result = run_arap_with(&prep, body_target, cfg, target_query)?;
     Ok((prep, result))
 }
@@ -257,17 +257,27 @@ pub fn align_releasing(
 /// probe: the first over the whole motion, later ones settled on the target from the previous
 /// probe), lets go of the handles whose edges that stretched or compressed beyond
 /// `cfg.release_strain` ([`holding_handles`]) and prepares again without them. `pins` always
-/// hold, and a garment whose every handle would go keeps them all.
+/// hold, and a garment whose every handle would go keeps them all. `template_query`, when
+/// given, is a query of `body_template` around the garment within [`template_query_margin`]
+/// (answers are exact either way; a sequence builds it once for all its frames).
 pub fn release_handles(
     garment: &TriMesh,
     body_template: &TriMesh,
     pins: &[u32],
     body_target: &TriMesh,
     cfg: &ArapConfig,
+    template_query: Option<&BodyQuery>,
 ) -> Result<PreparedArap, ArapError> {
     cfg.validate()?;
-    let query = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
-    let mut prep = prepare_arap_inner(garment, body_template, pins, cfg, None, Some(&query))?;
+    let own;
+    let query = match template_query {
+        Some(q) => q,
+        None => {
+            own = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
+            &own
+        }
+    };
+    let mut prep = prepare_arap_inner(garment, body_template, pins, cfg, None, Some(query))?;
     let probe_cfg = ArapConfig { contact_weight: 0.0, ..cfg.clone() };
     // The previous round's probe (positions, rotations), where later rounds start.
     let mut warm: Option<(Vec<Vec3>, Vec<UnitQuaternion<f64>>)> = None;
@@ -287,7 +297,7 @@ pub fn release_handles(
         if kept.len() == prep.data.handles.len() || kept.is_empty() {
             break;
         }
-        prep = prepare_arap_inner(garment, body_template, pins, cfg, Some(&kept), Some(&query))?;
+        prep = prepare_arap_inner(garment, body_template, pins, cfg, Some(&kept), Some(query))?;
         warm = Some((positions, rotations));
     }
     Ok(prep)

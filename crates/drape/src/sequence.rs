@@ -5,7 +5,9 @@ use std::sync::mpsc::sync_channel;
 use std::time::Instant;
 
 use gensim_animation::{AnimatedMesh, MorphAnimation};
-use gensim_arap::{ArapConfig, PreparedArap, carry_prepared, place_bindings, release_handles, run_arap_on};
+use gensim_arap::{
+    ArapConfig, PreparedArap, carry_prepared, place_bindings, release_handles, run_arap_on, template_query_margin,
+};
 use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMeter, MetricContext};
 use gensim_refine::GarmentRefiner;
@@ -214,14 +216,20 @@ pub fn drape_sequence(
             None,
         )
         .map_err(|e| at0(e.into()))?;
-        // The first frame's ARAP preparation (its handles released for its body).
+        // The template body's query around the garment, for every frame's handle release, and
+        // the first frame's ARAP preparation (its handles released for its body).
+        let arap_cfg = &opts.drape.arap;
+        let template_query =
+            BodyQuery::near(&base.body_template, &base.garment.positions, template_query_margin(arap_cfg))
+                .map_err(|e| at0(e.into()))?;
+        let (g, body, pins) = (&base.garment, &base.body_template, &base.pins);
         let mut first_arap = Some(Arc::new(
-            release_handles(&base.garment, &base.body_template, &base.pins, &first.mesh, &opts.drape.arap)
-                .map_err(|e| at0(e.into()))?,
+            release_handles(g, body, pins, &first.mesh, arap_cfg, Some(&template_query)).map_err(|e| at0(e.into()))?,
         ));
         let bindings = pin_bindings(&base).map_err(at0)?;
         let meter = DrapeMeter::new(&base.garment, &base.fabric);
-        let shared = Shared { base: &base, pin_bindings: &bindings, meter: &meter, opts, out };
+        let shared =
+            Shared { base: &base, template_query: &template_query, pin_bindings: &bindings, meter: &meter, opts, out };
         // The draping thread's scene: the template's, its target replaced by each frame's body.
         let mut scene = base.clone();
         // Each draped frame is written and measured on its own thread while the next drapes.
@@ -354,10 +362,11 @@ fn load_body(
     Ok(FrameBody { mesh: Arc::new(mesh), query: Arc::new(query), load_ms: ms(t) })
 }
 
-/// What every frame reuses: the template scene (its target is the first frame's body) and the
-/// pins' bindings.
+/// What every frame reuses: the template scene (its target is the first frame's body), a query
+/// of the template body around the garment and the pins' bindings.
 struct Shared<'a> {
     base: &'a Scene,
+    template_query: &'a BodyQuery,
     pin_bindings: &'a [gensim_arap::HandleBinding],
     meter: &'a DrapeMeter,
     opts: &'a SequenceOptions<'a>,
@@ -409,7 +418,8 @@ fn drape_frame(
     let ta = Instant::now();
     let base = sh.base;
     let release = |mesh: &TriMesh| -> Result<Arc<PreparedArap>, DrapeError> {
-        Ok(Arc::new(release_handles(&base.garment, &base.body_template, &base.pins, mesh, &opts.drape.arap)?))
+        let (g, body, pins) = (&base.garment, &base.body_template, &base.pins);
+        Ok(Arc::new(release_handles(g, body, pins, mesh, &opts.drape.arap, Some(sh.template_query))?))
     };
     let (aligned, mut arap) = match carried {
         Some(prev) if warm => {
