@@ -221,10 +221,11 @@ fn diagonal_slots(a: &SparseColMat<usize, f64>) -> Vec<usize> {
 }
 
 impl ArapData {
-    /// The same weights, handles and factored system with the rest shape (the edges ARAP keeps
-    /// rigid) taken at `positions`: a garment carried on from an earlier drape of it keeps that
-    /// drape's shape, and nothing is factored again (the cotangent weights stay the template's).
-    pub fn with_rest(&self, positions: &[Vec3]) -> Result<ArapData, ArapError> {
+    /// The same weights, handles, factored system and rest edges (the template's), starting from
+    /// `positions` (rigid groups are carried from there): a garment carried on from an earlier
+    /// drape of it. The rest edges stay the template's so that stretch a drape holds is not
+    /// taken as rest and handed on, growing from frame to frame.
+    pub fn starting_at(&self, positions: &[Vec3]) -> Result<ArapData, ArapError> {
         if positions.len() != self.n_vertices {
             return Err(ArapError::Config(format!(
                 "a rest shape of {} vertices for a garment of {}",
@@ -235,7 +236,7 @@ impl ArapData {
         if let Some(i) = positions.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
             return Err(ArapError::Config(format!("rest position of vertex {i} is not finite")));
         }
-        Ok(ArapData { rest: positions.to_vec(), face_rest_edges: rest_edges(positions, &self.faces), ..self.clone() })
+        Ok(ArapData { rest: positions.to_vec(), ..self.clone() })
     }
 
     /// Factors the system with `extra` added to its diagonal: (free index, weight ≥ 0) pairs,
@@ -312,24 +313,19 @@ mod tests {
     }
 
     #[test]
-    fn a_new_rest_shape_keeps_the_system_and_takes_its_edges() {
+    fn a_new_start_keeps_the_system_and_the_rest_edges() {
         let g = patch();
         let data = arap_precompute(&g, &[0, 1, 2, 3]).expect("precomputes");
         // The patch bent up along x, as a drape of it might be.
         let bent: Vec<Vec3> = g.positions.iter().map(|p| Vec3::new(p.x, (p.x * 7.0).sin() * 0.05, p.z)).collect();
-        let carried = data.with_rest(&bent).expect("carries");
+        let carried = data.starting_at(&bent).expect("carries");
         assert_eq!((carried.handles.clone(), carried.free.clone()), (data.handles.clone(), data.free.clone()));
         assert_eq!(carried.face_weights, data.face_weights);
         assert_eq!(carried.rest, bent);
-        for (t, e) in g.faces.iter().zip(&carried.face_rest_edges) {
-            for k in 0..3 {
-                assert_eq!(e[k], bent[t[(k + 1) % 3] as usize] - bent[t[(k + 2) % 3] as usize]);
-            }
-        }
-        assert_ne!(carried.face_rest_edges, data.face_rest_edges);
-        assert!(matches!(data.with_rest(&bent[1..]), Err(ArapError::Config(_))));
+        assert_eq!(carried.face_rest_edges, data.face_rest_edges);
+        assert!(matches!(data.starting_at(&bent[1..]), Err(ArapError::Config(_))));
         let mut broken = bent.clone();
         broken[5].y = f64::NAN;
-        assert!(matches!(data.with_rest(&broken), Err(ArapError::Config(_))));
+        assert!(matches!(data.starting_at(&broken), Err(ArapError::Config(_))));
     }
 }

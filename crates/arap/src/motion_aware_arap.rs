@@ -18,6 +18,7 @@ pub struct PreparedArap {
     pub follow_bindings: Vec<HandleBinding>,
     pub template_positions: Vec<Vec3>,
     pub body_faces: Vec<[u32; 3]>,
+    /// Where ARAP starts: the garment template, or the drape a warm frame carries on.
     pub garment_rest: Vec<Vec3>,
 }
 
@@ -91,8 +92,8 @@ pub fn prepare_arap_with_handles(
 }
 
 /// `prep` (a garment prepared on the template) carried on to the garment at `positions` lying on
-/// `body` (an earlier drape and its body, `query` its query): the same handles and factored
-/// system ([`ArapData::with_rest`]), the drape as the rest shape, the handles and followed
+/// `body` (an earlier drape and its body, `query` its query): the same handles, factored system
+/// and rest edges ([`ArapData::starting_at`]), starting from the drape, the handles and followed
 /// vertices bound to `body` where the drape left them. What a sequence's warm frame starts
 /// from; nothing is factored.
 pub fn carry_prepared(
@@ -104,7 +105,7 @@ pub fn carry_prepared(
     if body.n_vertices() != prep.template_positions.len() || body.faces != prep.body_faces {
         return Err(ArapError::BodyMismatch { template: prep.template_positions.len(), target: body.n_vertices() });
     }
-    let data = prep.data.with_rest(positions)?;
+    let data = prep.data.starting_at(positions)?;
     let garment =
         TriMesh { positions: positions.to_vec(), faces: data.faces.clone(), uvs: Vec::new(), uv_faces: Vec::new() };
     let bindings = bind_to_body_reusing(&garment, &data.handles, body, query, &[])?;
@@ -457,4 +458,49 @@ pub(crate) fn settle_on_target(
         other => other,
     })?;
     Ok((x, state.rotations))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A drape carried on to the next frame does not hand its stretch on: ARAP from a stretched
+    /// drape, on the next body, brings the cloth back to the template's edge lengths (the strip
+    /// held by its pin alone, far from the body: nothing follows the skin).
+    #[test]
+    fn a_carried_drape_sheds_its_stretch() {
+        let g = TriMesh::new(
+            vec![
+                Vec3::new(0.0, 0.0, 0.3),
+                Vec3::new(0.1, 0.0, 0.3),
+                Vec3::new(0.0, 0.1, 0.3),
+                Vec3::new(0.1, 0.1, 0.3),
+            ],
+            vec![[0, 1, 2], [1, 3, 2]],
+        )
+        .expect("valid");
+        let plane = |s: f64| {
+            let c = [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)];
+            TriMesh::new(c.iter().map(|&(x, y)| Vec3::new(s * x, s * y, 0.0)).collect(), vec![[0, 1, 2], [1, 3, 2]])
+                .expect("valid")
+        };
+        let body = plane(1.0);
+        let cfg = ArapConfig { contact_weight: 0.0, ..ArapConfig::default() };
+        let prep = prepare_arap_with_handles(&g, &body, None, &[0], &[0], &cfg).expect("prepares");
+        // A drape with vertex 3 pulled 3 cm out: edges 1-3 and 2-3 stretched by 30 % and 21 %.
+        let mut drape = g.positions.clone();
+        drape[3] += Vec3::new(0.03, 0.0, 0.0);
+        let query = BodyQuery::new(&body).expect("query");
+        let carried = carry_prepared(&prep, &drape, &body, &query).expect("carries");
+        // The next frame's body: moved 1 cm (a still body leaves the garment where it is).
+        let mut moved = body.clone();
+        moved.positions.iter_mut().for_each(|p| p.x += 0.01);
+        let moved_query = BodyQuery::new(&moved).expect("query");
+        let next = run_arap_on(&carried, &moved, &cfg, &moved_query).expect("runs").positions;
+        let worst = g.faces.iter().flat_map(|t| (0..3).map(move |k| (t[k] as usize, t[(k + 1) % 3] as usize)));
+        let strain = worst
+            .map(|(a, b)| ((next[a] - next[b]).norm() / (g.positions[a] - g.positions[b]).norm() - 1.0).abs())
+            .fold(0.0, f64::max);
+        assert!(strain < 0.01, "the carried drape kept {:.1} % stretch", 100.0 * strain);
+    }
 }

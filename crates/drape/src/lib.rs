@@ -35,8 +35,8 @@ pub use pen_guard::{
 };
 pub use pen_runtime::{PenRuntime, export_model, resolve_model};
 pub use sequence::{
-    ANIMATION_FILE, CONTACT_SHEET, FRAMES_DIR, SEQUENCE_REPORT, SequenceEvent, SequenceInput, SequenceOptions,
-    drape_sequence,
+    ANIMATION_FILE, CONTACT_SHEET, DEFAULT_RESTART_STRETCH, FRAMES_DIR, SEQUENCE_REPORT, SequenceEvent, SequenceInput,
+    SequenceOptions, drape_sequence,
 };
 pub use sequence_report::{FrameReport, SequenceReport};
 pub use stages::{Alignment, Stages};

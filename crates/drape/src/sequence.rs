@@ -35,6 +35,10 @@ pub const CUT_M: f64 = 0.25;
 /// `warm_arap_steps`), metres.
 pub const WARM_STEP_M: f64 = 0.02;
 
+/// [`SequenceOptions::restart_stretch`] by default: a p99 edge stretch this large is torn cloth,
+/// beyond what any fabric holds (`docs/measurements/sequence.md`).
+pub const DEFAULT_RESTART_STRETCH: f64 = 1.0;
+
 /// A garment resting on a template body, and the bodies of a motion (the template's topology).
 pub struct SequenceInput<'a> {
     pub garment: TriMesh,
@@ -65,6 +69,12 @@ pub struct SequenceOptions<'a> {
     /// A warm frame with more than this share of its vertices inside the body (%) is draped
     /// again from the template (`None`: never).
     pub restart_inside_pct: Option<f64>,
+    /// A warm frame whose 99th-percentile edge stretch |φ| exceeds this is draped again from
+    /// the template, and the drape with the lower stretch kept (`None`: never). A warm frame
+    /// keeps the handle release of the last frame draped from the template; once the body has
+    /// moved far from that frame's pose, cloth bound to it tears (sleeves when raised arms
+    /// come down).
+    pub restart_stretch: Option<f64>,
     /// Every how many frames the contact sheet shows a frame (`None`: no sheet).
     pub contact_sheet_every: Option<usize>,
     /// Pixel height of the contact sheet.
@@ -86,6 +96,7 @@ impl<'a> SequenceOptions<'a> {
             warm_refine_iters: 15,
             warm_arap_steps: 1,
             restart_inside_pct: None,
+            restart_stretch: Some(DEFAULT_RESTART_STRETCH),
             contact_sheet_every: None,
             contact_sheet_size: 256,
         }
@@ -430,7 +441,8 @@ fn drape_frame(
             // the push out keep it so; ARAP's contact pulls only fought refinement there.
             let cfg = ArapConfig { n_steps, contact_weight: 0.0, ..opts.drape.arap.clone() };
             // The handles and factored system of the last frame draped from the template, the
-            // previous drape as the rest shape, the handles bound where it left them.
+            // template's rest edges, starting from the previous drape, the handles bound where it
+            // left them.
             let tp = Instant::now();
             let prep = carry_prepared(&prev.arap, &prev.positions, &prev.body, &prev.query)?;
             stage_ms.insert("arap_prepare".to_string(), ms(tp));
@@ -459,17 +471,29 @@ fn drape_frame(
     let (mut positions, mut pen_guard, mut inside) = (done.positions, done.pen_guard, done.inside);
     stage_ms.extend(done.stage_ms);
     let mut restarted = false;
-    if warm && let Some(limit) = opts.restart_inside_pct {
-        // Cloth carried inside the body stays there from frame to frame: past the limit, the
-        // frame is draped again from the template, and the drape with fewer vertices inside kept.
+    // Cloth carried inside the body stays there from frame to frame, and cloth bound by a stale
+    // release tears: past either limit, the frame is draped again from the template, and the
+    // fresh drape kept when it is better on what was past its limit.
+    let stretch = |x: &[Vec3]| sh.meter.edges(x).stretch_p99;
+    let too_stretched = warm && opts.restart_stretch.is_some_and(|limit| stretch(&positions) > limit);
+    if warm && (opts.restart_inside_pct.is_some() || too_stretched) {
         let tr = Instant::now();
-        let n_inside = inside_count(&query, &positions, inside.as_deref())?;
-        if n_inside as f64 * 100.0 > limit * positions.len() as f64 {
+        let n_inside = match opts.restart_inside_pct {
+            Some(_) => inside_count(&query, &positions, inside.as_deref())?,
+            None => 0,
+        };
+        let too_inside =
+            opts.restart_inside_pct.is_some_and(|limit| n_inside as f64 * 100.0 > limit * positions.len() as f64);
+        if too_inside || too_stretched {
             let prep = release(&mesh)?;
             let again = run_arap_on(&prep, &mesh, &opts.drape.arap, &query)?.positions;
             let fresh =
                 correct_and_refine(scene, again, &query, Some(&targets), &opts.drape, &opts.drape.refine, refiner)?;
-            if inside_count(&query, &fresh.positions, fresh.inside.as_deref())? < n_inside {
+            let better_inside = || -> Result<bool, DrapeError> {
+                Ok(inside_count(&query, &fresh.positions, fresh.inside.as_deref())? < n_inside)
+            };
+            let better = if too_stretched { stretch(&fresh.positions) < stretch(&positions) } else { better_inside()? };
+            if better {
                 (positions, pen_guard, inside, restarted) = (fresh.positions, fresh.pen_guard, fresh.inside, true);
                 arap = prep;
             }

@@ -391,6 +391,14 @@ struct SequenceArgs {
     /// garment inside the body (less cloth inside, more jitter at each restart).
     #[arg(long)]
     restart_inside_pct: Option<f64>,
+    /// Drape a warm frame again from the template when the 99th percentile of its edges'
+    /// stretch |l − l0|/l0 exceeds this (torn cloth: a warm frame keeps the handle release of the
+    /// last frame draped from the template, which stops fitting once the pose moves far).
+    #[arg(long, default_value_t = gensim_drape::DEFAULT_RESTART_STRETCH)]
+    restart_stretch: f64,
+    /// Never restart a warm frame for its stretch.
+    #[arg(long)]
+    no_stretch_restart: bool,
     /// Also write contact_sheet.png: every K-th frame in a row.
     #[arg(long, value_name = "K")]
     contact_sheet: Option<usize>,
@@ -459,6 +467,10 @@ impl SequenceArgs {
         opts.warm_refine_iters = self.warm_refine_iters;
         opts.warm_arap_steps = self.warm_arap_steps;
         opts.restart_inside_pct = self.restart_inside_pct;
+        if !(self.restart_stretch > 0.0) {
+            anyhow::bail!("--restart-stretch must be a positive number, got {}", self.restart_stretch);
+        }
+        opts.restart_stretch = (!self.no_stretch_restart).then_some(self.restart_stretch);
         opts.contact_sheet_every = self.contact_sheet;
         let input = gensim_drape::SequenceInput {
             garment: src.garment,

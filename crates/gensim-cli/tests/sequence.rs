@@ -174,6 +174,31 @@ fn independent_frames_drape_from_the_template() {
     assert!(out.join("contact_sheet.png").is_file());
 }
 
+/// A warm frame stretched past `--restart-stretch` is draped again from the template (kept when
+/// it is less stretched); `--no-stretch-restart` never tries, and a limit that is no positive
+/// number is an error.
+#[test]
+fn a_stretched_warm_frame_is_draped_again_from_the_template() {
+    let tried = |report: &Value| -> Vec<bool> {
+        let frames = report["frames"].as_array().expect("frames");
+        frames[1..].iter().map(|f| f["warm"] == false || f["stage_ms"].get("restart").is_some()).collect()
+    };
+    // Every warm frame is stretched past 1e-6.
+    let (report, _, dir) = drape_three("restart-stretch", &["--stages", "arap+refine", "--restart-stretch", "1e-6"]);
+    assert!(tried(&report).iter().all(|&t| t), "{report}");
+    let (report, _, _dir) = drape_three("no-restart", &["--stages", "arap+refine", "--no-stretch-restart"]);
+    assert!(tried(&report).iter().all(|&t| !t), "{report}");
+    let frames = report["frames"].as_array().expect("frames");
+    assert!(frames[1..].iter().all(|f| f["warm"] == true), "{report}");
+    let pattern = format!("{}/*.obj", s(&dir.join("bodies")));
+    let out = dir.join("bad");
+    let (template, garment) = (dir.join("template.obj"), dir.join("skirt.obj"));
+    let mut args = sequence_args(&template, &garment, &pattern, &out);
+    args.extend(["--restart-stretch", "0"]);
+    let err = failed(&gensim(&args));
+    assert!(err.contains("--restart-stretch must be a positive number"), "{err}");
+}
+
 #[test]
 fn warm_pen_runs_the_network_on_warm_frames_too() {
     let (report, _, _dir) = drape_three("warm-pen", &["--warm-pen"]);

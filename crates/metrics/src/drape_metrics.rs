@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use gensim_physics::{BodyContact, EnergyInput, GarmentPhysics, LossWeights, Terms};
 
-use crate::{CollisionMetrics, edge_metrics};
+use crate::{CollisionMetrics, EdgeMetrics, edge_metrics};
 
 /// The metrics object of `gensim drape --json` (keys are stable; later stages add more).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -61,6 +61,11 @@ impl DrapeMeter {
         let topology = Topology::new(rest);
         let physics = GarmentPhysics::with_topology(rest, &topology, fabric);
         Self { rest: rest.positions.clone(), topology, physics }
+    }
+
+    /// The edge metrics alone of `deformed` (cheap: no body query).
+    pub fn edges(&self, deformed: &[Vec3]) -> EdgeMetrics {
+        edge_metrics(&self.topology, &self.rest, deformed)
     }
 
     /// The metrics of `deformed` (`ctx.fabric` is the meter's). `inside`: the vertices inside the
