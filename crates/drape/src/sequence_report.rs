@@ -23,8 +23,9 @@ pub struct FrameReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub jitter_mm: Option<f64>,
     /// Milliseconds: body (made, checked and queried ahead on another thread), arap (with
-    /// arap_prepare on warm frames), pen, pen_guard, refine, restart (the inside check of a warm
-    /// frame and its drape from the template when it fails), drape (the frame's draping), and
+    /// arap_prepare on warm frames), pen, pen_guard, refine, restart (a warm frame's inside
+    /// check, and its drape from the template when that or its stretch fails), drape (the
+    /// frame's draping), and
     /// write and metrics (on the writing thread while the next frame drapes).
     pub stage_ms: BTreeMap<String, f64>,
     pub metrics: DrapeMetrics,
