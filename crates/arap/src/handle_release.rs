@@ -33,29 +33,9 @@ mod tests {
     use crate::{ArapConfig, align_releasing, prepare_arap_with_handles};
     use gensim_mesh::TriMesh;
 
-    /// A strip of 4 vertices over a 2-triangle body plane: handles 0..4, pin 0.
+    /// A strip of 4 vertices 1 mm over a 2-triangle body plane: handles 0..4, pin 0.
     fn strip() -> (TriMesh, TriMesh) {
-        let g = TriMesh::new(
-            vec![
-                Vec3::new(0.0, 0.0, 0.001),
-                Vec3::new(0.1, 0.0, 0.001),
-                Vec3::new(0.0, 0.1, 0.001),
-                Vec3::new(0.1, 0.1, 0.001),
-            ],
-            vec![[0, 1, 2], [1, 3, 2]],
-        )
-        .expect("valid");
-        let body = TriMesh::new(
-            vec![
-                Vec3::new(-1.0, -1.0, 0.0),
-                Vec3::new(1.0, -1.0, 0.0),
-                Vec3::new(-1.0, 1.0, 0.0),
-                Vec3::new(1.0, 1.0, 0.0),
-            ],
-            vec![[0, 1, 2], [1, 3, 2]],
-        )
-        .expect("valid");
-        (g, body)
+        crate::test_strip::strip(0.001)
     }
 
     #[test]

@@ -16,6 +16,8 @@ mod handle_binding;
 mod handle_release;
 mod lbs_baseline;
 mod motion_aware_arap;
+#[cfg(test)]
+mod test_strip;
 
 pub use arap_config::ArapConfig;
 pub use arap_precompute::{ARAP_MIN_COT, ArapData, RigidGroup, Role, arap_precompute, arap_precompute_with};

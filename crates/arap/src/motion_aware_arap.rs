@@ -121,6 +121,21 @@ pub fn carry_prepared(
     })
 }
 
+/// `given`, or a query of `body_template` around `garment` within [`template_query_margin`]
+/// built into `own`.
+fn template_query_or_own<'a>(
+    given: Option<&'a BodyQuery>,
+    own: &'a mut Option<BodyQuery>,
+    body_template: &TriMesh,
+    garment: &TriMesh,
+    cfg: &ArapConfig,
+) -> Result<&'a BodyQuery, ArapError> {
+    match given {
+        Some(q) => Ok(q),
+        None => Ok(own.insert(BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?)),
+    }
+}
+
 fn prepare_arap_inner(
     garment: &TriMesh,
     body_template: &TriMesh,
@@ -134,14 +149,8 @@ fn prepare_arap_inner(
     // Only the body near the garment is searched (exact: answers beyond the box fall back to
     // the whole body); a margin past the handle threshold keeps the pins' bindings local too.
     let reach = cfg.handle_threshold_m + cfg.active_follow_band();
-    let own;
-    let query = match body_query {
-        Some(q) => q,
-        None => {
-            own = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
-            &own
-        }
-    };
+    let mut own = None;
+    let query = template_query_or_own(body_query, &mut own, body_template, garment, cfg)?;
     // Handles: vertices within the threshold of the surface, inside or out (vertices deeper
     // inside than the threshold stay free; ARAP does not resolve collisions). Given handles
     // without a follow band need only their own closest points (found when binding them).
@@ -270,14 +279,8 @@ pub fn release_handles(
     template_query: Option<&BodyQuery>,
 ) -> Result<PreparedArap, ArapError> {
     cfg.validate()?;
-    let own;
-    let query = match template_query {
-        Some(q) => q,
-        None => {
-            own = BodyQuery::near(body_template, &garment.positions, template_query_margin(cfg))?;
-            &own
-        }
-    };
+    let mut own = None;
+    let query = template_query_or_own(template_query, &mut own, body_template, garment, cfg)?;
     let mut prep = prepare_arap_inner(garment, body_template, pins, cfg, None, Some(query))?;
     let probe_cfg = ArapConfig { contact_weight: 0.0, ..cfg.clone() };
     // The previous round's probe (positions, rotations), where later rounds start.
@@ -469,22 +472,7 @@ mod tests {
     /// held by its pin alone, far from the body: nothing follows the skin).
     #[test]
     fn a_carried_drape_sheds_its_stretch() {
-        let g = TriMesh::new(
-            vec![
-                Vec3::new(0.0, 0.0, 0.3),
-                Vec3::new(0.1, 0.0, 0.3),
-                Vec3::new(0.0, 0.1, 0.3),
-                Vec3::new(0.1, 0.1, 0.3),
-            ],
-            vec![[0, 1, 2], [1, 3, 2]],
-        )
-        .expect("valid");
-        let plane = |s: f64| {
-            let c = [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)];
-            TriMesh::new(c.iter().map(|&(x, y)| Vec3::new(s * x, s * y, 0.0)).collect(), vec![[0, 1, 2], [1, 3, 2]])
-                .expect("valid")
-        };
-        let body = plane(1.0);
+        let (g, body) = crate::test_strip::strip(0.3);
         let cfg = ArapConfig { contact_weight: 0.0, ..ArapConfig::default() };
         let prep = prepare_arap_with_handles(&g, &body, None, &[0], &[0], &cfg).expect("prepares");
         // A drape with vertex 3 pulled 3 cm out: edges 1-3 and 2-3 stretched by 30 % and 21 %.

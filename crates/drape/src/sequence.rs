@@ -475,7 +475,8 @@ fn drape_frame(
     // release tears: past either limit, the frame is draped again from the template, and the
     // fresh drape kept when it is better on what was past its limit.
     let stretch = |x: &[Vec3]| sh.meter.edges(x).stretch_p99;
-    let too_stretched = warm && opts.restart_stretch.is_some_and(|limit| stretch(&positions) > limit);
+    let warm_stretch = if warm && opts.restart_stretch.is_some() { stretch(&positions) } else { 0.0 };
+    let too_stretched = opts.restart_stretch.is_some_and(|limit| warm_stretch > limit);
     if warm && (opts.restart_inside_pct.is_some() || too_stretched) {
         let tr = Instant::now();
         let n_inside = match opts.restart_inside_pct {
@@ -492,7 +493,7 @@ fn drape_frame(
             let better_inside = || -> Result<bool, DrapeError> {
                 Ok(inside_count(&query, &fresh.positions, fresh.inside.as_deref())? < n_inside)
             };
-            let better = if too_stretched { stretch(&fresh.positions) < stretch(&positions) } else { better_inside()? };
+            let better = if too_stretched { stretch(&fresh.positions) < warm_stretch } else { better_inside()? };
             if better {
                 (positions, pen_guard, inside, restarted) = (fresh.positions, fresh.pen_guard, fresh.inside, true);
                 arap = prep;
