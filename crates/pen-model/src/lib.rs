@@ -25,6 +25,7 @@ mod pen_model;
 mod point_net;
 mod point_sampling;
 mod sample_features;
+mod spring_head;
 
 pub use atomic_file::{replace_durably, temp_path};
 pub use coarse_graph::{COARSE_EDGE_FEATURES, CoarseGraph};
@@ -41,3 +42,4 @@ pub use point_sampling::{farthest_point_sampling, interpolation_weights, k_neare
 pub use sample_features::{
     EDGE_FEATURES, FABRIC_NAMES, GROUP_FEATURES, NODE_FEATURES, PenSample, PointGroups, SampleFeatures, body_tangents,
 };
+pub use spring_head::{SpringHead, SpringInputs};

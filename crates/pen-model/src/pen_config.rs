@@ -41,6 +41,11 @@ pub struct PenConfig {
     pub coarse_k: usize,
     /// How the decoder's outputs become the displacement (`softplus` or `linear`).
     pub displacement: DisplacementForm,
+    /// Learnt relaxation steps along the edges after the decoder ([`crate::SpringHead`]; 0 =
+    /// none).
+    pub spring_steps: usize,
+    /// Hidden width of each spring step's coefficient.
+    pub spring_hidden: usize,
 }
 
 impl Default for PenConfig {
@@ -60,6 +65,8 @@ impl Default for PenConfig {
             coarse_steps: 0,
             coarse_k: 6,
             displacement: DisplacementForm::Softplus,
+            spring_steps: 0,
+            spring_hidden: 32,
         }
     }
 }

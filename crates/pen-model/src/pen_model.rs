@@ -4,7 +4,11 @@ use burn::tensor::{Device, IndexingUpdateOp, Tensor};
 use crate::displacement::{Displacement, DisplacementForm, displacement, linear_displacement, world_displacement};
 use crate::{
     COARSE_EDGE_FEATURES, EDGE_FEATURES, MessagePassing, Mlp, NODE_FEATURES, PenBatch, PenConfig, PointNetEncoder,
+    SpringHead,
 };
+
+/// Column of the node features that holds the pin flag ([`crate::SampleFeatures::node`]).
+const PIN_COLUMN: usize = 10;
 
 /// The physics enforcing network: PointNet++ encoders of the aligned garment and of the body
 /// near it, node and edge encoders to the latent width, L message-passing steps and the
@@ -20,6 +24,11 @@ pub struct PenModel {
     pub coarse_edge_encoder: Vec<Mlp>,
     pub coarse_steps: Vec<MessagePassing>,
     pub decoder: Mlp,
+    /// The learnt relaxation step after the decoder, one head applied `spring_steps` times
+    /// (none in models made before it).
+    pub springs: Vec<SpringHead>,
+    /// Iterations of the relaxation step (not trained).
+    pub spring_steps: usize,
     /// s and w_max of the magnitude (not trained).
     pub displacement_scale_m: f64,
     pub max_displacement_m: f64,
@@ -62,6 +71,11 @@ impl PenModel {
                 }
                 d
             },
+            springs: (c.spring_steps > 0)
+                .then(|| SpringHead::new(h, c.spring_hidden.max(1), device))
+                .into_iter()
+                .collect(),
+            spring_steps: c.spring_steps,
             displacement_scale_m: c.displacement_scale_m,
             max_displacement_m: c.max_displacement_m,
             output_smoothing: c.output_smoothing,
@@ -89,7 +103,7 @@ impl PenModel {
         for step in &self.steps {
             (edges, nodes) = step.forward(edges, nodes, &batch.edge_a, &batch.edge_b, &batch.inv_degree);
         }
-        let raw = self.decoder.forward(nodes); // [N, 4] or [N, 3]
+        let raw = self.decoder.forward(nodes.clone()); // [N, 4] or [N, 3]
         let decode = match self.decoder_form {
             1 => linear_displacement,
             2 => world_displacement,
@@ -103,10 +117,10 @@ impl PenModel {
             self.displacement_scale_m,
             self.max_displacement_m,
         );
-        if self.output_smoothing == 0 {
+        let n = batch.n_vertices;
+        if self.output_smoothing == 0 && self.springs.is_empty() {
             return PenOutput { positions: d.apply(batch.aligned.clone()), displacement: d };
         }
-        let n = batch.n_vertices;
         let mut delta = d.direction.clone() * d.magnitude.clone().reshape([n, 1]); // [N, 3]
         let inv = batch.inv_degree.clone(); // [N, 1]
         let ring_inv = inv.clone() / (inv + 1.0); // 1 / (degree + 1)
@@ -118,7 +132,18 @@ impl PenModel {
                 .select_assign(0, b.clone(), delta.clone().select(0, a.clone()), IndexingUpdateOp::Add); // [N, 3]
             delta = (sums + delta) * ring_inv.clone();
         }
-        // Averaging vectors of neighbouring frames can point slightly inward: project back.
+        if let Some(spring) = self.springs.first() {
+            let mut x = batch.aligned.clone() + delta; // [N, 3]
+            let pinned = batch.node.clone().slice([0..n, PIN_COLUMN..PIN_COLUMN + 1]); // [N, 1]
+            let free = batch.inv_degree.clone() * (-pinned + 1.0); // [N, 1]
+            let inputs = spring.prepare(&edges, &nodes);
+            for _ in 0..self.spring_steps {
+                x = spring.forward(x, &inputs, &batch.edge, &batch.edge_a, &batch.edge_b, &free);
+            }
+            delta = x - batch.aligned.clone();
+        }
+        // Averaging vectors of neighbouring frames, or pulls along edges, can point inward:
+        // project back.
         let dn = (delta.clone() * batch.normal.clone()).sum_dim(1).clamp_max(0.0); // [N, 1]
         delta = delta - batch.normal.clone() * dn;
         PenOutput { positions: batch.aligned.clone() + delta, displacement: d }

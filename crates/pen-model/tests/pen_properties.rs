@@ -153,14 +153,27 @@ fn permuted(scene: &Scene, perm: &[usize]) -> (TriMesh, Vec<Vec3>, Vec<u32>) {
 
 #[test]
 fn permuting_the_garment_permutes_the_output() {
-    permutation_equivariance(small_config());
-    permutation_equivariance(PenConfig { coarse_steps: 2, coarse_k: 4, ..small_config() });
+    let device = cpu_device();
+    permutation_equivariance(small_config(), small_config().init(&device));
+    let coarse = PenConfig { coarse_steps: 2, coarse_k: 4, ..small_config() };
+    permutation_equivariance(coarse.clone(), coarse.init(&device));
+    let springs = PenConfig { spring_steps: 3, ..small_config() };
+    permutation_equivariance(springs.clone(), pulling(&springs, &device));
 }
 
-fn permutation_equivariance(config: PenConfig) {
+/// A model whose spring steps pull (a fresh spring head moves nothing).
+fn pulling(config: &PenConfig, device: &Device) -> PenModel {
+    let mut model = config.init(device);
+    let spring = model.springs.first_mut().expect("a spring head");
+    let h = spring.out.weight.dims()[0];
+    let w: Vec<f32> = (0..h).map(|i| 0.3 * ((i as f32) * 1.3).sin()).collect();
+    spring.out.weight = Param::from_tensor(Tensor::from_data(TensorData::new(w, [h, 1]), device));
+    model
+}
+
+fn permutation_equivariance(config: PenConfig, model: PenModel) {
     let device = cpu_device();
     let scene = Scene::new(6, 24);
-    let model = config.init(&device);
     let (x, _, _) = forward(&model, &scene.features(&config), &device);
     let n = scene.garment.n_vertices();
     for seed in [3usize, 11] {
@@ -283,6 +296,40 @@ fn default_model_is_under_one_megabyte() {
     let model = PenConfig::default().init(&cpu_device());
     let bytes = model.n_parameters() * 4;
     assert!(bytes <= 1_000_000, "{bytes} bytes");
+    // The shipped model's sizes (configs/train.toml: the coarse level and the spring steps).
+    let shipped =
+        PenConfig { displacement: DisplacementForm::Linear, coarse_steps: 4, spring_steps: 16, ..PenConfig::default() };
+    let bytes = shipped.init(&cpu_device()).n_parameters() * 4;
+    assert!(bytes <= 1_000_000, "{bytes} bytes");
+}
+
+/// Spring steps keep the output off the body's inside and leave pinned vertices where they
+/// are, and they do move the free ones.
+#[test]
+fn spring_steps_keep_pins_and_the_outward_guarantee() {
+    let device = cpu_device();
+    let config = PenConfig { spring_steps: 4, ..small_config() };
+    let scene = Scene::new(6, 24);
+    let f = scene.features(&config);
+    let fresh = config.init(&device);
+    let (x, _, _) = forward(&fresh, &f, &device);
+    let (x0, _, _) = forward(&PenModel { springs: vec![], spring_steps: 0, ..fresh.clone() }, &f, &device);
+    assert!(x.iter().zip(&x0).all(|(a, b)| (a - b).abs() < 1e-7), "a fresh spring head moves nothing");
+    let model = pulling(&config, &device);
+    let (x, _, _) = forward(&model, &f, &device);
+    let (y, _, _) = forward(&PenModel { springs: vec![], spring_steps: 0, ..model.clone() }, &f, &device);
+    let mut moved = 0.0;
+    for (i, p) in scene.aligned.iter().enumerate() {
+        let n = &f.normal[3 * i..3 * i + 3];
+        let dn: f64 = (0..3).map(|k| (x[3 * i + k] - p[k]) * n[k] as f64).sum();
+        assert!(dn >= -1e-6, "vertex {i}: the springs pushed it inward ({dn})");
+        let d: f64 = (0..3).map(|k| (x[3 * i + k] - y[3 * i + k]).abs()).sum();
+        if scene.pins.contains(&(i as u32)) {
+            assert!(d < 1e-6, "pinned vertex {i} moved {d}");
+        }
+        moved += d;
+    }
+    assert!(moved > 1e-4, "the springs moved nothing ({moved})");
 }
 
 #[test]
