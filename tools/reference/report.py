@@ -53,6 +53,7 @@ def main() -> None:
     ap.add_argument("--gensim", type=Path, default=default_bin)
     ap.add_argument("--out", type=Path, default=REPO / "docs" / "results")
     ap.add_argument("--no-pictures", action="store_true")
+    ap.add_argument("--drape-args", default="", help="more arguments for every `gensim drape`, e.g. \"--checkpoint M\"")
     a = ap.parse_args()
     names = scene_names(a.set)
     if not names:
@@ -69,7 +70,7 @@ def main() -> None:
             body = MeshQuery(sc.body_target, sc.body_faces)
             for stages in STAGES:
                 out = Path(tmp) / f"{name}-{stages}.obj"
-                report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), "--stages", stages, "-o", str(out), "--json"]))
+                report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), "--stages", stages, "-o", str(out), "--json", *a.drape_args.split()]))
                 draped, _ = read_obj(out)
                 s = score(scene, draped, reference, sc, body)
                 s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"],
