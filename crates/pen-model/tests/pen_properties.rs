@@ -303,6 +303,16 @@ fn default_model_is_under_one_megabyte() {
     assert!(bytes <= 1_000_000, "{bytes} bytes");
 }
 
+/// Every vertex's displacement from `aligned` to `x` [N·3] has a non-negative component along
+/// its closest body normal.
+fn assert_never_inward(aligned: &[Vec3], f: &SampleFeatures, x: &[f64], what: &str) {
+    for (i, p) in aligned.iter().enumerate() {
+        let n = &f.normal[3 * i..3 * i + 3];
+        let dn: f64 = (0..3).map(|k| (x[3 * i + k] - p[k]) * n[k] as f64).sum();
+        assert!(dn >= -1e-6, "vertex {i}: {what} points inward ({dn})");
+    }
+}
+
 /// Spring steps keep the output off the body's inside and leave pinned vertices where they
 /// are, and they do move the free ones.
 #[test]
@@ -318,11 +328,9 @@ fn spring_steps_keep_pins_and_the_outward_guarantee() {
     let model = pulling(&config, &device);
     let (x, _, _) = forward(&model, &f, &device);
     let (y, _, _) = forward(&PenModel { springs: vec![], spring_steps: 0, ..model.clone() }, &f, &device);
+    assert_never_inward(&scene.aligned, &f, &x, "spring steps");
     let mut moved = 0.0;
-    for (i, p) in scene.aligned.iter().enumerate() {
-        let n = &f.normal[3 * i..3 * i + 3];
-        let dn: f64 = (0..3).map(|k| (x[3 * i + k] - p[k]) * n[k] as f64).sum();
-        assert!(dn >= -1e-6, "vertex {i}: the springs pushed it inward ({dn})");
+    for i in 0..scene.aligned.len() {
         let d: f64 = (0..3).map(|k| (x[3 * i + k] - y[3 * i + k]).abs()).sum();
         if scene.pins.contains(&(i as u32)) {
             assert!(d < 1e-6, "pinned vertex {i} moved {d}");
@@ -358,11 +366,7 @@ fn smoothed_output_keeps_the_guarantees() {
     let f = scene.features(&config);
     let model = config.init(&device);
     let (x, _, _) = forward(&model, &f, &device);
-    for (i, p) in scene.aligned.iter().enumerate() {
-        let n = &f.normal[3 * i..3 * i + 3];
-        let dn: f64 = (0..3).map(|k| (x[3 * i + k] - p[k]) * n[k] as f64).sum();
-        assert!(dn >= -1e-6, "vertex {i}: smoothed displacement points inward ({dn})");
-    }
+    assert_never_inward(&scene.aligned, &f, &x, "smoothed displacement");
     // Smoothing the zero field gives zero.
     let mut zero = config.init(&device);
     let h = zero.decoder.second.weight.dims()[0];

@@ -188,7 +188,14 @@ mod tests {
 
     #[test]
     fn shipped_configs_parse() {
-        for name in ["train.toml", "smoke.toml", "train-smooth.toml", "train-anny.toml", "train-follow.toml", "train-spring.toml"] {
+        for name in [
+            "train.toml",
+            "smoke.toml",
+            "train-smooth.toml",
+            "train-anny.toml",
+            "train-follow.toml",
+            "train-spring.toml",
+        ] {
             let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs").join(name);
             TrainConfig::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
