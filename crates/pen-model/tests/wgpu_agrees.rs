@@ -1,5 +1,5 @@
 //! The shipped, trained network gives the same output on burn-wgpu as on the CPU backend (to
-//! 1e-4 m), so the one model runs on both. Compiled only with `--features wgpu`; `.ci/run`
+//! 1e-4 m), so the one model runs on both, and so do the spring steps. Compiled only with `--features wgpu`; `.ci/run`
 //! runs it on Mesa's lavapipe (software Vulkan): one small forward pass, plus one training
 //! step's gradients on a tiny model.
 #![cfg(feature = "wgpu")]
@@ -52,6 +52,37 @@ fn gradients_agree_on_wgpu_and_cpu() {
     let scale = a.iter().map(|v| v.abs()).fold(0.0, f64::max).max(1e-12);
     for (x, y) in a.iter().zip(&b) {
         assert!((x - y).abs() <= 1e-4 * scale, "cpu {x} vs wgpu {y}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The spring steps (gathers, tanh and scatters along the edges) agree on both backends too.
+#[test]
+fn spring_steps_agree_on_wgpu_and_cpu() {
+    use burn::module::Param;
+    use burn::tensor::{Tensor, TensorData};
+    let config = PenConfig { spring_steps: 4, ..small_config() };
+    let scene = Scene::new(5, 20);
+    let f = scene.features(&config);
+    let mut model = config.init(&cpu_device());
+    let spring = model.springs.first_mut().expect("a spring head");
+    let h = spring.out.weight.dims()[0];
+    let w: Vec<f32> = (0..h).map(|i| 0.3 * ((i as f32) * 1.3).sin()).collect();
+    spring.out.weight = Param::from_tensor(Tensor::from_data(TensorData::new(w, [h, 1]), &cpu_device()));
+    let dir = std::env::temp_dir().join(format!("gensim-pen-wgpu-spring-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("m.bpk");
+    gensim_pen::save_model(&model, &config, &path, gensim_pen::ModelFormat::Burnpack).expect("save");
+    let run = |device: Device| {
+        let (model, _) = load_model(&path, &device).expect("load");
+        to_vec(model.forward(&PenBatch::new(&[&f], &device).expect("batch")).positions)
+    };
+    let (a, b) = (run(cpu_device()), run(gpu()));
+    let moved =
+        a.iter().zip(scene.aligned.iter().flat_map(|p| [p.x, p.y, p.z])).map(|(x, p)| (x - p).abs()).sum::<f64>();
+    assert!(moved > 1e-4, "the springs moved nothing");
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() <= 1e-4, "cpu {x} vs wgpu {y}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
