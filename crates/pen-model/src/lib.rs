@@ -40,6 +40,7 @@ pub use pen_model::{PenModel, PenOutput};
 pub use point_net::PointNetEncoder;
 pub use point_sampling::{farthest_point_sampling, interpolation_weights, k_nearest};
 pub use sample_features::{
-    EDGE_FEATURES, FABRIC_NAMES, GROUP_FEATURES, NODE_FEATURES, PenSample, PointGroups, SampleFeatures, body_tangents,
+    EDGE_FEATURES, EDGE_REST_LENGTH_COLUMN, FABRIC_NAMES, GROUP_FEATURES, NODE_FEATURES, NODE_PIN_COLUMN, PenSample,
+    PointGroups, SampleFeatures, body_tangents,
 };
 pub use spring_head::{SpringHead, SpringInputs};

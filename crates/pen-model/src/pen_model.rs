@@ -2,13 +2,11 @@ use burn::module::{Module, Param};
 use burn::tensor::{Device, IndexingUpdateOp, Tensor};
 
 use crate::displacement::{Displacement, DisplacementForm, displacement, linear_displacement, world_displacement};
+use crate::sample_features::NODE_PIN_COLUMN;
 use crate::{
     COARSE_EDGE_FEATURES, EDGE_FEATURES, MessagePassing, Mlp, NODE_FEATURES, PenBatch, PenConfig, PointNetEncoder,
     SpringHead,
 };
-
-/// Column of the node features that holds the pin flag ([`crate::SampleFeatures::node`]).
-const PIN_COLUMN: usize = 10;
 
 /// The physics enforcing network: PointNet++ encoders of the aligned garment and of the body
 /// near it, node and edge encoders to the latent width, L message-passing steps and the
@@ -134,7 +132,7 @@ impl PenModel {
         }
         if let Some(spring) = self.springs.first() {
             let mut x = batch.aligned.clone() + delta; // [N, 3]
-            let pinned = batch.node.clone().slice([0..n, PIN_COLUMN..PIN_COLUMN + 1]); // [N, 1]
+            let pinned = batch.node.clone().slice([0..n, NODE_PIN_COLUMN..NODE_PIN_COLUMN + 1]); // [N, 1]
             let free = batch.inv_degree.clone() * (-pinned + 1.0); // [N, 1]
             let inputs = spring.prepare(&edges, &nodes);
             for _ in 0..self.spring_steps {

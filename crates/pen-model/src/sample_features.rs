@@ -17,7 +17,11 @@ pub const GROUP_FEATURES: usize = 6;
 /// Positions relative to the garment centroid are multiplied by this (1/0.5 m).
 const POSITION_SCALE: f64 = 2.0;
 /// Local offsets (body contacts, group members, edges) are in units of 5 cm.
-const LOCAL_SCALE: f64 = 20.0;
+pub(crate) const LOCAL_SCALE: f64 = 20.0;
+/// Column of [`SampleFeatures::node`] that holds the pin flag.
+pub const NODE_PIN_COLUMN: usize = 10;
+/// Column of [`SampleFeatures::edge`] that holds the rest length (×[`LOCAL_SCALE`]).
+pub const EDGE_REST_LENGTH_COLUMN: usize = 7;
 const CLAMP: f64 = 4.0;
 
 /// One garment to correct: its template, its ARAP (or LBS) positions, and the target body.

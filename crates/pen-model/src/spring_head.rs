@@ -2,10 +2,7 @@ use burn::module::{Module, Param};
 use burn::nn::{Linear, LinearConfig};
 use burn::tensor::{Device, IndexingUpdateOp, Int, Tensor, activation::relu};
 
-/// Column of the edge features that holds the rest length (×20), see
-/// [`crate::SampleFeatures::edge`].
-const REST_LENGTH_COLUMN: usize = 7;
-const LOCAL_SCALE: f64 = 20.0;
+use crate::sample_features::{EDGE_REST_LENGTH_COLUMN, LOCAL_SCALE};
 
 /// One learnt relaxation step along the mesh edges: every edge pulls (or pushes) each of its
 /// end points along the edge, by a coefficient read from the edge's latent, the end point's
@@ -16,7 +13,8 @@ const LOCAL_SCALE: f64 = 20.0;
 /// The message-passing latents are symmetric in an edge's ends and carry no direction, so the
 /// decoder alone cannot say "towards the stretched neighbour"; this head can, with the signed
 /// edge vectors, in the form of a spring force (c = 1 is one umbrella step). Its last layer
-/// starts at zero, so a fresh head leaves the positions as they are.
+/// starts at zero, so a fresh head leaves the positions as they are. Rest lengths come from the
+/// edge features, which clamp them at 20 cm.
 #[derive(Module, Debug)]
 pub struct SpringHead {
     pub edge_in: Linear,
@@ -60,7 +58,8 @@ impl SpringHead {
         free: &Tensor<2>,
     ) -> Tensor<2> {
         let ne = edge_features.dims()[0];
-        let rest = edge_features.clone().slice([0..ne, REST_LENGTH_COLUMN..REST_LENGTH_COLUMN + 1]) / LOCAL_SCALE; // [E, 1]
+        let rest =
+            edge_features.clone().slice([0..ne, EDGE_REST_LENGTH_COLUMN..EDGE_REST_LENGTH_COLUMN + 1]) / LOCAL_SCALE; // [E, 1]
         let d = x.clone().select(0, b.clone()) - x.clone().select(0, a.clone()); // [E, 3], a → b
         let len = (d.clone().powi_scalar(2).sum_dim(1) + 1e-16).sqrt(); // [E, 1]
         let strain = (len / rest.clamp_min(1e-6) - 1.0).clamp(-1.0, 10.0) * 10.0; // [E, 1]
@@ -104,7 +103,7 @@ mod tests {
             .iter()
             .flat_map(|&l| {
                 let mut f = [0.0f32; 9];
-                f[REST_LENGTH_COLUMN] = l * LOCAL_SCALE as f32;
+                f[EDGE_REST_LENGTH_COLUMN] = l * LOCAL_SCALE as f32;
                 f
             })
             .collect();

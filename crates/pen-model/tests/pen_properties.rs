@@ -9,8 +9,9 @@ use burn::tensor::{Device, Tensor, TensorData};
 use common::{Scene, small_config};
 use gensim_mesh::{TriMesh, Vec3};
 use gensim_pen::{
-    DisplacementForm, ModelFormat, PenBatch, PenConfig, PenError, PenModel, PenSample, SampleFeatures, displacement,
-    linear_displacement, load_model, save_model, world_displacement,
+    DisplacementForm, EDGE_FEATURES, EDGE_REST_LENGTH_COLUMN, ModelFormat, NODE_FEATURES, NODE_PIN_COLUMN, PenBatch,
+    PenConfig, PenError, PenModel, PenSample, SampleFeatures, displacement, linear_displacement, load_model,
+    save_model, world_displacement,
 };
 use gensim_tensor::{cpu_device, ndarray_device, to_vec};
 
@@ -338,6 +339,23 @@ fn spring_steps_keep_pins_and_the_outward_guarantee() {
         moved += d;
     }
     assert!(moved > 1e-4, "the springs moved nothing ({moved})");
+}
+
+/// The columns the spring steps read: the pin flag of each vertex and the rest length of each
+/// edge (×20).
+#[test]
+fn feature_columns_hold_the_pin_flag_and_the_rest_length() {
+    let scene = Scene::new(4, 16);
+    let f = scene.features(&small_config());
+    for i in 0..f.n_vertices {
+        let flag = f.node[i * NODE_FEATURES + NODE_PIN_COLUMN];
+        assert_eq!(flag, f32::from(scene.pins.contains(&(i as u32))), "vertex {i}");
+    }
+    for (e, (&a, &b)) in f.edge_a.iter().zip(&f.edge_b).enumerate() {
+        let rest = (scene.garment.positions[b as usize] - scene.garment.positions[a as usize]).norm();
+        let column = f.edge[e * EDGE_FEATURES + EDGE_REST_LENGTH_COLUMN] as f64 / 20.0;
+        assert!((column - rest).abs() < 1e-6, "edge {e}: {column} vs {rest}");
+    }
 }
 
 #[test]
