@@ -134,9 +134,9 @@ impl PenModel {
             let mut x = batch.aligned.clone() + delta; // [N, 3]
             let pinned = batch.node.clone().slice([0..n, NODE_PIN_COLUMN..NODE_PIN_COLUMN + 1]); // [N, 1]
             let free = batch.inv_degree.clone() * (-pinned + 1.0); // [N, 1]
-            let inputs = spring.prepare(&edges, &nodes);
+            let inputs = spring.prepare(&edges, &nodes, &batch.edge);
             for _ in 0..self.spring_steps {
-                x = spring.forward(x, &inputs, &batch.edge, &batch.edge_a, &batch.edge_b, &free);
+                x = spring.forward(x, &inputs, &batch.edge_a, &batch.edge_b, &free);
             }
             delta = x - batch.aligned.clone();
         }

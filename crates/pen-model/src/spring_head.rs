@@ -36,33 +36,36 @@ impl SpringHead {
         }
     }
 
-    /// The parts of the coefficient that the steps share: (W_e π + b [E, Hs], W_n η [N, Hs]).
-    /// Shapes: `edges` π [E, H], `nodes` η [N, H].
-    pub fn prepare(&self, edges: &Tensor<2>, nodes: &Tensor<2>) -> SpringInputs {
-        SpringInputs { edge: self.edge_in.forward(edges.clone()), node: self.node_in.forward(nodes.clone()) }
+    /// What the steps share: the parts of the coefficient (W_e π + b [E, Hs], W_n η [N, Hs]) and
+    /// the rest lengths [E, 1]. Shapes: `edges` π [E, H], `nodes` η [N, H], `edge_features`
+    /// [E, EDGE_FEATURES].
+    pub fn prepare(&self, edges: &Tensor<2>, nodes: &Tensor<2>, edge_features: &Tensor<2>) -> SpringInputs {
+        let ne = edge_features.dims()[0];
+        let rest =
+            edge_features.clone().slice([0..ne, EDGE_REST_LENGTH_COLUMN..EDGE_REST_LENGTH_COLUMN + 1]) / LOCAL_SCALE;
+        SpringInputs {
+            edge: self.edge_in.forward(edges.clone()),
+            node: self.node_in.forward(nodes.clone()),
+            rest: rest.clamp_min(1e-6),
+        }
     }
 
     /// One step.
     ///
     /// # Shapes
-    /// - `x`: [N, 3] positions now, `edge_features`: [E, EDGE_FEATURES], `a`, `b`: [E] end
-    ///   points, `free`: [N, 1] 1 / degree where the vertex may move, 0 where it is pinned.
+    /// - `x`: [N, 3] positions now, `a`, `b`: [E] end points, `free`: [N, 1] 1 / degree where the vertex may move, 0 where it is pinned.
     /// - Returns the moved positions [N, 3].
     pub fn forward(
         &self,
         x: Tensor<2>,
         inputs: &SpringInputs,
-        edge_features: &Tensor<2>,
         a: &Tensor<1, Int>,
         b: &Tensor<1, Int>,
         free: &Tensor<2>,
     ) -> Tensor<2> {
-        let ne = edge_features.dims()[0];
-        let rest =
-            edge_features.clone().slice([0..ne, EDGE_REST_LENGTH_COLUMN..EDGE_REST_LENGTH_COLUMN + 1]) / LOCAL_SCALE; // [E, 1]
         let d = x.clone().select(0, b.clone()) - x.clone().select(0, a.clone()); // [E, 3], a → b
         let len = (d.clone().powi_scalar(2).sum_dim(1) + 1e-16).sqrt(); // [E, 1]
-        let strain = (len / rest.clamp_min(1e-6) - 1.0).clamp(-1.0, 10.0) * 10.0; // [E, 1]
+        let strain = (len / inputs.rest.clone() - 1.0).clamp(-1.0, 10.0) * 10.0; // [E, 1]
         let shared = inputs.edge.clone() + self.strain_in.forward(strain); // [E, Hs]
         let coefficient = |end: &Tensor<1, Int>| {
             self.out.forward(relu(shared.clone() + inputs.node.clone().select(0, end.clone()))).tanh() // [E, 1]
@@ -78,11 +81,13 @@ impl SpringHead {
     }
 }
 
-/// What [`SpringHead::prepare`] computes once for all steps: [E, Hs] and [N, Hs].
+/// What [`SpringHead::prepare`] computes once for all steps: [E, Hs], [N, Hs] and the rest
+/// lengths [E, 1] (at least 1 µm).
 #[derive(Debug, Clone)]
 pub struct SpringInputs {
     pub edge: Tensor<2>,
     pub node: Tensor<2>,
+    pub rest: Tensor<2>,
 }
 
 #[cfg(test)]
@@ -121,12 +126,12 @@ mod tests {
         let free: Vec<f32> = degree.iter().enumerate().map(|(i, d)| if i == 3 { 0.0 } else { 1.0 / d }).collect();
         let free = Tensor::from_data(TensorData::new(free, [4, 1]), &device);
         let x0 = to_vec(x.clone());
-        let y = to_vec(head.forward(x.clone(), &head.prepare(&edges, &nodes), &feats, &a, &b, &free));
+        let y = to_vec(head.forward(x.clone(), &head.prepare(&edges, &nodes, &feats), &a, &b, &free));
         assert!(y.iter().zip(&x0).all(|(p, q)| (p - q).abs() < 1e-7));
         // Coefficient tanh(atanh 0.5) = 0.5 on every edge: half-way to the neighbours' mean.
         head.out.bias =
             Some(Param::from_tensor(Tensor::from_data(TensorData::new(vec![0.5f32.atanh()], [1]), &device)));
-        let y = to_vec(head.forward(x, &head.prepare(&edges, &nodes), &feats, &a, &b, &free));
+        let y = to_vec(head.forward(x, &head.prepare(&edges, &nodes, &feats), &a, &b, &free));
         let p = |i: usize| [x0[3 * i], x0[3 * i + 1], x0[3 * i + 2]];
         let neighbours: [&[usize]; 4] = [&[1, 3, 2], &[0, 2], &[1, 3, 0], &[2, 0]];
         for (i, nb) in neighbours.iter().enumerate() {
