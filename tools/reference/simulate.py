@@ -1,6 +1,6 @@
 """Drape a gensim scene folder with Newton's Style3D cloth solver on the CPU.
 
-The body moves from the template to the target over one second (smoothstep), carrying the pins
+The body moves from the template to the target over one second (`--move-seconds`; smoothstep), carrying the pins
 with it, then the cloth settles until its kinetic energy stays low. Writes `reference.obj` (the
 garment at rest) and `settle.json` (settle statistics) into the output folder.
 
@@ -44,7 +44,7 @@ def smoothstep(t: float) -> float:
     return t * t * (3.0 - 2.0 * t)
 
 
-def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool = False) -> dict:
+def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool = False, move_s: float = MOVE_S) -> dict:
     import warp as wp
 
     cache = os.environ.get("WARP_CACHE_PATH")
@@ -122,7 +122,7 @@ def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool =
     while frame < max_frames:
         for s in range(SUBSTEPS):
             t = (frame * SUBSTEPS + s + 1) * dt
-            a = smoothstep(t / MOVE_S)
+            a = smoothstep(t / move_s)
             body = (1.0 - a) * sc.body_template + a * sc.body_target
             wmesh.points.assign(body.astype(np.float32))
             wmesh.velocities.assign(((body - prev_body) / dt).astype(np.float32))
@@ -153,7 +153,7 @@ def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool =
         t = frame / FPS
         if not np.isfinite(ke):
             break
-        if t > MOVE_S and ke < SETTLE_KE_J_PER_KG * free_mass:
+        if t > move_s and ke < SETTLE_KE_J_PER_KG * free_mass:
             quiet_frames += 1
         else:
             quiet_frames = 0
@@ -193,7 +193,7 @@ def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool =
         "settings": {
             "fps": FPS, "substeps": SUBSTEPS, "iterations": ITERATIONS, "linear_iterations": LINEAR_ITERATIONS,
             "particle_radius_m": PARTICLE_RADIUS_M, "contact_ke": CONTACT_KE, "contact_kd": CONTACT_KD,
-            "contact_mu": CONTACT_MU, "move_s": MOVE_S, "tri_ke_n_m": k, "edge_ke_nm": fab.bending_stiffness_nm,
+            "contact_mu": CONTACT_MU, "move_s": move_s, "tri_ke_n_m": k, "edge_ke_nm": fab.bending_stiffness_nm,
         },
     }
     (out_dir / "settle.json").write_text(json.dumps(stats, indent=2) + "\n")
@@ -205,9 +205,12 @@ def main() -> None:
     ap.add_argument("scene", type=Path)
     ap.add_argument("--out", type=Path, help="output folder (default: the scene folder)")
     ap.add_argument("--max-seconds", type=float, default=MAX_S, help="simulated time limit")
+    ap.add_argument("--move-seconds", type=float, default=MOVE_S, help="time the body takes from template to target")
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args()
-    stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet)
+    if not a.move_seconds > 0.0 or not a.max_seconds > a.move_seconds:
+        ap.error("--move-seconds must be positive and less than --max-seconds")
+    stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet, a.move_seconds)
     print(json.dumps(stats))
 
 
