@@ -1,10 +1,11 @@
 """Drape a gensim scene folder with Newton's Style3D cloth solver on the CPU.
 
-The body moves from the template to the target over one second (`--move-seconds`; smoothstep), carrying the pins
-with it, then the cloth settles until its kinetic energy stays low. Writes `reference.obj` (the
-garment at rest) and `settle.json` (settle statistics) into the output folder.
+The body moves from the template to the target over one second (smoothstep; `--move-seconds`),
+carrying the pins with it, then the cloth settles until its kinetic energy stays low. Writes
+`reference.obj` (the garment at rest) and `settle.json` (settle statistics) into the output
+folder.
 
-    python tools/reference/simulate.py SCENE_DIR [--out DIR]
+    python tools/reference/simulate.py SCENE_DIR [--out DIR] [--move-seconds S] [--max-seconds T]
 """
 
 from __future__ import annotations
