@@ -209,8 +209,8 @@ def main() -> None:
     ap.add_argument("--move-seconds", type=float, default=MOVE_S, help="time the body takes from template to target")
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args()
-    if not a.move_seconds > 0.0 or not a.max_seconds > a.move_seconds:
-        ap.error("--move-seconds must be positive and less than --max-seconds")
+    if not (a.move_seconds > 0.0 and a.max_seconds > 0.0):
+        ap.error("--move-seconds and --max-seconds must be positive")
     stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet, a.move_seconds)
     print(json.dumps(stats))
 
