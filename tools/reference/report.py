@@ -74,7 +74,7 @@ def main() -> None:
                 draped, _ = read_obj(out)
                 s = score(scene, draped, reference, sc, body)
                 s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"],
-                         sim_settled=settle["settled"], sim_drift_mm=settle["drift_mm_last_0p25s"],
+                         sim_settled=settle["settled"], sim_time_s=settle["simulated_s"], sim_drift_mm=settle["drift_mm_last_0p25s"],
                          sim_inside_pct=settle["inside_pct"])
                 rows.append(s)
                 print(f"{name:28s} {stages:16s} err {s['vertex_error_mm']:6.1f} mm  chamfer {s['chamfer_mm']:5.1f} mm  "
@@ -119,7 +119,7 @@ def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
               "| scene | stages | error mm | chamfer mm | inside % | strain | hem mm | ms |", "|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         if r["stages"] == STAGES[0]:
-            how = "settled" if r["sim_settled"] else "still creeping at 5 s"
+            how = ("settled" if r["sim_settled"] else "still moving") + f" at {r['sim_time_s']:.1f} s"
             lines.append(f"| {r['scene']} | simulator ({how}, {r['sim_drift_mm']:.1f} mm in its last 0.25 s) | | | "
                          f"{r['sim_inside_pct']:.2f} | {r['reference_free_edge_strain']:.4f} | | {1e3 * r['sim_s']:.0f} |")
         lines.append(f"| {r['scene']} | {LABEL[r['stages']]} | {r['vertex_error_mm']:.1f} | {r['chamfer_mm']:.1f} | "

@@ -6,6 +6,10 @@ carrying the pins with it, then the cloth settles until its kinetic energy stays
 folder.
 
     python tools/reference/simulate.py SCENE_DIR [--out DIR] [--move-seconds S] [--max-seconds T]
+        [--snapshot-seconds T1,T2,...]
+
+`--snapshot-seconds` also writes the cloth at those simulated times (`state_at_T1s.obj`, ...),
+to see how far a long settle moves it.
 """
 
 from __future__ import annotations
@@ -34,7 +38,7 @@ CONTACT_MU = 0.3
 CONTACT_GAP_M = 0.01
 MOVE_S = 1.0
 MIN_S = 2.5
-MAX_S = 5.0
+MAX_S = 40.0
 SETTLE_KE_J_PER_KG = 2.0e-7
 SETTLE_FRAMES = 10
 PIN_MASS_FACTOR = 1.0e4
@@ -45,7 +49,14 @@ def smoothstep(t: float) -> float:
     return t * t * (3.0 - 2.0 * t)
 
 
-def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool = False, move_s: float = MOVE_S) -> dict:
+def simulate(
+    scene_dir: Path,
+    out_dir: Path,
+    max_s: float = MAX_S,
+    quiet: bool = False,
+    move_s: float = MOVE_S,
+    snapshots: tuple[float, ...] = (),
+) -> dict:
     import warp as wp
 
     cache = os.environ.get("WARP_CACHE_PATH")
@@ -146,6 +157,10 @@ def simulate(scene_dir: Path, out_dir: Path, max_s: float = MAX_S, quiet: bool =
                 s0.particle_qd.assign(qd)
                 pin_before = target
         frame += 1
+        for ts in snapshots:
+            if frame == int(round(ts * FPS)):
+                out_dir.mkdir(parents=True, exist_ok=True)
+                write_obj(out_dir / f"state_at_{ts:g}s.obj", s0.particle_q.numpy().astype(np.float64), gf)
         v = s0.particle_qd.numpy().astype(np.float64)
         ke = 0.5 * float((mass[free] * (v[free] ** 2).sum(axis=1)).sum())
         ke_log.append(ke)
@@ -207,11 +222,18 @@ def main() -> None:
     ap.add_argument("--out", type=Path, help="output folder (default: the scene folder)")
     ap.add_argument("--max-seconds", type=float, default=MAX_S, help="simulated time limit")
     ap.add_argument("--move-seconds", type=float, default=MOVE_S, help="time the body takes from template to target")
+    ap.add_argument("--snapshot-seconds", default="", help="comma-separated simulated times to also write the cloth at")
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args()
     if not (a.move_seconds > 0.0 and a.max_seconds > 0.0):
         ap.error("--move-seconds and --max-seconds must be positive")
-    stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet, a.move_seconds)
+    try:
+        snapshots = tuple(float(t) for t in a.snapshot_seconds.split(",") if t.strip())
+    except ValueError:
+        ap.error(f"--snapshot-seconds: not a list of numbers: {a.snapshot_seconds!r}")
+    if any(not (t > 0.0) for t in snapshots):
+        ap.error("--snapshot-seconds must be positive")
+    stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet, a.move_seconds, snapshots)
     print(json.dumps(stats))
 
 

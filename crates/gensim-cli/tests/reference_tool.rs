@@ -34,13 +34,14 @@ fn reference_tool_simulates_and_scores_a_small_scene() {
     let sim = ok(
         Command::new(&python)
             .arg(tools.join("simulate.py"))
-            .args([s, "--max-seconds", "0.3", "--quiet"])
+            .args([s, "--max-seconds", "0.3", "--snapshot-seconds", "0.2", "--quiet"])
             .output()
             .expect("python runs"),
         "simulate.py",
     );
     let stats = String::from_utf8_lossy(&sim.stdout);
     assert!(stats.contains("\"finite\": true") && scene.join("reference.obj").is_file(), "{stats}");
+    assert!(scene.join("state_at_0.2s.obj").is_file(), "no snapshot at 0.2 s: {stats}");
     let draped = dir.join("draped.obj");
     ok(
         Command::new(gensim)
