@@ -515,8 +515,8 @@ fn refine_lbfgs(
             } else {
                 t * slope
             };
-            // The first, full-length trial usually fails (the next, half as long, usually
-            // passes): its value alone decides, and the gradient is taken only if it passes.
+            // The first, full-length trial: its value alone decides, and the gradient is taken
+            // only if it passes (taking both at once measured no faster).
             let enough = |fnew: f64| fnew <= f + 1e-4 * along.min(0.0);
             if trial == 0 {
                 if enough(problem.value(&xn, &contacts)) {
