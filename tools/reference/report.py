@@ -99,7 +99,7 @@ def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
         "",
         f"{len(names)} scenes of `tools/reference/scenes.txt`, each draped by Newton's Style3D solver",
         "(`tools/reference/simulate.py`: the body moves from the template to the target in 1 s, then the",
-        "cloth settles) and by gensim. Error: mean vertex distance to the simulator's rest state;",
+        "cloth settles, for up to 40 s) and by gensim. Error: mean vertex distance to the simulator's rest state;",
         "chamfer: symmetric mean vertex-to-surface distance; inside: vertices inside the body by",
         "winding number; strain: mean |stretch| of the free edges; hem: mean height of the free",
         "boundary minus the simulator's. Times on this project's 2-core CPU machine (gensim: the whole",
