@@ -74,8 +74,8 @@ def main() -> None:
                 draped, _ = read_obj(out)
                 s = score(scene, draped, reference, sc, body)
                 s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"],
-                         sim_settled=settle["settled"], sim_time_s=settle["simulated_s"], sim_drift_mm=settle["drift_mm_last_0p25s"],
-                         sim_inside_pct=settle["inside_pct"])
+                         sim_settled=settle["settled"], sim_time_s=settle["simulated_s"],
+                         sim_drift_mm=settle["drift_mm_last_0p25s"], sim_inside_pct=settle["inside_pct"])
                 rows.append(s)
                 print(f"{name:28s} {stages:16s} err {s['vertex_error_mm']:6.1f} mm  chamfer {s['chamfer_mm']:5.1f} mm  "
                       f"inside {s['inside_pct']:.2f} %  {s['ms']:.0f} ms", file=sys.stderr)
@@ -99,8 +99,8 @@ def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
         "",
         f"{len(names)} scenes of `tools/reference/scenes.txt`, each draped by Newton's Style3D solver",
         "(`tools/reference/simulate.py`: the body moves from the template to the target in 1 s, then the",
-        "cloth settles, for up to 40 s) and by gensim. Error: mean vertex distance to the simulator's rest state;",
-        "chamfer: symmetric mean vertex-to-surface distance; inside: vertices inside the body by",
+        "cloth settles, for up to 40 s) and by gensim. Error: mean vertex distance to the simulator's",
+        "rest state; chamfer: symmetric mean vertex-to-surface distance; inside: vertices inside the body by",
         "winding number; strain: mean |stretch| of the free edges; hem: mean height of the free",
         "boundary minus the simulator's. Times on this project's 2-core CPU machine (gensim: the whole",
         "`gensim drape` run; the simulator: its wall time). Reproduce: `tools/reference/build_set.sh`,",

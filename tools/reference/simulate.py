@@ -8,8 +8,8 @@ folder.
     python tools/reference/simulate.py SCENE_DIR [--out DIR] [--move-seconds S] [--max-seconds T]
         [--snapshot-seconds T1,T2,...]
 
-`--snapshot-seconds` also writes the cloth at those simulated times (`state_at_T1s.obj`, ...),
-to see how far a long settle moves it.
+`--snapshot-seconds` also writes the cloth at those simulated times (`state_at_T1s.obj`, ...;
+the nearest frame, if the run gets that far), to see how far a long settle moves it.
 """
 
 from __future__ import annotations
@@ -158,7 +158,7 @@ def simulate(
                 pin_before = target
         frame += 1
         for ts in snapshots:
-            if frame == int(round(ts * FPS)):
+            if frame == max(1, int(round(ts * FPS))):
                 out_dir.mkdir(parents=True, exist_ok=True)
                 write_obj(out_dir / f"state_at_{ts:g}s.obj", s0.particle_q.numpy().astype(np.float64), gf)
         v = s0.particle_qd.numpy().astype(np.float64)
@@ -231,8 +231,8 @@ def main() -> None:
         snapshots = tuple(float(t) for t in a.snapshot_seconds.split(",") if t.strip())
     except ValueError:
         ap.error(f"--snapshot-seconds: not a list of numbers: {a.snapshot_seconds!r}")
-    if any(not (t > 0.0) for t in snapshots):
-        ap.error("--snapshot-seconds must be positive")
+    if any(not (0.0 < t < float("inf")) for t in snapshots):
+        ap.error("--snapshot-seconds must be positive and finite")
     stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet, a.move_seconds, snapshots)
     print(json.dumps(stats))
 
