@@ -19,8 +19,18 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from sceneio import REPO, read_obj, read_scene  # noqa: E402
 
-STAGES = ["arap", "arap+pen", "arap+pen+refine"]
-LABEL = {"arap": "arap", "arap+pen": "arap+pen", "arap+pen+refine": "default drape"}
+# Each row: its key in reference.json, the `gensim drape` arguments, its label. The pictures
+# show DEFAULT.
+STAGES = ["arap", "arap+pen", "arap+pen+refine", "arap+pen+refine K=150"]
+ARGS = {
+    "arap": ["--stages", "arap"],
+    "arap+pen": ["--stages", "arap+pen"],
+    "arap+pen+refine": ["--stages", "arap+pen+refine"],
+    "arap+pen+refine K=150": ["--stages", "arap+pen+refine", "--refine-iters", "150"],
+}
+LABEL = {"arap": "arap", "arap+pen": "arap+pen", "arap+pen+refine": "default drape",
+         "arap+pen+refine K=150": "default, K = 150"}
+DEFAULT = "arap+pen+refine"
 
 
 def scene_names(set_dir: Path) -> list[str]:
@@ -60,6 +70,8 @@ def main() -> None:
         raise SystemExit(f"no simulated scenes in {a.set} (tools/reference/build_set.sh)")
     pictures = a.out / "reference"
     pictures.mkdir(parents=True, exist_ok=True)
+    # A K given in --drape-args replaces every row's, so the fixed-K row is left out.
+    run_stages = [st for st in STAGES if not ("--refine-iters" in a.drape_args.split() and "--refine-iters" in ARGS[st])]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
@@ -68,9 +80,10 @@ def main() -> None:
             reference, _ = read_obj(scene / "reference.obj")
             sc = read_scene(scene)
             body = MeshQuery(sc.body_target, sc.body_faces)
-            for stages in STAGES:
-                out = Path(tmp) / f"{name}-{stages}.obj"
-                report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), "--stages", stages, "-o", str(out), "--json", *a.drape_args.split()]))
+            for stages in run_stages:
+                out = Path(tmp) / f"{name}-{stages.replace(' ', '-')}.obj"
+                report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), *ARGS[stages], "-o", str(out),
+                                         "--json", *a.drape_args.split()]))
                 draped, _ = read_obj(out)
                 s = score(scene, draped, reference, sc, body)
                 s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"],
@@ -79,7 +92,7 @@ def main() -> None:
                 rows.append(s)
                 print(f"{name:28s} {stages:16s} err {s['vertex_error_mm']:6.1f} mm  chamfer {s['chamfer_mm']:5.1f} mm  "
                       f"inside {s['inside_pct']:.2f} %  {s['ms']:.0f} ms", file=sys.stderr)
-                if stages == STAGES[-1] and not a.no_pictures:
+                if stages == DEFAULT and not a.no_pictures:
                     run([str(a.gensim), "render", str(out), str(scene / "body_target.obj"), "-o", str(pictures / f"{name}_gensim.png"), "--size", "160"])
             if not a.no_pictures:
                 run([str(a.gensim), "render", str(scene / "reference.obj"), str(scene / "body_target.obj"), "-o", str(pictures / f"{name}_simulator.png"), "--size", "160"])
@@ -109,7 +122,7 @@ def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
         "| stages | mean error mm | mean chamfer mm | worst inside % | mean free-edge strain | median ms |",
         "|---|---:|---:|---:|---:|---:|",
     ]
-    for st in STAGES:
+    for st in [st for st in STAGES if any(r["stages"] == st for r in rows)]:
         worst = max(r["inside_pct"] for r in rows if r["stages"] == st)
         lines.append(f"| {LABEL[st]} | {mean(st, 'vertex_error_mm'):.1f} | {mean(st, 'chamfer_mm'):.1f} | {worst:.2f} | "
                      f"{mean(st, 'free_edge_strain'):.4f} | {median(st, 'ms'):.0f} |")
