@@ -19,17 +19,17 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from sceneio import REPO, read_obj, read_scene  # noqa: E402
 
-# Each row: its key in reference.json, the `gensim drape` arguments, its label. The pictures
+# Each row: its key in reference.json, its label, the `gensim drape` arguments. The pictures
 # show DEFAULT.
-STAGES = ["arap", "arap+pen", "arap+pen+refine", "arap+pen+refine K=150"]
-ARGS = {
-    "arap": ["--stages", "arap"],
-    "arap+pen": ["--stages", "arap+pen"],
-    "arap+pen+refine": ["--stages", "arap+pen+refine"],
-    "arap+pen+refine K=150": ["--stages", "arap+pen+refine", "--refine-iters", "150"],
-}
-LABEL = {"arap": "arap", "arap+pen": "arap+pen", "arap+pen+refine": "default drape",
-         "arap+pen+refine K=150": "default, K = 150"}
+ROWS = [
+    ("arap", "arap", ["--stages", "arap"]),
+    ("arap+pen", "arap+pen", ["--stages", "arap+pen"]),
+    ("arap+pen+refine", "default drape", ["--stages", "arap+pen+refine"]),
+    ("arap+pen+refine K=150", "default, K = 150", ["--stages", "arap+pen+refine", "--refine-iters", "150"]),
+]
+STAGES = [key for key, _, _ in ROWS]
+LABEL = {key: label for key, label, _ in ROWS}
+ARGS = {key: args for key, _, args in ROWS}
 DEFAULT = "arap+pen+refine"
 
 

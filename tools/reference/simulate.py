@@ -131,6 +131,10 @@ def simulate(
     quiet_frames, frame, t0 = 0, 0, time.time()
     ke_log, history = [], []
     max_frames = int(round(max_s * FPS))
+    # Frame number -> the snapshot times written after it (the nearest frame, at least the first).
+    snapshot_at: dict[int, list[float]] = {}
+    for ts in snapshots:
+        snapshot_at.setdefault(max(1, int(round(ts * FPS))), []).append(ts)
     while frame < max_frames:
         for s in range(SUBSTEPS):
             t = (frame * SUBSTEPS + s + 1) * dt
@@ -157,10 +161,9 @@ def simulate(
                 s0.particle_qd.assign(qd)
                 pin_before = target
         frame += 1
-        for ts in snapshots:
-            if frame == max(1, int(round(ts * FPS))):
-                out_dir.mkdir(parents=True, exist_ok=True)
-                write_obj(out_dir / f"state_at_{ts:g}s.obj", s0.particle_q.numpy().astype(np.float64), gf)
+        for ts in snapshot_at.get(frame, ()):
+            out_dir.mkdir(parents=True, exist_ok=True)
+            write_obj(out_dir / f"state_at_{ts:g}s.obj", s0.particle_q.numpy().astype(np.float64), gf)
         v = s0.particle_qd.numpy().astype(np.float64)
         ke = 0.5 * float((mass[free] * (v[free] ** 2).sum(axis=1)).sum())
         ke_log.append(ke)
