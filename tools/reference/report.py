@@ -97,10 +97,14 @@ def main() -> None:
             if not a.no_pictures:
                 run([str(a.gensim), "render", str(scene / "reference.obj"), str(scene / "body_target.obj"), "-o", str(pictures / f"{name}_simulator.png"), "--size", "160"])
     (a.out / "reference.json").write_text(json.dumps(rows, indent=1) + "\n")
-    write_markdown(a.out / "reference.md", rows, names)
+    write_markdown(a.out / "reference.md", rows, names, a.drape_args.strip())
 
 
-def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
+def write_markdown(path: Path, rows: list[dict], names: list[str], drape_args: str = "") -> None:
+    # Every row's label says what --drape-args added to its drapes.
+    def label(stages):
+        return LABEL[stages] + (f" with `{drape_args}`" if drape_args else "")
+
     def mean(stages, key):
         return statistics.fmean(r[key] for r in rows if r["stages"] == stages)
 
@@ -124,7 +128,7 @@ def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
     ]
     for st in [st for st in STAGES if any(r["stages"] == st for r in rows)]:
         worst = max(r["inside_pct"] for r in rows if r["stages"] == st)
-        lines.append(f"| {LABEL[st]} | {mean(st, 'vertex_error_mm'):.1f} | {mean(st, 'chamfer_mm'):.1f} | {worst:.2f} | "
+        lines.append(f"| {label(st)} | {mean(st, 'vertex_error_mm'):.1f} | {mean(st, 'chamfer_mm'):.1f} | {worst:.2f} | "
                      f"{mean(st, 'free_edge_strain'):.4f} | {median(st, 'ms'):.0f} |")
     sim = statistics.median(r["sim_s"] for r in rows if r["stages"] == STAGES[0])
     ref_strain = statistics.fmean(r["reference_free_edge_strain"] for r in rows if r["stages"] == STAGES[0])
@@ -135,7 +139,7 @@ def write_markdown(path: Path, rows: list[dict], names: list[str]) -> None:
             how = ("settled" if r["sim_settled"] else "still moving") + f" at {r['sim_time_s']:.1f} s"
             lines.append(f"| {r['scene']} | simulator ({how}, {r['sim_drift_mm']:.1f} mm in its last 0.25 s) | | | "
                          f"{r['sim_inside_pct']:.2f} | {r['reference_free_edge_strain']:.4f} | | {1e3 * r['sim_s']:.0f} |")
-        lines.append(f"| {r['scene']} | {LABEL[r['stages']]} | {r['vertex_error_mm']:.1f} | {r['chamfer_mm']:.1f} | "
+        lines.append(f"| {r['scene']} | {label(r['stages'])} | {r['vertex_error_mm']:.1f} | {r['chamfer_mm']:.1f} | "
                      f"{r['inside_pct']:.2f} | {r['free_edge_strain']:.4f} | {r['hem_height_diff_mm']:+.1f} | {r['ms']:.0f} |")
     lines += ["", "## Pictures: the default drape (left) and the simulator (right)", ""]
     for n in names:

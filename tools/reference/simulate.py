@@ -56,6 +56,7 @@ def simulate(
     quiet: bool = False,
     move_s: float = MOVE_S,
     snapshots: tuple[float, ...] = (),
+    min_s: float = MIN_S,
 ) -> dict:
     import warp as wp
 
@@ -176,7 +177,7 @@ def simulate(
             quiet_frames += 1
         else:
             quiet_frames = 0
-        if t >= MIN_S and quiet_frames >= SETTLE_FRAMES:
+        if t >= min_s and quiet_frames >= SETTLE_FRAMES:
             break
         if not quiet and frame % 30 == 0:
             print(f"  t={t:.2f}s  KE={ke:.3e} J  ({time.time() - t0:.0f} s)", file=sys.stderr)
@@ -212,7 +213,7 @@ def simulate(
         "settings": {
             "fps": FPS, "substeps": SUBSTEPS, "iterations": ITERATIONS, "linear_iterations": LINEAR_ITERATIONS,
             "particle_radius_m": PARTICLE_RADIUS_M, "contact_ke": CONTACT_KE, "contact_kd": CONTACT_KD,
-            "contact_mu": CONTACT_MU, "move_s": move_s, "tri_ke_n_m": k, "edge_ke_nm": fab.bending_stiffness_nm,
+            "contact_mu": CONTACT_MU, "move_s": move_s, "min_s": min_s, "tri_ke_n_m": k, "edge_ke_nm": fab.bending_stiffness_nm,
         },
     }
     (out_dir / "settle.json").write_text(json.dumps(stats, indent=2) + "\n")
@@ -224,19 +225,22 @@ def main() -> None:
     ap.add_argument("scene", type=Path)
     ap.add_argument("--out", type=Path, help="output folder (default: the scene folder)")
     ap.add_argument("--max-seconds", type=float, default=MAX_S, help="simulated time limit")
+    ap.add_argument("--min-seconds", type=float, default=MIN_S, help="simulated time before the rest test may stop the run")
     ap.add_argument("--move-seconds", type=float, default=MOVE_S, help="time the body takes from template to target")
     ap.add_argument("--snapshot-seconds", default="", help="comma-separated simulated times to also write the cloth at")
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args()
     if not (a.move_seconds > 0.0 and a.max_seconds > 0.0):
         ap.error("--move-seconds and --max-seconds must be positive")
+    if not (0.0 <= a.min_seconds <= a.max_seconds):
+        ap.error("--min-seconds must lie between 0 and --max-seconds")
     try:
         snapshots = tuple(float(t) for t in a.snapshot_seconds.split(",") if t.strip())
     except ValueError:
         ap.error(f"--snapshot-seconds: not a list of numbers: {a.snapshot_seconds!r}")
     if any(not (0.0 < t < float("inf")) for t in snapshots):
         ap.error("--snapshot-seconds must be positive and finite")
-    stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet, a.move_seconds, snapshots)
+    stats = simulate(a.scene, a.out or a.scene, a.max_seconds, a.quiet, a.move_seconds, snapshots, a.min_seconds)
     print(json.dumps(stats))
 
 
