@@ -2,7 +2,7 @@
 simulator: writes docs/results/reference.md, reference.json and a picture per scene (the
 default drape beside the simulator's rest state).
 
-    python tools/reference/report.py [--set DIR] [--gensim BIN] [--out docs/results]
+    python tools/reference/report.py [--scenes LIST --set DIR] [--gensim BIN] [--out docs/results]
 """
 
 from __future__ import annotations
@@ -33,9 +33,9 @@ ARGS = {key: args for key, _, args in ROWS}
 DEFAULT = "arap+pen+refine"
 
 
-def scene_names(set_dir: Path) -> list[str]:
+def scene_names(set_dir: Path, scenes: Path) -> list[str]:
     names = []
-    for line in (Path(__file__).parent / "scenes.txt").read_text().splitlines():
+    for line in scenes.read_text().splitlines():
         if line.strip() and not line.startswith("#"):
             name = line.split()[0]
             if (set_dir / name / "settle.json").is_file():
@@ -59,13 +59,14 @@ def main() -> None:
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     default_bin = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target")) / "release" / "gensim"
+    ap.add_argument("--scenes", type=Path, default=Path(__file__).parent / "scenes.txt", help="the scene list of the set")
     ap.add_argument("--set", type=Path, default=Path(os.environ.get("GENSIM_REFERENCE_DIR", Path.home() / ".cache/gensim-rs/reference")))
     ap.add_argument("--gensim", type=Path, default=default_bin)
     ap.add_argument("--out", type=Path, default=REPO / "docs" / "results")
     ap.add_argument("--no-pictures", action="store_true")
     ap.add_argument("--drape-args", default="", help="more arguments for every `gensim drape`, e.g. \"--checkpoint M\"")
     a = ap.parse_args()
-    names = scene_names(a.set)
+    names = scene_names(a.set, a.scenes)
     if not names:
         raise SystemExit(f"no simulated scenes in {a.set} (tools/reference/build_set.sh)")
     pictures = a.out / "reference"
@@ -97,10 +98,10 @@ def main() -> None:
             if not a.no_pictures:
                 run([str(a.gensim), "render", str(scene / "reference.obj"), str(scene / "body_target.obj"), "-o", str(pictures / f"{name}_simulator.png"), "--size", "160"])
     (a.out / "reference.json").write_text(json.dumps(rows, indent=1) + "\n")
-    write_markdown(a.out / "reference.md", rows, names, a.drape_args.strip())
+    write_markdown(a.out / "reference.md", rows, names, a.drape_args.strip(), a.scenes.name)
 
 
-def write_markdown(path: Path, rows: list[dict], names: list[str], drape_args: str = "") -> None:
+def write_markdown(path: Path, rows: list[dict], names: list[str], drape_args: str = "", scenes: str = "scenes.txt") -> None:
     # Every row's label says what --drape-args added to its drapes.
     def label(stages):
         return LABEL[stages] + (f" with `{drape_args}`" if drape_args else "")
@@ -114,7 +115,7 @@ def write_markdown(path: Path, rows: list[dict], names: list[str], drape_args: s
     lines = [
         "# Drapes against a cloth simulator",
         "",
-        f"{len(names)} scenes of `tools/reference/scenes.txt`, each draped by Newton's Style3D solver",
+        f"{len(names)} scenes of `tools/reference/{scenes}`, each draped by Newton's Style3D solver",
         "(`tools/reference/simulate.py`: the body moves from the template to the target in 1 s, then the",
         "cloth settles, for up to 40 s) and by gensim. Error: mean vertex distance to the simulator's",
         "rest state; chamfer: symmetric mean vertex-to-surface distance; inside: vertices inside the body by",

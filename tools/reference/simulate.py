@@ -232,8 +232,8 @@ def main() -> None:
     a = ap.parse_args()
     if not (a.move_seconds > 0.0 and a.max_seconds > 0.0):
         ap.error("--move-seconds and --max-seconds must be positive")
-    if not (0.0 <= a.min_seconds <= a.max_seconds):
-        ap.error("--min-seconds must lie between 0 and --max-seconds")
+    if not (0.0 <= a.min_seconds < float("inf")):
+        ap.error("--min-seconds must be zero or positive and finite (a run still stops at --max-seconds)")
     try:
         snapshots = tuple(float(t) for t in a.snapshot_seconds.split(",") if t.strip())
     except ValueError:
