@@ -8,7 +8,7 @@ use gensim_animation::{AnimatedMesh, MorphAnimation};
 use gensim_arap::{
     ArapConfig, PreparedArap, carry_prepared, place_bindings, release_handles, run_arap_on, template_query_margin,
 };
-use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
+use gensim_mesh::{BodyQuery, Topology, TriMesh, Vec3, orient_outward, same_winding, write_obj};
 use gensim_metrics::{DrapeMeter, MetricContext};
 use gensim_refine::GarmentRefiner;
 use gensim_scene::{BodyFrames, FabricLibrary, GarmentType, Scene, SceneConfig};
@@ -188,14 +188,18 @@ pub fn drape_sequence(
     on_event(SequenceEvent::Planned(n));
     let mut report = SequenceReport::new(opts, bodies, input.garment.n_vertices(), input.body_template.n_vertices());
     let mut record = Record { garments: Vec::new(), bodies: Vec::new(), jitter: None };
+    // The template's faces as the scene turns them outward; every frame's body takes them.
+    let mut outward = input.body_template.faces.clone();
+    orient_outward(&input.body_template, &Topology::new(&input.body_template)).apply(&mut outward);
     let result = std::thread::scope(|s| {
         // Bodies are made, checked and queried ahead, on the other core.
         let (send, receive) = sync_channel::<Result<FrameBody, DrapeError>>(1);
         let template = &input.body_template;
+        let outward = &outward;
         let frames_dir = &frames_dir;
         s.spawn(move || {
             for i in 0..n {
-                let body = load_body(bodies, i, template, frames_dir);
+                let body = load_body(bodies, i, template, outward, frames_dir);
                 let failed = body.is_err();
                 if send.send(body).is_err() || failed {
                     break;
@@ -343,19 +347,25 @@ pub fn drape_sequence(
     Ok(report)
 }
 
-/// Reads or makes body `i`, checks it against the template, builds its query, and writes it to
-/// `frames_dir` when it was generated.
+/// Reads or makes body `i`, checks it against the template (its faces as given, or wound as
+/// `outward`, the template's turned outward), gives it `outward`, builds its query, and writes
+/// it to `frames_dir` when it was generated.
 fn load_body(
     bodies: &dyn BodyFrames,
     i: usize,
     template: &TriMesh,
+    outward: &[[u32; 3]],
     frames_dir: &Path,
 ) -> Result<FrameBody, DrapeError> {
     let t = Instant::now();
     let frame = bodies.frame_number(i);
     let at = |e: DrapeError| DrapeError::Frame { frame, message: chain(&e) };
-    let mesh = bodies.body(i).map_err(|e| at(e.into()))?;
-    if mesh.n_vertices() != template.n_vertices() || mesh.faces != template.faces {
+    let mut mesh = bodies.body(i).map_err(|e| at(e.into()))?;
+    let wound = || mesh.faces.iter().zip(outward).all(|(a, b)| same_winding(*a, *b));
+    if mesh.n_vertices() != template.n_vertices()
+        || mesh.n_faces() != template.n_faces()
+        || (mesh.faces != template.faces && !wound())
+    {
         return Err(at(DrapeError::Invalid(format!(
             "the body has {} vertices and {} faces, not the template's topology ({} vertices, {} faces)",
             mesh.n_vertices(),
@@ -363,6 +373,9 @@ fn load_body(
             template.n_vertices(),
             template.n_faces()
         ))));
+    }
+    if mesh.faces != outward {
+        mesh.faces = outward.to_vec();
     }
     let query = BodyQuery::new(&mesh).map_err(|e| at(e.into()))?;
     query.prepare_far_queries();

@@ -4,7 +4,7 @@ use std::path::Path;
 use std::process::Output;
 
 mod common;
-use common::{Scratch, gensim};
+use common::{Scratch, gensim, obj_positions, ok, worst_and_mean_distance, write_inverted_obj};
 
 fn tmp(name: &str) -> Scratch {
     Scratch::new(&format!("cli-{name}"))
@@ -285,4 +285,36 @@ fn hostile_files_name_the_file_the_line_and_the_reason_once() {
     let two =
         gensim(&["drape", "--garment", &d("ok.obj"), "--body-template", &d("two.obj"), "--body-target", &d("two.obj")]);
     fails_with(&two, "2 separate bodies");
+}
+
+#[test]
+fn a_body_with_inverted_faces_drapes_as_the_body_facing_out() {
+    let dir = tmp("inverted");
+    let clean = dir.join("clean");
+    let c = clean.to_str().expect("utf-8 path");
+    ok(&gensim(&["scene", "--garment", "skirt-short", "--vertices", "800", "--pose", "sit", "--out", c]));
+    // The same scene with every body face wound the other way.
+    let inverted = dir.join("inverted");
+    std::fs::create_dir_all(&inverted).expect("dir");
+    for f in ["garment_template.obj", "scene.toml"] {
+        std::fs::copy(clean.join(f), inverted.join(f)).expect("copy");
+    }
+    for f in ["body_template.obj", "body_target.obj"] {
+        write_inverted_obj(&clean.join(f), &inverted.join(f));
+    }
+    let drape = |scene: &Path, stages: &str| {
+        let out = scene.join(format!("{stages}.obj"));
+        let args = ["drape", "--scene", scene.to_str().expect("utf-8"), "--stages", stages, "--json", "-o"];
+        let report: serde_json::Value =
+            serde_json::from_str(&ok(&gensim(&[&args[..], &[out.to_str().expect("utf-8")]].concat()))).expect("json");
+        (obj_positions(&out), report["metrics"]["collision_pct"].as_f64().expect("collision"))
+    };
+    // ARAP with body contact: taken inside out, its contacts held the cloth inside the body,
+    // centimetres from where it hangs on the body facing out.
+    let ((a, _), (b, _)) = (drape(&clean, "arap"), drape(&inverted, "arap"));
+    let (worst, _) = worst_and_mean_distance(&a, &b);
+    assert!(worst < 2e-3, "ARAP on the inverted body is up to {worst} m from the clean one's");
+    let ((_, clean_inside), (_, inverted_inside)) =
+        (drape(&clean, "arap+pen+refine"), drape(&inverted, "arap+pen+refine"));
+    assert!(inverted_inside <= clean_inside + 0.5, "{inverted_inside} % inside against {clean_inside} %");
 }

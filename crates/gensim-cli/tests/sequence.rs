@@ -11,7 +11,7 @@ use std::process::Command;
 use serde_json::Value;
 
 mod common;
-use common::{Scratch, failed, gensim, ok};
+use common::{Scratch, failed, gensim, obj_positions, ok, worst_and_mean_distance, write_inverted_obj};
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
@@ -108,20 +108,8 @@ fn own_body_sequence_drapes_into_frames_an_animation_and_a_report() {
     assert_eq!(times["count"], 4);
     assert!((times["max"][0].as_f64().expect("max") - 0.1).abs() < 1e-6, "3 frames at 30 fps: {times}");
     // Each frame's garment is the animation's garment at that frame (f32 against the OBJ's digits).
-    let last = gensim_obj_positions(&out.join("frames/garment_0003.obj"));
-    assert_eq!(last.len(), gensim_obj_positions(&garment).len());
-}
-
-fn gensim_obj_positions(path: &Path) -> Vec<[f64; 3]> {
-    std::fs::read_to_string(path)
-        .expect("OBJ")
-        .lines()
-        .filter_map(|l| l.strip_prefix("v "))
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().expect("number")).collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect()
+    let last = obj_positions(&out.join("frames/garment_0003.obj"));
+    assert_eq!(last.len(), obj_positions(&garment).len());
 }
 
 /// Drapes three of [`own_bodies`] with `extra` flags into `out` under a scratch dir `name`;
@@ -335,5 +323,38 @@ fn check_with_blender(glb: &Path, frames: usize) {
         let o = &report["objects"][name];
         assert_eq!(o["shape_keys"], frames, "{name}: the basis and one key a later frame: {report}");
         assert_eq!(o["keyframes"], frames, "{name}: {report}");
+    }
+}
+
+#[test]
+fn bodies_with_inverted_faces_drape_as_the_bodies_facing_out() {
+    let dir = scratch("inverted");
+    let (template, garment, bodies) = own_bodies(&dir, 3);
+    // The template and every frame with their faces wound the other way.
+    let inverted = dir.join("inverted");
+    std::fs::create_dir_all(&inverted).expect("dir");
+    let inverted_template = dir.join("template-inverted.obj");
+    write_inverted_obj(&template, &inverted_template);
+    for k in 0..3 {
+        let name = format!("pose_{k:02}.obj");
+        write_inverted_obj(&bodies.join(&name), &inverted.join(&name));
+    }
+    let run = |template: &Path, bodies: &Path, out: &Path| {
+        let pattern = format!("{}/*.obj", s(bodies));
+        let report: Value =
+            serde_json::from_str(&ok(&gensim(&sequence_args(template, &garment, &pattern, out)))).expect("JSON");
+        report
+    };
+    let (clean_out, inverted_out) = (dir.join("clean-out"), dir.join("inverted-out"));
+    run(&template, &bodies, &clean_out);
+    let report = run(&inverted_template, &inverted, &inverted_out);
+    assert_eq!(report["frames_done"], 3);
+    for k in 0..3 {
+        let f = format!("frames/garment_{k:04}.obj");
+        let (worst, mean) =
+            worst_and_mean_distance(&obj_positions(&clean_out.join(&f)), &obj_positions(&inverted_out.join(&f)));
+        // Inside out, body contact held the cloth inside the body, centimetres off.
+        assert!(mean < 3e-3 && worst < 3e-2, "frame {k}: {mean} m on average, {worst} m at worst");
+        assert!(report["frames"][k]["metrics"]["collision_pct"].as_f64().expect("metric") < 0.5);
     }
 }

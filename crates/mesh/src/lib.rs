@@ -14,6 +14,7 @@ mod error;
 mod face_bounds;
 mod face_bvh;
 mod face_geometry;
+mod face_orientation;
 mod interior_edges;
 mod manifold;
 mod obj;
@@ -32,6 +33,7 @@ pub use cotan_laplacian::{COT_CLAMP, CotanWeights, cotan_laplacian, cotan_weight
 pub use dihedral_angles::{dihedral_angles, mesh_dihedral_angles};
 pub use error::MeshError;
 pub use face_geometry::{face_areas, face_normals, vertex_normals};
+pub use face_orientation::{Reorientation, orient_outward, same_winding};
 pub use interior_edges::{Hinge, interior_edges};
 pub use manifold::{ManifoldReport, manifold_report};
 pub use obj::{parse_obj, read_obj, write_obj, write_obj_to};

@@ -1,6 +1,6 @@
 use std::path::{Path, PathBuf};
 
-use gensim_mesh::{TriMesh, read_obj, write_obj};
+use gensim_mesh::{Topology, TriMesh, orient_outward, read_obj, same_winding, write_obj};
 use serde::{Deserialize, Serialize};
 
 use crate::{Affine, Fabric, FabricLibrary, GarmentType, SceneError, SkinWeights, find_pins};
@@ -69,24 +69,45 @@ pub const BODY_SKIN: &str = "body_skin.json";
 
 impl Scene {
     /// Assembles and checks a scene from its parts.
+    /// The bodies' faces are oriented consistently and outwards ([`orient_outward`]), the
+    /// target's as the template's; a target whose faces equal the template's before that, or
+    /// wind as they do after it, is accepted.
     pub fn new(
         config: SceneConfig,
-        body_template: TriMesh,
-        body_target: TriMesh,
+        mut body_template: TriMesh,
+        mut body_target: TriMesh,
         garment: TriMesh,
         fabrics: &FabricLibrary,
         skin: Option<BodySkin>,
     ) -> Result<Self, SceneError> {
-        if body_template.n_vertices() != body_target.n_vertices() || body_template.faces != body_target.faces {
-            return Err(SceneError::TopologyMismatch {
-                template: body_template.n_vertices(),
-                target: body_target.n_vertices(),
-                template_faces: body_template.n_faces(),
-                target_faces: body_target.n_faces(),
-            });
+        let mismatch = |template: &TriMesh, target: &TriMesh| SceneError::TopologyMismatch {
+            template: template.n_vertices(),
+            target: target.n_vertices(),
+            template_faces: template.n_faces(),
+            target_faces: target.n_faces(),
+        };
+        if body_template.n_vertices() != body_target.n_vertices() || body_template.n_faces() != body_target.n_faces() {
+            return Err(mismatch(&body_template, &body_target));
+        }
+        let topo = Topology::new(&body_template);
+        let orientation = orient_outward(&body_template, &topo);
+        if orientation.flipped == 0 {
+            if body_template.faces != body_target.faces {
+                return Err(mismatch(&body_template, &body_target));
+            }
+        } else {
+            let mut faces = body_template.faces.clone();
+            orientation.apply(&mut faces);
+            let turned = || body_target.faces.iter().zip(&faces).all(|(a, b)| same_winding(*a, *b));
+            if body_target.faces != body_template.faces && !turned() {
+                return Err(mismatch(&body_template, &body_target));
+            }
+            body_template.faces = faces.clone();
+            body_target.faces = faces;
         }
         check_upright_metres(&body_template)?;
-        check_one_body(&body_template)?;
+        // Orientation leaves the connectivity as it was.
+        check_one_body(&body_template, &topo)?;
         check_within_reach(&body_template, &body_target, &garment)?;
         let fabric = fabrics.get(&config.fabric)?;
         let pins = match &config.pins {
@@ -196,8 +217,8 @@ pub const BODY_PIECE_SHARE: f64 = 0.25;
 
 /// A scene drapes one body: the template body may hold small separate pieces (eyes, teeth, a
 /// separately modelled hand) but not two bodies, or a body and a large prop.
-fn check_one_body(body: &TriMesh) -> Result<(), SceneError> {
-    let (label, count) = gensim_mesh::connected_components(body.n_vertices(), &gensim_mesh::Topology::new(body));
+fn check_one_body(body: &TriMesh, topo: &Topology) -> Result<(), SceneError> {
+    let (label, count) = gensim_mesh::connected_components(body.n_vertices(), topo);
     if count < 2 {
         return Ok(());
     }
@@ -322,7 +343,8 @@ mod one_body_tests {
     #[test]
     fn two_bodies_in_one_file_are_refused_and_small_pieces_are_not() {
         let body = crate::Mannequin::build(0.05).expect("mannequin").mesh;
-        assert!(check_one_body(&body).is_ok());
+        let one = |m: &TriMesh| check_one_body(m, &Topology::new(m));
+        assert!(one(&body).is_ok());
         let joined = |other: &TriMesh, shift: Vec3| {
             let n = body.n_vertices() as u32;
             let mut positions = body.positions.clone();
@@ -332,14 +354,14 @@ mod one_body_tests {
             TriMesh::new(positions, faces).expect("valid")
         };
         let two = joined(&body, Vec3::new(1.0, 0.0, 0.0));
-        let e = check_one_body(&two).expect_err("two bodies").to_string();
+        let e = one(&two).expect_err("two bodies").to_string();
         assert!(e.contains("body_template.obj") && e.contains("2 separate bodies"), "{e}");
         let eye = TriMesh::new(
             vec![Vec3::zeros(), Vec3::new(0.02, 0.0, 0.0), Vec3::new(0.0, 0.02, 0.0), Vec3::new(0.0, 0.0, 0.02)],
             vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
         )
         .expect("valid");
-        assert!(check_one_body(&joined(&eye, Vec3::new(0.03, 1.6, 0.08))).is_ok());
+        assert!(one(&joined(&eye, Vec3::new(0.03, 1.6, 0.08))).is_ok());
     }
 }
 
@@ -360,5 +382,49 @@ mod upright_tests {
         let z_up = body.with_positions(body.positions.iter().map(|p| gensim_mesh::Vec3::new(p.x, -p.z, p.y)).collect());
         let e = check_upright_metres(&z_up.expect("finite")).expect_err("Z up");
         assert!(e.to_string().contains("Y up"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod orientation_tests {
+    use super::*;
+    use crate::{SceneSpec, generate_scene};
+
+    #[test]
+    fn inverted_or_patchy_bodies_are_turned_outward_for_both_poses() {
+        let fabrics = FabricLibrary::embedded();
+        let spec = SceneSpec {
+            garment: GarmentType::SkirtShort,
+            vertices: 400,
+            pose: "walk".into(),
+            shape: "default".into(),
+            fabric: "cotton".into(),
+            seed: 1,
+        };
+        let scene = generate_scene(&spec, &fabrics).expect("scene");
+        let rebuild = |template: TriMesh, target: TriMesh| {
+            Scene::new(scene.config.clone(), template, target, scene.garment.clone(), &fabrics, None)
+        };
+        let mut inverted = scene.body_template.faces.clone();
+        inverted.iter_mut().for_each(|f| f.swap(0, 2));
+        let mut patchy = scene.body_template.faces.clone();
+        patchy.iter_mut().step_by(3).for_each(|f| f.swap(0, 1));
+        let with = |m: &TriMesh, faces: &[[u32; 3]]| TriMesh { faces: faces.to_vec(), ..m.clone() };
+        for faces in [&inverted, &patchy] {
+            let (template, target) = (with(&scene.body_template, faces), with(&scene.body_target, faces));
+            // The target with the faces as given, or as already turned.
+            for target in [target, scene.body_target.clone()] {
+                let s = rebuild(template.clone(), target).expect("accepted");
+                // The same faces as the scene kit's (outward) up to where each winding starts.
+                for (a, b) in s.body_template.faces.iter().zip(&scene.body_template.faces) {
+                    assert!(same_winding(*a, *b), "{a:?} against {b:?}");
+                }
+                assert_eq!(s.body_target.faces, s.body_template.faces);
+            }
+        }
+        // Another topology is still refused.
+        let mut other = scene.body_target.clone();
+        other.faces.swap(0, 1);
+        assert!(matches!(rebuild(scene.body_template.clone(), other), Err(SceneError::TopologyMismatch { .. })));
     }
 }
