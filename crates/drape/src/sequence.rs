@@ -8,10 +8,10 @@ use gensim_animation::{AnimatedMesh, MorphAnimation};
 use gensim_arap::{
     ArapConfig, PreparedArap, carry_prepared, place_bindings, release_handles, run_arap_on, template_query_margin,
 };
-use gensim_mesh::{BodyQuery, Topology, TriMesh, Vec3, orient_outward, same_winding, write_obj};
+use gensim_mesh::{BodyQuery, TriMesh, Vec3, write_obj};
 use gensim_metrics::{DrapeMeter, MetricContext};
 use gensim_refine::GarmentRefiner;
-use gensim_scene::{BodyFrames, FabricLibrary, GarmentType, Scene, SceneConfig};
+use gensim_scene::{BodyFrames, BodyRepair, FabricLibrary, GarmentType, Scene, SceneConfig};
 
 use crate::drape::ms;
 use crate::{
@@ -188,18 +188,16 @@ pub fn drape_sequence(
     on_event(SequenceEvent::Planned(n));
     let mut report = SequenceReport::new(opts, bodies, input.garment.n_vertices(), input.body_template.n_vertices());
     let mut record = Record { garments: Vec::new(), bodies: Vec::new(), jitter: None };
-    // The template's faces as the scene turns them outward; every frame's body takes them.
-    let mut outward = input.body_template.faces.clone();
-    orient_outward(&input.body_template, &Topology::new(&input.body_template)).apply(&mut outward);
+    // What the template body needs (a weld, faces turned outward); every frame's body gets it.
+    let (repair, _, _) = BodyRepair::of(&input.body_template)?;
     let result = std::thread::scope(|s| {
         // Bodies are made, checked and queried ahead, on the other core.
         let (send, receive) = sync_channel::<Result<FrameBody, DrapeError>>(1);
-        let template = &input.body_template;
-        let outward = &outward;
+        let repair = &repair;
         let frames_dir = &frames_dir;
         s.spawn(move || {
             for i in 0..n {
-                let body = load_body(bodies, i, template, outward, frames_dir);
+                let body = load_body(bodies, i, repair, frames_dir);
                 let failed = body.is_err();
                 if send.send(body).is_err() || failed {
                     break;
@@ -323,7 +321,8 @@ pub fn drape_sequence(
         meshes: vec![
             AnimatedMesh {
                 name: "body".into(),
-                faces: input.body_template.faces.clone(),
+                // The frames' faces, as repaired (welded, turned out).
+                faces: repair.repaired_faces().to_vec(),
                 frames: record.bodies,
                 rgb: [0.85, 0.72, 0.62],
             },
@@ -339,7 +338,7 @@ pub fn drape_sequence(
     animation.write_glb(&out.join(ANIMATION_FILE)).map_err(|e| DrapeError::Invalid(e.to_string()))?;
     report.animation = Some(ANIMATION_FILE.into());
     if let Some(every) = opts.contact_sheet_every {
-        write_contact_sheet(input, &animation, every, opts.contact_sheet_size, &out.join(CONTACT_SHEET))?;
+        write_contact_sheet(&animation, every, opts.contact_sheet_size, &out.join(CONTACT_SHEET))?;
         report.contact_sheet = Some(CONTACT_SHEET.into());
     }
     report.finish(t0);
@@ -347,36 +346,27 @@ pub fn drape_sequence(
     Ok(report)
 }
 
-/// Reads or makes body `i`, checks it against the template (its faces as given, or wound as
-/// `outward`, the template's turned outward), gives it `outward`, builds its query, and writes
-/// it to `frames_dir` when it was generated.
+/// Reads or makes body `i`, checks it against the template and repairs it as the template
+/// (`repair`), builds its query, and writes it to `frames_dir` when it was generated.
 fn load_body(
     bodies: &dyn BodyFrames,
     i: usize,
-    template: &TriMesh,
-    outward: &[[u32; 3]],
+    repair: &BodyRepair,
     frames_dir: &Path,
 ) -> Result<FrameBody, DrapeError> {
     let t = Instant::now();
     let frame = bodies.frame_number(i);
     let at = |e: DrapeError| DrapeError::Frame { frame, message: chain(&e) };
-    let mut mesh = bodies.body(i).map_err(|e| at(e.into()))?;
-    let wound = || mesh.faces.iter().zip(outward).all(|(a, b)| same_winding(*a, *b));
-    if mesh.n_vertices() != template.n_vertices()
-        || mesh.n_faces() != template.n_faces()
-        || (mesh.faces != template.faces && !wound())
-    {
+    let raw = bodies.body(i).map_err(|e| at(e.into()))?;
+    let Some(mesh) = repair.apply(&raw).map_err(|e| at(e.into()))? else {
         return Err(at(DrapeError::Invalid(format!(
             "the body has {} vertices and {} faces, not the template's topology ({} vertices, {} faces)",
-            mesh.n_vertices(),
-            mesh.n_faces(),
-            template.n_vertices(),
-            template.n_faces()
+            raw.n_vertices(),
+            raw.n_faces(),
+            repair.n_vertices(),
+            repair.n_faces()
         ))));
-    }
-    if mesh.faces != outward {
-        mesh.faces = outward.to_vec();
-    }
+    };
     let query = BodyQuery::new(&mesh).map_err(|e| at(e.into()))?;
     query.prepare_far_queries();
     query.prepare_inside_queries();
@@ -563,13 +553,7 @@ fn finish_frame(sh: &Shared<'_>, record: &mut Record, d: Draped) -> Result<Frame
 }
 
 /// Every `every`-th frame of `animation` in a row, from the front.
-fn write_contact_sheet(
-    input: &SequenceInput<'_>,
-    animation: &MorphAnimation,
-    every: usize,
-    size: usize,
-    path: &Path,
-) -> Result<(), DrapeError> {
+fn write_contact_sheet(animation: &MorphAnimation, every: usize, size: usize, path: &Path) -> Result<(), DrapeError> {
     let every = every.max(1);
     let mesh_at = |m: &AnimatedMesh, k: usize, faces: &[[u32; 3]]| {
         let positions = m.frames[k].iter().map(|p| Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
@@ -580,8 +564,8 @@ fn write_contact_sheet(
         .step_by(every)
         .map(|k| {
             (
-                mesh_at(&animation.meshes[1], k, &input.garment.faces),
-                mesh_at(&animation.meshes[0], k, &input.body_template.faces),
+                mesh_at(&animation.meshes[1], k, &animation.meshes[1].faces),
+                mesh_at(&animation.meshes[0], k, &animation.meshes[0].faces),
             )
         })
         .collect();

@@ -1,9 +1,9 @@
 use std::path::{Path, PathBuf};
 
-use gensim_mesh::{Topology, TriMesh, orient_outward, read_obj, same_winding, write_obj};
+use gensim_mesh::{Topology, TriMesh, read_obj, write_obj};
 use serde::{Deserialize, Serialize};
 
-use crate::{Affine, Fabric, FabricLibrary, GarmentType, SceneError, SkinWeights, find_pins};
+use crate::{Affine, BodyRepair, Fabric, FabricLibrary, GarmentType, SceneError, SkinWeights, find_pins};
 
 /// `scene.toml`: what is not geometry.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -68,45 +68,27 @@ impl SceneMesh {
 pub const BODY_SKIN: &str = "body_skin.json";
 
 impl Scene {
-    /// Assembles and checks a scene from its parts.
-    /// The bodies' faces are oriented consistently and outwards ([`orient_outward`]), the
-    /// target's as the template's; a target whose faces equal the template's before that, or
-    /// wind as they do after it, is accepted.
+    /// Assembles and checks a scene from its parts. The bodies are repaired as the template
+    /// needs ([`BodyRepair`]: coincident vertices welded, faces turned outward); a target with
+    /// the template's vertices and faces, as given or repaired, is accepted.
     pub fn new(
         config: SceneConfig,
-        mut body_template: TriMesh,
-        mut body_target: TriMesh,
+        body_template: TriMesh,
+        body_target: TriMesh,
         garment: TriMesh,
         fabrics: &FabricLibrary,
         skin: Option<BodySkin>,
     ) -> Result<Self, SceneError> {
-        let mismatch = |template: &TriMesh, target: &TriMesh| SceneError::TopologyMismatch {
-            template: template.n_vertices(),
-            target: target.n_vertices(),
-            template_faces: template.n_faces(),
-            target_faces: target.n_faces(),
+        let mismatch = SceneError::TopologyMismatch {
+            template: body_template.n_vertices(),
+            target: body_target.n_vertices(),
+            template_faces: body_template.n_faces(),
+            target_faces: body_target.n_faces(),
         };
-        if body_template.n_vertices() != body_target.n_vertices() || body_template.n_faces() != body_target.n_faces() {
-            return Err(mismatch(&body_template, &body_target));
-        }
-        let topo = Topology::new(&body_template);
-        let orientation = orient_outward(&body_template, &topo);
-        if orientation.flipped == 0 {
-            if body_template.faces != body_target.faces {
-                return Err(mismatch(&body_template, &body_target));
-            }
-        } else {
-            let mut faces = body_template.faces.clone();
-            orientation.apply(&mut faces);
-            let turned = || body_target.faces.iter().zip(&faces).all(|(a, b)| same_winding(*a, *b));
-            if body_target.faces != body_template.faces && !turned() {
-                return Err(mismatch(&body_template, &body_target));
-            }
-            body_template.faces = faces.clone();
-            body_target.faces = faces;
-        }
+        let (repair, repaired, topo) = BodyRepair::of(&body_template)?;
+        let body_target = repair.apply(&body_target)?.ok_or(mismatch)?;
+        let body_template = repaired;
         check_upright_metres(&body_template)?;
-        // Orientation leaves the connectivity as it was.
         check_one_body(&body_template, &topo)?;
         check_within_reach(&body_template, &body_target, &garment)?;
         let fabric = fabrics.get(&config.fabric)?;
@@ -417,7 +399,7 @@ mod orientation_tests {
                 let s = rebuild(template.clone(), target).expect("accepted");
                 // The same faces as the scene kit's (outward) up to where each winding starts.
                 for (a, b) in s.body_template.faces.iter().zip(&scene.body_template.faces) {
-                    assert!(same_winding(*a, *b), "{a:?} against {b:?}");
+                    assert!(gensim_mesh::same_winding(*a, *b), "{a:?} against {b:?}");
                 }
                 assert_eq!(s.body_target.faces, s.body_template.faces);
             }
