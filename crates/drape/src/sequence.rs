@@ -188,8 +188,9 @@ pub fn drape_sequence(
     on_event(SequenceEvent::Planned(n));
     let mut report = SequenceReport::new(opts, bodies, input.garment.n_vertices(), input.body_template.n_vertices());
     let mut record = Record { garments: Vec::new(), bodies: Vec::new(), jitter: None };
-    // What the template body needs (a weld, faces turned outward); every frame's body gets it.
-    let (repair, _, _) = BodyRepair::of(&input.body_template)?;
+    // What the template body needs (a weld, faces turned outward); every frame's body gets it
+    // (a frame that opens a welded seam is an error naming it).
+    let (repair, _, _) = BodyRepair::of(&input.body_template, true)?;
     let result = std::thread::scope(|s| {
         // Bodies are made, checked and queried ahead, on the other core.
         let (send, receive) = sync_channel::<Result<FrameBody, DrapeError>>(1);

@@ -384,7 +384,7 @@ fn a_body_split_along_a_seam_drapes_as_the_whole_body() {
     };
     let (worst, _) = worst_and_mean_distance(&arap(&clean), &arap(&split));
     assert!(worst < 1e-6, "ARAP on the welded body is up to {worst} m from the whole body's");
-    // A seam that opens on the target is refused, naming the vertices.
+    // A seam that opens on the target is not welded: the halves read as two bodies again.
     let open = dir.join("open");
     split_bodies_at_the_middle(&clean, &open);
     let text = std::fs::read_to_string(open.join("body_target.obj")).expect("obj");
@@ -393,5 +393,5 @@ fn a_body_split_along_a_seam_drapes_as_the_whole_body() {
     let coords: Vec<f64> = lines[last_vertex][2..].split_whitespace().map(|t| t.parse().expect("number")).collect();
     lines[last_vertex] = format!("v {} {} {}", coords[0], coords[1], coords[2] + 0.01);
     std::fs::write(open.join("body_target.obj"), lines.join("\n") + "\n").expect("write"); // the last copy 1 cm off
-    fails_with(&gensim(&["drape", "--scene", s(&open), "-o", s(&dir.join("x.obj"))]), "a seam that opens");
+    fails_with(&gensim(&["drape", "--scene", s(&open), "-o", s(&dir.join("x.obj"))]), "2 separate bodies");
 }

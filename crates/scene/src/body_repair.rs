@@ -28,10 +28,12 @@ pub struct BodyRepair {
 }
 
 impl BodyRepair {
-    /// The repair of `template`, the template body repaired, and its topology.
-    pub fn of(template: &TriMesh) -> Result<(Self, TriMesh, Topology), SceneError> {
+    /// The repair of `template` (with `weld`, coincident vertices welded), the template body
+    /// repaired, and its topology.
+    pub fn of(template: &TriMesh, weld: bool) -> Result<(Self, TriMesh, Topology), SceneError> {
         let n = template.n_vertices();
-        let (weld, kept) = coincident_vertices(&template.positions);
+        let (weld, kept) =
+            if weld { coincident_vertices(&template.positions) } else { (None, (0..n as u32).collect()) };
         let (faces, kept_faces): (Vec<[u32; 3]>, Vec<u32>) = match &weld {
             None => (template.faces.clone(), (0..template.n_faces() as u32).collect()),
             Some(map) => template
@@ -159,7 +161,7 @@ mod tests {
     #[test]
     fn a_split_seam_is_welded_and_the_target_follows() {
         let template = split_octahedron();
-        let (repair, welded, topo) = BodyRepair::of(&template).expect("repairs");
+        let (repair, welded, topo) = BodyRepair::of(&template, true).expect("repairs");
         assert!(!repair.is_identity());
         assert_eq!((welded.n_vertices(), welded.n_faces()), (6, 8));
         assert_eq!(gensim_mesh::connected_components(6, &topo).1, 1, "one piece after the weld");
@@ -188,7 +190,7 @@ mod tests {
         m.positions[7].x += 1e-3;
         m.positions[8].x += 1e-3;
         m.positions[9].x += 1e-3;
-        let (repair, same, _) = BodyRepair::of(&m).expect("repairs");
+        let (repair, same, _) = BodyRepair::of(&m, true).expect("repairs");
         assert!(repair.is_identity());
         assert_eq!(same, m);
         assert_eq!(repair.apply(&m).expect("ok").expect("same"), m);

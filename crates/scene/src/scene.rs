@@ -69,8 +69,9 @@ pub const BODY_SKIN: &str = "body_skin.json";
 
 impl Scene {
     /// Assembles and checks a scene from its parts. The bodies are repaired as the template
-    /// needs ([`BodyRepair`]: coincident vertices welded, faces turned outward); a target with
-    /// the template's vertices and faces, as given or repaired, is accepted.
+    /// needs ([`BodyRepair`]: coincident vertices welded where the target keeps them together,
+    /// faces turned outward); a target with the template's vertices and faces, as given or
+    /// repaired, is accepted.
     pub fn new(
         config: SceneConfig,
         body_template: TriMesh,
@@ -85,8 +86,16 @@ impl Scene {
             template_faces: body_template.n_faces(),
             target_faces: body_target.n_faces(),
         };
-        let (repair, repaired, topo) = BodyRepair::of(&body_template)?;
-        let body_target = repair.apply(&body_target)?.ok_or(mismatch)?;
+        // A weld the target does not keep (a seam that opens in its pose) is left out.
+        let (repair, repaired, topo) = BodyRepair::of(&body_template, true)?;
+        let (repaired, topo, body_target) = match repair.apply(&body_target) {
+            Ok(target) => (repaired, topo, target),
+            Err(_) => {
+                let (repair, repaired, topo) = BodyRepair::of(&body_template, false)?;
+                (repaired, topo, repair.apply(&body_target)?)
+            }
+        };
+        let body_target = body_target.ok_or(mismatch)?;
         let body_template = repaired;
         check_upright_metres(&body_template)?;
         check_one_body(&body_template, &topo)?;
