@@ -146,6 +146,19 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
             })
         }),
     ));
+    let fab = fabrics.clone();
+    cases.push((
+        "body wound inside out".into(),
+        drape(0.5, 1.5),
+        Box::new(move || {
+            // Every body face reversed, as an export with inward normals has them.
+            let s = scene(GarmentType::SkirtShort, n, &Pose::library("sit")?, "denim", &fab, |_| {})?;
+            let inverted =
+                |m: &TriMesh| TriMesh { faces: m.faces.iter().map(|f| [f[0], f[2], f[1]]).collect(), ..m.clone() };
+            let (template, target) = (inverted(&s.body_template), inverted(&s.body_target));
+            Ok(Scene::new(s.config.clone(), template, target, s.garment.clone(), &fab, None)?)
+        }),
+    ));
     if !quick {
         let fab = fabrics.clone();
         cases.push((
