@@ -121,8 +121,11 @@ def write_markdown(path: Path, rows: list[dict], names: list[str], drape_args: s
         "rest state; chamfer: symmetric mean vertex-to-surface distance; inside: vertices inside the body by",
         "winding number; strain: mean |stretch| of the free edges; hem: mean height of the free",
         "boundary minus the simulator's. Times on this project's 2-core CPU machine (gensim: the whole",
-        "`gensim drape` run; the simulator: its wall time). Reproduce: `tools/reference/build_set.sh`,",
-        "then `python tools/reference/report.py`.",
+        *(["`gensim drape` run; the simulator: its wall time). Reproduce: `tools/reference/build_set.sh`,",
+           "then `python tools/reference/report.py`."] if scenes == "scenes.txt" else
+          ["`gensim drape` run; the simulator: its wall time). Reproduce:",
+           f"`GENSIM_REFERENCE_SCENES=tools/reference/{scenes} GENSIM_REFERENCE_DIR=DIR tools/reference/build_set.sh`,",
+           f"then `python tools/reference/report.py --scenes tools/reference/{scenes} --set DIR --out OUT`."]),
         "",
         "| stages | mean error mm | mean chamfer mm | worst inside % | mean free-edge strain | median ms |",
         "|---|---:|---:|---:|---:|---:|",
