@@ -1,4 +1,4 @@
-use crate::{Topology, TriMesh, Vec3};
+use crate::{Topology, TriMesh};
 
 /// Which faces of a mesh [`orient_outward`] turns over, and what it found.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -41,32 +41,44 @@ const SHEET_VOLUME_SHARE: f64 = 0.05;
 /// body its outside.
 pub fn orient_outward(mesh: &TriMesh, topo: &Topology) -> Reorientation {
     let nf = mesh.n_faces();
-    // Whether face f runs through edge e from its smaller end to its larger one.
-    let forward = |f: usize, e: usize| {
-        let k = (0..3).find(|&k| topo.face_edges[f][k] as usize == e).unwrap_or(0);
-        mesh.faces[f][(k + 1) % 3] == topo.edges[e][0]
-    };
+    // Per edge with two faces: whether both run through it the same way (then one of them is
+    // to be turned relative to the other). One pass over the faces' corners.
+    let mut seen_forward: Vec<Option<bool>> = vec![None; topo.edges.len()];
+    let mut same = vec![false; topo.edges.len()];
+    for (f, edges) in topo.face_edges.iter().enumerate() {
+        for (k, &e) in edges.iter().enumerate() {
+            let e = e as usize;
+            let forward = mesh.faces[f][(k + 1) % 3] == topo.edges[e][0];
+            match seen_forward[e] {
+                None => seen_forward[e] = Some(forward),
+                Some(first) => same[e] = first == forward,
+            }
+        }
+    }
     let mut flip = vec![false; nf];
-    let mut piece = vec![u32::MAX; nf];
-    let mut pieces: Vec<Vec<u32>> = Vec::new();
+    let mut piece = vec![false; nf];
     let mut conflicts = 0;
+    let mut stack = Vec::new();
     for seed in 0..nf {
-        if piece[seed] != u32::MAX {
+        if piece[seed] {
             continue;
         }
-        let id = pieces.len() as u32;
-        piece[seed] = id;
+        piece[seed] = true;
         let mut members = vec![seed as u32];
-        let mut stack = vec![seed];
+        let mut closed = true;
+        stack.push(seed);
         while let Some(f) = stack.pop() {
             for &e in &topo.face_edges[f] {
                 let e = e as usize;
-                let [a, b] = topo.edge_faces[e][..] else { continue };
+                let [a, b] = topo.edge_faces[e][..] else {
+                    closed = false;
+                    continue;
+                };
                 let g = if a as usize == f { b } else { a } as usize;
                 // Consistent neighbours run through their edge in opposite directions.
-                let want = flip[f] ^ (forward(f, e) == forward(g, e));
-                if piece[g] == u32::MAX {
-                    piece[g] = id;
+                let want = flip[f] ^ same[e];
+                if !piece[g] {
+                    piece[g] = true;
                     flip[g] = want;
                     members.push(g as u32);
                     stack.push(g);
@@ -75,32 +87,19 @@ pub fn orient_outward(mesh: &TriMesh, topo: &Topology) -> Reorientation {
                 }
             }
         }
-        pieces.push(members);
-    }
-    for members in &pieces {
-        let corners = |f: u32| {
+        // Volume enclosed (about the piece's first corner) and bounding box, in one pass.
+        let origin = mesh.positions[mesh.faces[seed][0] as usize];
+        let (mut volume, mut lo, mut hi) = (0.0, origin, origin);
+        for &f in &members {
             let t = mesh.faces[f as usize].map(|v| mesh.positions[v as usize]);
-            if flip[f as usize] { [t[0], t[2], t[1]] } else { t }
-        };
-        let n = members.len() as f64;
-        let centre = members.iter().map(|&f| corners(f).iter().sum::<Vec3>() / 3.0).sum::<Vec3>() / n;
-        let volume: f64 = members
-            .iter()
-            .map(|&f| {
-                let [p, q, r] = corners(f).map(|c| c - centre);
-                p.dot(&q.cross(&r)) / 6.0
-            })
-            .sum();
-        let (lo, hi) = members
-            .iter()
-            .flat_map(|&f| corners(f))
-            .fold((Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| {
-                (lo.inf(&p), hi.sup(&p))
-            });
+            let [p, q, r] = if flip[f as usize] { [t[0], t[2], t[1]] } else { t }.map(|c| c - origin);
+            volume += p.dot(&q.cross(&r)) / 6.0;
+            for c in t {
+                lo = lo.inf(&c);
+                hi = hi.sup(&c);
+            }
+        }
         let extent = hi - lo;
-        let closed = members
-            .iter()
-            .all(|&f| topo.face_edges[f as usize].iter().all(|&e| topo.edge_faces[e as usize].len() == 2));
         let inverted = if closed || volume.abs() >= SHEET_VOLUME_SHARE * extent.x * extent.y * extent.z {
             volume < 0.0
         } else {
@@ -108,7 +107,7 @@ pub fn orient_outward(mesh: &TriMesh, topo: &Topology) -> Reorientation {
             2 * members.iter().filter(|&&f| flip[f as usize]).count() > members.len()
         };
         if inverted {
-            for &f in members {
+            for &f in &members {
                 flip[f as usize] = !flip[f as usize];
             }
         }
@@ -120,7 +119,7 @@ pub fn orient_outward(mesh: &TriMesh, topo: &Topology) -> Reorientation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::manifold_report;
+    use crate::{Vec3, manifold_report};
 
     /// A closed octahedron of radius r at `centre`, outward.
     fn octahedron(r: f64, centre: Vec3) -> TriMesh {

@@ -19,9 +19,9 @@ pub struct BodyRepair {
     faces: Vec<[u32; 3]>,
     /// Per vertex as given: its vertex after the weld (`None`: no weld).
     weld: Option<Vec<u32>>,
-    /// Per welded vertex: the first vertex as given that it stands for.
+    /// With a weld, per welded vertex: the first vertex as given that it stands for.
     kept: Vec<u32>,
-    /// Per face after the repair: its face as given.
+    /// With a weld, per face after the repair: its face as given.
     kept_faces: Vec<u32>,
     /// The faces after the repair.
     repaired: Vec<[u32; 3]>,
@@ -29,21 +29,28 @@ pub struct BodyRepair {
 
 impl BodyRepair {
     /// The repair of `template` (with `weld`, coincident vertices welded), the template body
-    /// repaired, and its topology.
-    pub fn of(template: &TriMesh, weld: bool) -> Result<(Self, TriMesh, Topology), SceneError> {
+    /// repaired (`None`: it needed nothing), and the repaired body's topology.
+    pub fn of(template: &TriMesh, weld: bool) -> Result<(Self, Option<TriMesh>, Topology), SceneError> {
         let n = template.n_vertices();
-        let (weld, kept) =
-            if weld { coincident_vertices(&template.positions) } else { (None, (0..n as u32).collect()) };
-        let (faces, kept_faces): (Vec<[u32; 3]>, Vec<u32>) = match &weld {
-            None => (template.faces.clone(), (0..template.n_faces() as u32).collect()),
-            Some(map) => template
-                .faces
-                .iter()
-                .enumerate()
-                .map(|(f, t)| (t.map(|v| map[v as usize]), f as u32))
-                .filter(|(t, _)| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
-                .unzip(),
+        let (weld, kept) = if weld { coincident_vertices(&template.positions) } else { (None, Vec::new()) };
+        let Some(map) = &weld else {
+            // Nothing welded: the template itself, perhaps with faces turned.
+            let topo = Topology::new(template);
+            let turn = orient_outward(template, &topo);
+            let mut repaired = template.faces.clone();
+            turn.apply(&mut repaired);
+            let mesh = (turn.flipped > 0).then(|| TriMesh { faces: repaired.clone(), ..template.clone() });
+            let kept_faces = Vec::new();
+            let repair = Self { n_vertices: n, faces: template.faces.clone(), weld: None, kept, kept_faces, repaired };
+            return Ok((repair, mesh, topo));
         };
+        let (faces, kept_faces): (Vec<[u32; 3]>, Vec<u32>) = template
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(f, t)| (t.map(|v| map[v as usize]), f as u32))
+            .filter(|(t, _)| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .unzip();
         let positions: Vec<Vec3> = kept.iter().map(|&v| template.positions[v as usize]).collect();
         let mut mesh = TriMesh { positions, faces, uvs: template.uvs.clone(), uv_faces: Vec::new() };
         if !template.uv_faces.is_empty() {
@@ -54,7 +61,7 @@ impl BodyRepair {
         orient_outward(&mesh, &topo).apply(&mut mesh.faces);
         let repair =
             Self { n_vertices: n, faces: template.faces.clone(), weld, kept, kept_faces, repaired: mesh.faces.clone() };
-        Ok((repair, mesh, topo))
+        Ok((repair, Some(mesh), topo))
     }
 
     /// The template's vertex and face counts, as given.
@@ -86,7 +93,8 @@ impl BodyRepair {
         let as_given = body.n_vertices() == self.n_vertices && body.faces == self.faces;
         if !as_given {
             // Already repaired (the same vertex count after the weld, faces wound alike).
-            return Ok((body.n_vertices() == self.kept.len() && wound(&body.faces))
+            let n = if self.weld.is_some() { self.kept.len() } else { self.n_vertices };
+            return Ok((body.n_vertices() == n && wound(&body.faces))
                 .then(|| TriMesh { faces: self.repaired.clone(), ..body.clone() }));
         }
         if self.is_identity() {
@@ -108,8 +116,8 @@ impl BodyRepair {
                 self.kept.iter().map(|&v| body.positions[v as usize]).collect()
             }
         };
-        let uv_faces = if body.uv_faces.is_empty() {
-            Vec::new()
+        let uv_faces = if body.uv_faces.is_empty() || self.weld.is_none() {
+            body.uv_faces.clone()
         } else {
             self.kept_faces.iter().map(|&f| body.uv_faces[f as usize]).collect()
         };
@@ -162,6 +170,7 @@ mod tests {
     fn a_split_seam_is_welded_and_the_target_follows() {
         let template = split_octahedron();
         let (repair, welded, topo) = BodyRepair::of(&template, true).expect("repairs");
+        let welded = welded.expect("welded");
         assert!(!repair.is_identity());
         assert_eq!((welded.n_vertices(), welded.n_faces()), (6, 8));
         assert_eq!(gensim_mesh::connected_components(6, &topo).1, 1, "one piece after the weld");
@@ -192,7 +201,7 @@ mod tests {
         m.positions[9].x += 1e-3;
         let (repair, same, _) = BodyRepair::of(&m, true).expect("repairs");
         assert!(repair.is_identity());
-        assert_eq!(same, m);
+        assert!(same.is_none(), "nothing to repair");
         assert_eq!(repair.apply(&m).expect("ok").expect("same"), m);
     }
 }

@@ -96,7 +96,7 @@ impl Scene {
             }
         };
         let body_target = body_target.ok_or(mismatch)?;
-        let body_template = repaired;
+        let body_template = repaired.unwrap_or(body_template);
         check_upright_metres(&body_template)?;
         check_one_body(&body_template, &topo)?;
         check_within_reach(&body_template, &body_target, &garment)?;
