@@ -83,6 +83,7 @@ pub fn drape(
         metrics,
         arap_step_energies: result.arap_step_energies,
         pen_guard: result.pen_guard,
+        body_repair: scene.body_repair,
     };
     Ok((report, draped))
 }

@@ -1,6 +1,7 @@
 use std::collections::BTreeMap;
 
 use gensim_metrics::DrapeMetrics;
+use gensim_scene::BodyRepairReport;
 use serde::Serialize;
 
 use crate::PenGuardReport;
@@ -20,6 +21,9 @@ pub struct DrapeReport {
     /// What the PEN guard kept of the network's correction (absent without the network or guard).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pen_guard: Option<PenGuardReport>,
+    /// What the bodies' repair changed (absent when nothing: welded seams, turned faces).
+    #[serde(skip_serializing_if = "BodyRepairReport::is_none")]
+    pub body_repair: BodyRepairReport,
 }
 
 impl DrapeReport {

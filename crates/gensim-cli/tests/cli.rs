@@ -311,14 +311,18 @@ fn a_body_with_inverted_faces_drapes_as_the_body_facing_out() {
         let args = ["drape", "--scene", scene.to_str().expect("utf-8"), "--stages", stages, "--json", "-o"];
         let report: serde_json::Value =
             serde_json::from_str(&ok(&gensim(&[&args[..], &[out.to_str().expect("utf-8")]].concat()))).expect("json");
-        (obj_positions(&out), report["metrics"]["collision_pct"].as_f64().expect("collision"))
+        (obj_positions(&out), report["metrics"]["collision_pct"].as_f64().expect("collision"), report)
     };
     // ARAP with body contact: taken inside out, its contacts held the cloth inside the body,
     // centimetres from where it hangs on the body facing out.
-    let ((a, _), (b, _)) = (drape(&clean, "arap"), drape(&inverted, "arap"));
+    let ((a, _, clean_report), (b, _, inverted_report)) = (drape(&clean, "arap"), drape(&inverted, "arap"));
+    // The report says what was repaired, and only when something was.
+    assert!(clean_report.get("body_repair").is_none(), "{clean_report}");
+    let turned = inverted_report["body_repair"]["turned_faces"].as_u64().expect("turned faces");
+    assert!(turned > 1000 && inverted_report["body_repair"]["welded_vertices"] == 0, "{inverted_report}");
     let (worst, _) = worst_and_mean_distance(&a, &b);
     assert!(worst < 2e-3, "ARAP on the inverted body is up to {worst} m from the clean one's");
-    let ((_, clean_inside), (_, inverted_inside)) =
+    let ((_, clean_inside, _), (_, inverted_inside, _)) =
         (drape(&clean, "arap+pen+refine"), drape(&inverted, "arap+pen+refine"));
     assert!(inverted_inside <= clean_inside + 0.5, "{inverted_inside} % inside against {clean_inside} %");
 }

@@ -7,6 +7,22 @@ use crate::SceneError;
 /// welded there (a seam split in the file, skinned alike).
 pub const WELD_TOLERANCE_M: f64 = 1e-4;
 
+/// What [`BodyRepair`] changed in a scene's bodies (both zero for the scene kit's).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct BodyRepairReport {
+    /// Vertices merged into another at the same place.
+    pub welded_vertices: usize,
+    /// Faces whose winding was reversed.
+    pub turned_faces: usize,
+}
+
+impl BodyRepairReport {
+    /// Nothing was changed.
+    pub fn is_none(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// What a body needs before the body queries can trust it, found on the template body and
 /// applied to every body of its topology (the target, a sequence's frames): vertices at exactly
 /// the same place welded into one (files written with their seams split, whose pieces would
@@ -25,6 +41,7 @@ pub struct BodyRepair {
     kept_faces: Vec<u32>,
     /// The faces after the repair.
     repaired: Vec<[u32; 3]>,
+    turned_faces: usize,
 }
 
 impl BodyRepair {
@@ -41,7 +58,9 @@ impl BodyRepair {
             turn.apply(&mut repaired);
             let mesh = (turn.flipped > 0).then(|| TriMesh { faces: repaired.clone(), ..template.clone() });
             let kept_faces = Vec::new();
-            let repair = Self { n_vertices: n, faces: template.faces.clone(), weld: None, kept, kept_faces, repaired };
+            let turned_faces = turn.flipped;
+            let faces = template.faces.clone();
+            let repair = Self { n_vertices: n, faces, weld: None, kept, kept_faces, repaired, turned_faces };
             return Ok((repair, mesh, topo));
         };
         let (faces, kept_faces): (Vec<[u32; 3]>, Vec<u32>) = template
@@ -58,9 +77,10 @@ impl BodyRepair {
         }
         mesh.validate()?;
         let topo = Topology::new(&mesh);
-        orient_outward(&mesh, &topo).apply(&mut mesh.faces);
-        let repair =
-            Self { n_vertices: n, faces: template.faces.clone(), weld, kept, kept_faces, repaired: mesh.faces.clone() };
+        let turn = orient_outward(&mesh, &topo);
+        turn.apply(&mut mesh.faces);
+        let (faces, repaired, turned_faces) = (template.faces.clone(), mesh.faces.clone(), turn.flipped);
+        let repair = Self { n_vertices: n, faces, weld, kept, kept_faces, repaired, turned_faces };
         Ok((repair, Some(mesh), topo))
     }
 
@@ -76,6 +96,12 @@ impl BodyRepair {
     /// The faces of every repaired body.
     pub fn repaired_faces(&self) -> &[[u32; 3]] {
         &self.repaired
+    }
+
+    /// What the repair changes.
+    pub fn report(&self) -> BodyRepairReport {
+        let welded_vertices = if self.weld.is_some() { self.n_vertices - self.kept.len() } else { 0 };
+        BodyRepairReport { welded_vertices, turned_faces: self.turned_faces }
     }
 
     /// Whether the template needed nothing.
@@ -172,6 +198,7 @@ mod tests {
         let (repair, welded, topo) = BodyRepair::of(&template, true).expect("repairs");
         let welded = welded.expect("welded");
         assert!(!repair.is_identity());
+        assert_eq!(repair.report(), BodyRepairReport { welded_vertices: 4, turned_faces: 0 });
         assert_eq!((welded.n_vertices(), welded.n_faces()), (6, 8));
         assert_eq!(gensim_mesh::connected_components(6, &topo).1, 1, "one piece after the weld");
         // A target in another place, its seam closed to within rounding.
@@ -200,7 +227,7 @@ mod tests {
         m.positions[8].x += 1e-3;
         m.positions[9].x += 1e-3;
         let (repair, same, _) = BodyRepair::of(&m, true).expect("repairs");
-        assert!(repair.is_identity());
+        assert!(repair.is_identity() && repair.report().is_none());
         assert!(same.is_none(), "nothing to repair");
         assert_eq!(repair.apply(&m).expect("ok").expect("same"), m);
     }

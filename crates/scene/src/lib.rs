@@ -22,7 +22,7 @@ mod surface_relax;
 pub use body_description::{PoseDescription, ShapeDescription, parse_pose, parse_shape};
 pub use body_field::{BodyField, BodyPart, Chain, PartKind, girth_factors};
 pub use body_frames::BodyFrames;
-pub use body_repair::{BodyRepair, WELD_TOLERANCE_M};
+pub use body_repair::{BodyRepair, BodyRepairReport, WELD_TOLERANCE_M};
 pub use body_shape::BodyShape;
 pub use error::SceneError;
 pub use mannequin::Mannequin;

@@ -3,7 +3,9 @@ use std::path::{Path, PathBuf};
 use gensim_mesh::{Topology, TriMesh, read_obj, write_obj};
 use serde::{Deserialize, Serialize};
 
-use crate::{Affine, BodyRepair, Fabric, FabricLibrary, GarmentType, SceneError, SkinWeights, find_pins};
+use crate::{
+    Affine, BodyRepair, BodyRepairReport, Fabric, FabricLibrary, GarmentType, SceneError, SkinWeights, find_pins,
+};
 
 /// `scene.toml`: what is not geometry.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,6 +42,8 @@ pub struct Scene {
     /// Resolved pins (from the config or found from the garment type).
     pub pins: Vec<u32>,
     pub skin: Option<BodySkin>,
+    /// What the bodies' repair changed ([`BodyRepair`]).
+    pub body_repair: BodyRepairReport,
 }
 
 pub const BODY_TEMPLATE: &str = "body_template.obj";
@@ -88,11 +92,11 @@ impl Scene {
         };
         // A weld the target does not keep (a seam that opens in its pose) is left out.
         let (repair, repaired, topo) = BodyRepair::of(&body_template, true)?;
-        let (repaired, topo, body_target) = match repair.apply(&body_target) {
-            Ok(target) => (repaired, topo, target),
+        let (repaired, topo, body_target, body_repair) = match repair.apply(&body_target) {
+            Ok(target) => (repaired, topo, target, repair.report()),
             Err(_) => {
                 let (repair, repaired, topo) = BodyRepair::of(&body_template, false)?;
-                (repaired, topo, repair.apply(&body_target)?)
+                (repaired, topo, repair.apply(&body_target)?, repair.report())
             }
         };
         let body_target = body_target.ok_or(mismatch)?;
@@ -119,7 +123,7 @@ impl Scene {
         {
             return Err(SceneError::Invalid("body_skin.json does not match the template body".into()));
         }
-        Ok(Self { config, body_template, body_target, garment, fabric, pins, skin })
+        Ok(Self { config, body_template, body_target, garment, fabric, pins, skin, body_repair })
     }
 
     /// Reads a scene folder.
@@ -406,6 +410,7 @@ mod orientation_tests {
             // The target with the faces as given, or as already turned.
             for target in [target, scene.body_target.clone()] {
                 let s = rebuild(template.clone(), target).expect("accepted");
+                assert!(s.body_repair.turned_faces > 0 && s.body_repair.welded_vertices == 0);
                 // The same faces as the scene kit's (outward) up to where each winding starts.
                 for (a, b) in s.body_template.faces.iter().zip(&scene.body_template.faces) {
                     assert!(gensim_mesh::same_winding(*a, *b), "{a:?} against {b:?}");
