@@ -27,10 +27,20 @@ pub struct DrapeReport {
 }
 
 impl DrapeReport {
-    /// One line for a person: stages, size, time, edge error and vertices inside the body.
+    /// One line for a person: stages, size, time, edge error and vertices inside the body, and
+    /// what the bodies' repair changed when it changed something.
     pub fn summary(&self) -> String {
+        let repair = &self.body_repair;
+        let repaired = if repair.is_none() {
+            String::new()
+        } else {
+            format!(
+                "; body repaired: {} vertices welded, {} faces turned outward",
+                repair.welded_vertices, repair.turned_faces
+            )
+        };
         format!(
-            "{}: {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, {:.2}% inside the body",
+            "{}: {} vertices, {} handles, {:.1} ms; edge error {:.2} mm, {:.2}% inside the body{repaired}",
             self.stages,
             self.n_vertices,
             self.n_handles,
