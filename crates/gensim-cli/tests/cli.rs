@@ -4,7 +4,7 @@ use std::path::Path;
 use std::process::Output;
 
 mod common;
-use common::{Scratch, gensim, obj_positions, ok, worst_and_mean_distance, write_inverted_obj};
+use common::{Scratch, gensim, obj_positions, ok, worst_and_mean_distance, write_inverted_obj, write_split_objs};
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
@@ -327,50 +327,15 @@ fn a_body_with_inverted_faces_drapes_as_the_body_facing_out() {
     assert!(inverted_inside <= clean_inside + 0.5, "{inverted_inside} % inside against {clean_inside} %");
 }
 
-/// The scene folder `from` copied to `to` with its bodies cut in two at x = 0: the faces on the
-/// +x side get their own copies of the vertices they share with the others (as files written
-/// with a seam split are), the target's as the template's.
+/// The scene folder `from` copied to `to` with its bodies cut in two at x = 0
+/// ([`write_split_objs`]).
 fn split_bodies_at_the_middle(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).expect("dir");
     for f in ["garment_template.obj", "scene.toml"] {
         std::fs::copy(from.join(f), to.join(f)).expect("copy");
     }
-    let faces = |text: &str| -> Vec<[usize; 3]> {
-        text.lines()
-            .filter_map(|l| l.strip_prefix("f "))
-            .map(|l| {
-                let v: Vec<usize> =
-                    l.split_whitespace().map(|t| t.split('/').next().expect("index").parse().expect("index")).collect();
-                [v[0] - 1, v[1] - 1, v[2] - 1]
-            })
-            .collect()
-    };
-    let template_text = std::fs::read_to_string(from.join("body_template.obj")).expect("obj");
-    let template = obj_positions(&from.join("body_template.obj"));
-    let tris = faces(&template_text);
-    let plus: Vec<bool> = tris.iter().map(|t| t.iter().map(|&v| template[v][0]).sum::<f64>() > 0.0).collect();
-    let (mut on_plus, mut on_minus) = (vec![false; template.len()], vec![false; template.len()]);
-    for (t, &p) in tris.iter().zip(&plus) {
-        for &v in t {
-            if p { on_plus[v] = true } else { on_minus[v] = true }
-        }
-    }
-    let shared: Vec<usize> = (0..template.len()).filter(|&v| on_plus[v] && on_minus[v]).collect();
-    assert!(shared.len() > 20, "the cut crosses the body");
-    let copy_of: std::collections::HashMap<usize, usize> =
-        shared.iter().enumerate().map(|(k, &v)| (v, template.len() + k)).collect();
-    for name in ["body_template.obj", "body_target.obj"] {
-        let positions = obj_positions(&from.join(name));
-        let mut out = String::new();
-        for p in positions.iter().chain(shared.iter().map(|&v| &positions[v])) {
-            out += &format!("v {} {} {}\n", p[0], p[1], p[2]);
-        }
-        for (t, &p) in tris.iter().zip(&plus) {
-            let t = t.map(|v| if p { copy_of.get(&v).copied().unwrap_or(v) } else { v } + 1);
-            out += &format!("f {} {} {}\n", t[0], t[1], t[2]);
-        }
-        std::fs::write(to.join(name), out).expect("write");
-    }
+    let pair = |name: &str| (from.join(name), to.join(name));
+    write_split_objs(&[pair("body_template.obj"), pair("body_target.obj")]);
 }
 
 #[test]

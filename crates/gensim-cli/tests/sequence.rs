@@ -11,7 +11,9 @@ use std::process::Command;
 use serde_json::Value;
 
 mod common;
-use common::{Scratch, failed, gensim, obj_positions, ok, worst_and_mean_distance, write_inverted_obj};
+use common::{
+    Scratch, failed, gensim, obj_positions, ok, worst_and_mean_distance, write_inverted_obj, write_split_objs,
+};
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
@@ -357,4 +359,32 @@ fn bodies_with_inverted_faces_drape_as_the_bodies_facing_out() {
         assert!(mean < 3e-3 && worst < 3e-2, "frame {k}: {mean} m on average, {worst} m at worst");
         assert!(report["frames"][k]["metrics"]["collision_pct"].as_f64().expect("metric") < 0.5);
     }
+}
+
+#[test]
+fn bodies_split_along_a_seam_drape_and_animate_as_the_whole_bodies() {
+    let dir = scratch("split");
+    let (template, garment, bodies) = own_bodies(&dir, 3);
+    let split = dir.join("split");
+    std::fs::create_dir_all(&split).expect("dir");
+    let split_template = dir.join("template-split.obj");
+    let mut pairs = vec![(template.clone(), split_template.clone())];
+    pairs.extend((0..3).map(|k| {
+        let name = format!("pose_{k:02}.obj");
+        (bodies.join(&name), split.join(&name))
+    }));
+    write_split_objs(&pairs);
+    let (whole_out, split_out) = (dir.join("whole-out"), dir.join("split-out"));
+    for (t, b, out) in [(&template, &bodies, &whole_out), (&split_template, &split, &split_out)] {
+        ok(&gensim(&sequence_args(t, &garment, &format!("{}/*.obj", s(b)), out)));
+    }
+    for k in 0..3 {
+        let f = format!("frames/garment_{k:04}.obj");
+        let (worst, _) =
+            worst_and_mean_distance(&obj_positions(&whole_out.join(&f)), &obj_positions(&split_out.join(&f)));
+        assert!(worst < 1e-6, "frame {k}: {worst} m from the whole bodies' drape");
+    }
+    // The animation's body is the welded one: its faces index its own vertices.
+    let (whole, welded) = (glb_json(&whole_out.join("animation.glb")), glb_json(&split_out.join("animation.glb")));
+    assert_eq!(whole["accessors"], welded["accessors"], "the same animation, accessor for accessor");
 }

@@ -97,3 +97,45 @@ pub fn worst_and_mean_distance(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, f64) {
     let d: Vec<f64> = a.iter().zip(b).map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt()).collect();
     (d.iter().copied().fold(0.0, f64::max), d.iter().sum::<f64>() / d.len().max(1) as f64)
 }
+
+/// Copies OBJ files of one topology (`(from, to)` pairs) with the mesh cut in two at x = 0 on
+/// the first: the faces on its +x side get their own copies of the vertices they share with the
+/// others (as files written with a seam split are), in every file alike.
+pub fn write_split_objs(pairs: &[(std::path::PathBuf, std::path::PathBuf)]) {
+    let faces = |text: &str| -> Vec<[usize; 3]> {
+        text.lines()
+            .filter_map(|l| l.strip_prefix("f "))
+            .map(|l| {
+                let v: Vec<usize> =
+                    l.split_whitespace().map(|t| t.split('/').next().expect("index").parse().expect("index")).collect();
+                [v[0] - 1, v[1] - 1, v[2] - 1]
+            })
+            .collect()
+    };
+    let first = &pairs[0].0;
+    let decider = obj_positions(first);
+    let tris = faces(&std::fs::read_to_string(first).expect("obj"));
+    let plus: Vec<bool> = tris.iter().map(|t| t.iter().map(|&v| decider[v][0]).sum::<f64>() > 0.0).collect();
+    let (mut on_plus, mut on_minus) = (vec![false; decider.len()], vec![false; decider.len()]);
+    for (t, &p) in tris.iter().zip(&plus) {
+        for &v in t {
+            if p { on_plus[v] = true } else { on_minus[v] = true }
+        }
+    }
+    let shared: Vec<usize> = (0..decider.len()).filter(|&v| on_plus[v] && on_minus[v]).collect();
+    assert!(shared.len() > 20, "the cut crosses the mesh");
+    let copy_of: std::collections::HashMap<usize, usize> =
+        shared.iter().enumerate().map(|(k, &v)| (v, decider.len() + k)).collect();
+    for (from, to) in pairs {
+        let positions = obj_positions(from);
+        let mut out = String::new();
+        for p in positions.iter().chain(shared.iter().map(|&v| &positions[v])) {
+            out += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+        }
+        for (t, &p) in tris.iter().zip(&plus) {
+            let t = t.map(|v| if p { copy_of.get(&v).copied().unwrap_or(v) } else { v } + 1);
+            out += &format!("f {} {} {}\n", t[0], t[1], t[2]);
+        }
+        std::fs::write(to, out).expect("write");
+    }
+}
