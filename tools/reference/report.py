@@ -24,13 +24,14 @@ from sceneio import REPO, read_obj, read_scene  # noqa: E402
 ROWS = [
     ("arap", "arap", ["--stages", "arap"]),
     ("arap+pen", "arap+pen", ["--stages", "arap+pen"]),
-    ("arap+pen+refine", "default drape", ["--stages", "arap+pen+refine"]),
-    ("arap+pen+refine K=150", "default, K = 150", ["--stages", "arap+pen+refine", "--refine-iters", "150"]),
+    ("arap+refine", "default drape (arap+refine)", ["--stages", "arap+refine"]),
+    ("arap+pen+refine", "arap+pen+refine, the default K", ["--stages", "arap+pen+refine"]),
+    ("arap+refine K=150", "default, K = 150", ["--stages", "arap+refine", "--refine-iters", "150"]),
 ]
 STAGES = [key for key, _, _ in ROWS]
 LABEL = {key: label for key, label, _ in ROWS}
 ARGS = {key: args for key, _, args in ROWS}
-DEFAULT = "arap+pen+refine"
+DEFAULT = "arap+refine"
 
 
 def scene_names(set_dir: Path, scenes: Path) -> list[str]:
@@ -41,6 +42,22 @@ def scene_names(set_dir: Path, scenes: Path) -> list[str]:
             if (set_dir / name / "settle.json").is_file():
                 names.append(name)
     return names
+
+
+def network_args(args: list[str], has_pen: bool) -> list[str]:
+    """`args` for a drape with the network; without it, less `--checkpoint M` (gensim refuses a
+    model it would not use)."""
+    if has_pen:
+        return args
+    out, skip = [], False
+    for arg in args:
+        if skip:
+            skip = False
+        elif arg == "--checkpoint":
+            skip = True
+        else:
+            out.append(arg)
+    return out
 
 
 def run(cmd: list[str]) -> str:
@@ -84,7 +101,7 @@ def main() -> None:
             for stages in run_stages:
                 out = Path(tmp) / f"{name}-{stages.replace(' ', '-')}.obj"
                 report = json.loads(run([str(a.gensim), "drape", "--scene", str(scene), *ARGS[stages], "-o", str(out),
-                                         "--json", *a.drape_args.split()]))
+                                         "--json", *network_args(a.drape_args.split(), "+pen" in ARGS[stages][1])]))
                 draped, _ = read_obj(out)
                 s = score(scene, draped, reference, sc, body)
                 s.update(scene=name, stages=stages, ms=report["stage_ms"]["total"], sim_s=settle["wall_s"],

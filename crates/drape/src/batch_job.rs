@@ -22,7 +22,7 @@ pub struct BatchJob {
     pub garment_type: Option<String>,
     /// A pins file, with `garment`.
     pub pins: Option<PathBuf>,
-    /// Stages (default arap+pen+refine).
+    /// Stages (default [`Stages::DEFAULT_NAME`]).
     pub stages: Option<String>,
     /// Refinement iterations K.
     pub refine_iters: Option<usize>,
@@ -57,6 +57,6 @@ impl BatchJob {
 
     /// The job's stages.
     pub fn stages(&self) -> Result<Stages, DrapeError> {
-        Stages::parse(self.stages.as_deref().unwrap_or("arap+pen+refine"))
+        Stages::parse(self.stages.as_deref().unwrap_or(Stages::DEFAULT_NAME))
     }
 }

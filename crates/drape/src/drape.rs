@@ -64,7 +64,7 @@ pub fn drape(
     let scene = input.load(fabrics, opts.stages.alignment == Alignment::Lbs)?;
     let mut stage_ms = BTreeMap::new();
     stage_ms.insert("load".to_string(), ms(t0));
-    let result = run_stages(&scene, opts)?;
+    let (result, body) = run_stages_keeping_body(&scene, opts)?;
     stage_ms.extend(result.stage_ms);
     let draped = scene.garment.with_positions(result.positions)?;
     if let Some(path) = out {
@@ -73,8 +73,12 @@ pub fn drape(
         stage_ms.insert("write".to_string(), ms(t2));
     }
     stage_ms.insert("total".to_string(), ms(t0));
-    // Metrics are not part of the timed pipeline.
-    let metrics = scene_metrics(&scene, &draped.positions)?;
+    // Metrics are not part of the timed pipeline; they reuse the stages' query of the target
+    // body when there was one (the same answers as a new one, without building it again).
+    let metrics = match &body {
+        Some(body) => scene_metrics_on(&scene, &draped.positions, body)?,
+        None => scene_metrics(&scene, &draped.positions)?,
+    };
     let report = DrapeReport {
         stages: opts.stages.name(),
         stage_ms,
@@ -90,6 +94,15 @@ pub fn drape(
 
 /// Runs the stages on a loaded scene.
 pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult, DrapeError> {
+    Ok(run_stages_keeping_body(scene, opts)?.0)
+}
+
+/// [`run_stages`], and the query of the target body the network and refinement used (`None`
+/// when the stages had neither).
+fn run_stages_keeping_body(
+    scene: &Scene,
+    opts: &DrapeOptions<'_>,
+) -> Result<(StagesResult, Option<BodyQuery>), DrapeError> {
     let stages = opts.stages;
     let mut stage_ms = BTreeMap::new();
     // The target body's query structure does not depend on the alignment: build it alongside,
@@ -130,6 +143,7 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
     let ((mut positions, n_handles, energies), align_ms) = aligned?;
     stage_ms.insert(stages.alignment_name().to_string(), align_ms);
     let mut guard_report = None;
+    let mut kept = None;
     if let Some(body) = body {
         let (body, query_ms) = body?;
         let body = body.ok_or_else(|| DrapeError::Invalid("the target body's query was not built".into()))?;
@@ -140,8 +154,10 @@ pub fn run_stages(scene: &Scene, opts: &DrapeOptions<'_>) -> Result<StagesResult
         positions = finished.positions;
         guard_report = finished.pen_guard;
         stage_ms.extend(finished.stage_ms);
+        kept = Some(body);
     }
-    Ok(StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms, pen_guard: guard_report })
+    let result = StagesResult { positions, n_handles, arap_step_energies: energies, stage_ms, pen_guard: guard_report };
+    Ok((result, kept))
 }
 
 /// The stages after the alignment on `aligned` positions: the network with its guard (when
@@ -274,10 +290,14 @@ pub fn pin_bindings(scene: &Scene) -> Result<Vec<HandleBinding>, DrapeError> {
 
 /// Metrics of draped positions in a scene; pin targets as in [`pin_targets`].
 pub fn scene_metrics(scene: &Scene, draped: &[Vec3]) -> Result<DrapeMetrics, DrapeError> {
+    scene_metrics_on(scene, draped, &BodyQuery::new(&scene.body_target)?)
+}
+
+/// [`scene_metrics`] with a query of the scene's target body already built.
+fn scene_metrics_on(scene: &Scene, draped: &[Vec3], body: &BodyQuery) -> Result<DrapeMetrics, DrapeError> {
     let pin_targets = pin_targets(scene)?;
-    let body = BodyQuery::new(&scene.body_target)?;
     let ctx = MetricContext { fabric: &scene.fabric, pins: &scene.pins, pin_targets: &pin_targets };
-    Ok(drape_metrics(&scene.garment, draped, &body, &ctx)?)
+    Ok(drape_metrics(&scene.garment, draped, body, &ctx)?)
 }
 
 pub(crate) fn ms(t: Instant) -> f64 {

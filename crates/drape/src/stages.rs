@@ -22,8 +22,12 @@ impl Stages {
     pub const LBS: Stages = Stages { alignment: Alignment::Lbs, pen: false, refine: false };
     pub const ARAP: Stages = Stages { alignment: Alignment::Arap, pen: false, refine: false };
     pub const ARAP_PEN: Stages = Stages { alignment: Alignment::Arap, pen: true, refine: false };
-    /// The default drape: `arap+pen+refine`.
-    pub const DEFAULT: Stages = Stages { alignment: Alignment::Arap, pen: true, refine: true };
+    /// The default drape, [`Stages::DEFAULT_NAME`]: at the same time, refinement from ARAP drapes
+    /// nearer a cloth simulator than the network then fewer refinement steps
+    /// (`docs/measurements/refinement.md`).
+    pub const DEFAULT: Stages = Stages { alignment: Alignment::Arap, pen: false, refine: true };
+    /// [`Stages::DEFAULT`] as written on the command line.
+    pub const DEFAULT_NAME: &'static str = "arap+refine";
 
     pub fn parse(text: &str) -> Result<Self, DrapeError> {
         let bad = || DrapeError::UnknownStages(text.into());
@@ -76,5 +80,6 @@ mod tests {
         for s in ["", "pen", "arap+pen+pen", "arap+refine+pen", "arap+", "ARAP"] {
             assert!(Stages::parse(s).is_err(), "{s}");
         }
+        assert_eq!(Stages::parse(Stages::DEFAULT_NAME).expect("the default"), Stages::DEFAULT);
     }
 }

@@ -80,10 +80,11 @@ impl Expect {
 type SceneMaker = Box<dyn Fn() -> Result<Scene, EvalError>>;
 
 /// The stability suite: extreme fabrics, poses and bodies, broken garments, a very large
-/// garment and NaN input, each draped by `arap+pen+refine` (K refinement iterations). Every
+/// garment and NaN input, each draped by the default drape ([`Stages::DEFAULT`], K refinement
+/// iterations; `pen` is used only if those stages have the network). Every
 /// case states the bound it must reach ([`Expect`]); a panic is recorded, not propagated.
 /// `quick` leaves out the 100k-vertex case (for the test suite).
-pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Result<Vec<StabilityRow>, EvalError> {
+pub fn stability_suite(pen: Option<&PenRuntime>, quick: bool, refine_iters: usize) -> Result<Vec<StabilityRow>, EvalError> {
     let fabrics = FabricLibrary::embedded();
     // The bounds are for the default resolution, so the quick form keeps it.
     let n = 3000;
@@ -177,13 +178,13 @@ pub fn stability_suite(pen: &PenRuntime, quick: bool, refine_iters: usize) -> Re
             })
         }),
     ));
-    let stages = Stages::parse("arap+pen+refine")?;
+    let stages = Stages::DEFAULT;
     let mut rows = Vec::new();
     for (name, expect, make) in &cases {
         let t = Instant::now();
         let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<(usize, gensim_metrics::DrapeMetrics), EvalError> {
             let s = make()?;
-            let mut opts = DrapeOptions::new(stages, Some(pen));
+            let mut opts = DrapeOptions::new(stages, pen);
             opts.refine.iterations = refine_iters;
             let r = run_stages(&s, &opts)?;
             if r.positions.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
@@ -237,7 +238,7 @@ pub const STABILITY_K: usize = gensim_refine::DEFAULT_ITERATIONS;
 
 /// `gensim eval --suite stability`: the full suite with the default drape, its table written
 /// to `out_dir/stability.md`.
-pub fn stability_report(pen: &PenRuntime, out_dir: &std::path::Path) -> Result<Vec<StabilityRow>, EvalError> {
+pub fn stability_report(pen: Option<&PenRuntime>, out_dir: &std::path::Path) -> Result<Vec<StabilityRow>, EvalError> {
     let rows = stability_suite(pen, false, STABILITY_K)?;
     std::fs::create_dir_all(out_dir).map_err(|source| EvalError::Io { path: out_dir.into(), source })?;
     let path = out_dir.join("stability.md");
@@ -248,10 +249,11 @@ pub fn stability_report(pen: &PenRuntime, out_dir: &std::path::Path) -> Result<V
 /// The suite's table (`stability.md`): each case, its bound and whether it met it.
 pub fn stability_table(rows: &[StabilityRow], refine_iters: usize) -> String {
     let mut md = format!(
-        "# Stability suite\n\nEach case draped by `arap+pen+refine` (K = {refine_iters}) on this machine's CPU. \
+        "# Stability suite\n\nEach case draped by the default drape, `{}` (K = {refine_iters}), on this machine's CPU. \
          Reproduce: `gensim eval --suite stability`.\n\n\
          | case | bound | met | outcome | vertices | ms | inside % | energy total | edge error mm |\n\
-         |---|---|---|---|---:|---:|---:|---:|---:|\n"
+         |---|---|---|---|---:|---:|---:|---:|---:|\n",
+        Stages::DEFAULT_NAME
     );
     let f = |v: Option<f64>, d: usize| v.map(|x| format!("{x:.d$}")).unwrap_or_else(|| "-".into());
     for r in rows {

@@ -28,8 +28,8 @@ enum Command {
     Demo {
         #[arg(short, long, default_value = "out/demo")]
         out: PathBuf,
-        /// Pipelines to run, comma separated (see `drape --stages`).
-        #[arg(long, value_delimiter = ',', default_value = "arap,arap+pen,arap+pen+refine")]
+        /// Pipelines to run, comma separated (see `drape --stages`; `arap+refine` is the default drape).
+        #[arg(long, value_delimiter = ',', default_value = "arap,arap+pen,arap+refine,arap+pen+refine")]
         stages: Vec<String>,
         /// Model file (burnpack or safetensors); defaults to the shipped model.
         #[arg(long)]
@@ -65,7 +65,7 @@ enum Command {
         /// (lbs, arap, lbs+pen, arap+pen, arap+pen+refine, arap+refine, ...). The default ends
         /// with refinement (a few tenths of a second for 3k vertices here); `arap+pen` is the network's
         /// one-pass drape.
-        #[arg(long, default_value = "arap+pen+refine")]
+        #[arg(long, default_value = gensim_drape::Stages::DEFAULT_NAME)]
         stages: String,
         #[command(flatten)]
         pipeline: PipelineArgs,
@@ -370,7 +370,7 @@ struct SequenceArgs {
     #[arg(long, requires = "garment")]
     pins: Option<PathBuf>,
     /// Pipeline of each frame (see `drape --stages`).
-    #[arg(long, default_value = "arap+pen+refine")]
+    #[arg(long, default_value = gensim_drape::Stages::DEFAULT_NAME)]
     stages: String,
     #[command(flatten)]
     pipeline: PipelineArgs,
@@ -495,6 +495,13 @@ fn progress_bar(hidden: bool, what: &str) -> indicatif::ProgressBar {
 }
 
 fn pen_if(needed: bool, checkpoint: Option<&Path>, device: &str) -> Result<Option<gensim_drape::PenRuntime>> {
+    // A model the stages would not use is a mistake to point out, not to ignore.
+    if let (false, Some(path)) = (needed, checkpoint) {
+        anyhow::bail!(
+            "--checkpoint {} is given but the stages do not run the network: add +pen (e.g. --stages arap+pen+refine)",
+            path.display()
+        );
+    }
     Ok(if needed { Some(gensim_drape::PenRuntime::open(checkpoint, device)?) } else { None })
 }
 
@@ -722,10 +729,11 @@ fn eval(config: &Path, out: Option<PathBuf>, device: &str, suite: &str, from_jso
     if let Some(out) = out {
         cfg.out_dir = out;
     }
-    let pen = cfg.pen(device)?;
     match suite {
         "stability" => {
-            let rows = gensim_eval::stability_report(&pen, &cfg.out_dir)?;
+            let stages = gensim_drape::Stages::DEFAULT;
+            let pen = if stages.pen { Some(cfg.pen(device)?) } else { None };
+            let rows = gensim_eval::stability_report(pen.as_ref(), &cfg.out_dir)?;
             println!("{}", serde_json::to_string_pretty(&rows)?);
             let missed: Vec<&str> = rows.iter().filter(|r| !r.passed()).map(|r| r.case.as_str()).collect();
             anyhow::ensure!(missed.is_empty(), "stability cases missed their bounds: {}", missed.join("; "));
@@ -733,7 +741,7 @@ fn eval(config: &Path, out: Option<PathBuf>, device: &str, suite: &str, from_jso
         "methods" => {
             let rows = match from_json {
                 Some(path) => gensim_eval::read_rows(path)?,
-                None => gensim_eval::evaluate_methods(&cfg, &pen, &|msg| eprintln!("{msg}"))?,
+                None => gensim_eval::evaluate_methods(&cfg, &cfg.pen(device)?, &|msg| eprintln!("{msg}"))?,
             };
             let command = format!("gensim eval --config {}", config.display());
             gensim_eval::write_report(&rows, &cfg, &command, &cfg.out_dir)?;

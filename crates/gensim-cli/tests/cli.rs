@@ -67,7 +67,7 @@ fn scene_then_drape_prints_the_json_report() {
         let out = gensim(&[&args[..], &[obj.to_str().expect("utf-8")]].concat());
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
-        assert_eq!(v["stages"], "arap+pen+refine", "{method}");
+        assert_eq!(v["stages"], "arap+refine", "{method}");
         assert!(v["stage_ms"]["refine"].as_f64().is_some_and(|x| x >= 0.0), "{method}");
     }
     for (stages, keys) in [
@@ -114,7 +114,7 @@ fn scene_then_drape_prints_the_json_report() {
         }
     }
     // Without the guard: the network's output as it is, no guard report.
-    let out = gensim(&["drape", "--scene", s, "--no-pen-guard", "--json"]);
+    let out = gensim(&["drape", "--scene", s, "--stages", "arap+pen", "--no-pen-guard", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     assert!(v.get("pen_guard").is_none() && v["stage_ms"].get("pen_guard").is_none());
@@ -175,7 +175,10 @@ fn bad_input_gives_a_message_and_a_non_zero_exit() {
         "unknown field",
     );
     fails_with(&gensim(&["scene", "--garment", "cape", "--out", &d("s")]), "unknown garment type");
-    fails_with(&gensim(&["drape", "--scene", &d("x"), "--checkpoint", &d("missing.bpk")]), "does not exist");
+    let missing = ["drape", "--scene", &d("x"), "--checkpoint", &d("missing.bpk")];
+    fails_with(&gensim(&[&missing[..], &["--stages", "arap+pen"]].concat()), "does not exist");
+    // The default drape runs no network: a model given to it is pointed out, not ignored.
+    fails_with(&gensim(&missing), "do not run the network");
     std::fs::write(dir.join("junk.bpk"), "not a model").expect("write");
     fails_with(&gensim(&["export", "--checkpoint", &d("junk.bpk"), "-o", &d("m.safetensors")]), "junk.bpk");
     fails_with(
@@ -202,8 +205,8 @@ fn export_converts_the_model_and_drape_reads_both_formats() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let mut results = Vec::new();
     for file in ["m.safetensors", "m.bpk"] {
-        let out =
-            gensim(&["drape", "--scene", &d("scene"), "--checkpoint", &d(file), "-o", &d(&format!("{file}.obj"))]);
+        let (obj, stages) = (d(&format!("{file}.obj")), "arap+pen+refine");
+        let out = gensim(&["drape", "--scene", &d("scene"), "--stages", stages, "--checkpoint", &d(file), "-o", &obj]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         results.push(std::fs::read_to_string(dir.join(format!("{file}.obj"))).expect("obj"));
     }
@@ -289,6 +292,45 @@ fn hostile_files_name_the_file_the_line_and_the_reason_once() {
     let two =
         gensim(&["drape", "--garment", &d("ok.obj"), "--body-template", &d("two.obj"), "--body-target", &d("two.obj")]);
     fails_with(&two, "2 separate bodies");
+}
+
+#[test]
+fn body_faces_that_repeat_a_vertex_are_left_out() {
+    // Bodies written with triangles as quads `a b c c` and with collapsed faces among the
+    // others: the drape is the clean bodies' to the bit.
+    let dir = tmp("repeated-vertex");
+    let clean = dir.join("clean");
+    let c = clean.to_str().expect("utf-8 path");
+    ok(&gensim(&["scene", "--garment", "skirt-short", "--vertices", "800", "--pose", "walk", "--out", c]));
+    let padded = dir.join("padded");
+    std::fs::create_dir_all(&padded).expect("dir");
+    for f in ["garment_template.obj", "scene.toml"] {
+        std::fs::copy(clean.join(f), padded.join(f)).expect("copy");
+    }
+    for f in ["body_template.obj", "body_target.obj"] {
+        let text = std::fs::read_to_string(clean.join(f)).expect("read");
+        let mut out = String::new();
+        for (k, line) in text.lines().enumerate() {
+            match line.strip_prefix("f ") {
+                Some(face) if k % 2 == 0 => {
+                    let last = face.split_whitespace().last().expect("a corner");
+                    out.push_str(&format!("f {face} {last}\n"));
+                }
+                Some(face) if k % 7 == 0 => {
+                    let corners: Vec<&str> = face.split_whitespace().collect();
+                    out.push_str(&format!("{line}\nf {0} {0} {1}\n", corners[0], corners[1]));
+                }
+                _ => out.push_str(&format!("{line}\n")),
+            }
+        }
+        std::fs::write(padded.join(f), out).expect("write");
+    }
+    let drape = |scene: &Path| {
+        let out = scene.join("draped.obj");
+        ok(&gensim(&["drape", "--scene", scene.to_str().expect("utf-8"), "-o", out.to_str().expect("utf-8")]));
+        obj_positions(&out)
+    };
+    assert_eq!(drape(&clean), drape(&padded));
 }
 
 #[test]

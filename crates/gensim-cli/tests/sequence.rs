@@ -89,9 +89,9 @@ fn own_body_sequence_drapes_into_frames_an_animation_and_a_report() {
     assert_eq!(frames.len(), 4);
     assert_eq!(frames[0]["warm"], false, "the first frame starts from the template");
     assert!(frames[1..].iter().all(|f| f["warm"] == true));
-    // The network drapes the first frame; warm frames are carried and refined without it.
+    // The first frame gets the default drape (no network); warm frames are carried and refined.
     assert_eq!(printed["warm_stages"], "arap+refine");
-    assert!(frames[0]["stage_ms"].get("pen").is_some(), "{}", frames[0]["stage_ms"]);
+    assert!(frames[0]["stage_ms"].get("pen").is_none() && frames[0]["stage_ms"].get("refine").is_some());
     assert!(frames[1..].iter().all(|f| f["stage_ms"].get("pen").is_none() && f["stage_ms"].get("refine").is_some()));
     for (k, f) in frames.iter().enumerate() {
         assert!(out.join(format!("frames/garment_{k:04}.obj")).is_file());
@@ -191,7 +191,7 @@ fn a_stretched_warm_frame_is_draped_again_from_the_template() {
 
 #[test]
 fn warm_pen_runs_the_network_on_warm_frames_too() {
-    let (report, _, _dir) = drape_three("warm-pen", &["--warm-pen"]);
+    let (report, _, _dir) = drape_three("warm-pen", &["--stages", "arap+pen+refine", "--warm-pen"]);
     assert_eq!(report["warm_stages"], "arap+pen+refine");
     let frames = report["frames"].as_array().expect("frames");
     assert!(frames[1..].iter().all(|f| f["warm"] == true && f["stage_ms"].get("pen").is_some()), "{report}");

@@ -2,8 +2,9 @@
 //!
 //! A drape takes a garment resting on a template body, the template body, a target body of the
 //! same topology (another pose and/or shape) and a fabric, and returns the garment on the
-//! target body: motion-aware ARAP, then the physics enforcing network (PEN), then a few steps of
-//! refinement on the physics energy ([`Stages::DEFAULT`], `arap+pen+refine`).
+//! target body: motion-aware ARAP, optionally the physics enforcing network (PEN), then
+//! refinement on the physics energy. The default drape, [`Stages::DEFAULT`] (`arap+refine`),
+//! needs no network; `arap+pen+refine` takes a [`PenRuntime`].
 //!
 //! # Example
 //! ```
@@ -26,11 +27,15 @@
 //!     garment_type: gensim::GarmentType::SkirtShort,
 //!     pins: None,
 //! };
-//! let pen = gensim::PenRuntime::open(None, "cpu")?;
-//! let opts = gensim::DrapeOptions::new(gensim::Stages::DEFAULT, Some(&pen));
+//! let opts = gensim::DrapeOptions::new(gensim::Stages::DEFAULT, None);
 //! let (report, draped) = gensim::drape(&input, &fabrics, &opts, None)?;
 //! assert_eq!(draped.n_vertices(), scene.garment.n_vertices());
 //! assert!(report.metrics.collision_pct < 1.0);
+//! // With the shipped network before refinement:
+//! let pen = gensim::PenRuntime::open(None, "cpu")?;
+//! let stages = gensim::Stages::parse("arap+pen+refine")?;
+//! let (report, _) = gensim::drape(&input, &fabrics, &gensim::DrapeOptions::new(stages, Some(&pen)), None)?;
+//! assert!(report.stage_ms.contains_key("pen"));
 //! # Ok(())
 //! # }
 //! ```

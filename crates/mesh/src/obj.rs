@@ -3,8 +3,9 @@ use std::path::Path;
 
 use crate::{MeshError, TriMesh, Vec3};
 
-/// Reads a Wavefront OBJ file: positions, faces (polygons are fan-triangulated by tobj) and UVs.
-/// All objects in the file are merged into one mesh. Normals and materials are ignored.
+/// Reads a Wavefront OBJ file: positions, faces (polygons are fan-triangulated; a triangle that
+/// repeats a vertex is left out) and UVs. All objects in the file are merged into one mesh.
+/// Normals and materials are ignored.
 pub fn read_obj(path: &Path) -> Result<TriMesh, MeshError> {
     let file = std::fs::File::open(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
     parse_obj(&mut BufReader::new(file)).map_err(|e| match e {
@@ -91,7 +92,13 @@ pub fn parse_obj(reader: &mut impl BufRead) -> Result<TriMesh, MeshError> {
                 }
                 for k in 1..corners.len() - 1 {
                     let tri = [corners[0], corners[k], corners[k + 1]];
-                    mesh.faces.push(tri.map(|c| c.0));
+                    let [a, b, c] = tri.map(|c| c.0);
+                    // A triangle that repeats a vertex covers nothing (exporters write a triangle
+                    // as the quad `a b c c`): left out, as it adds no surface.
+                    if a == b || b == c || a == c {
+                        continue;
+                    }
+                    mesh.faces.push([a, b, c]);
                     face_uvs.push(match tri.map(|c| c.1) {
                         [Some(a), Some(b), Some(c)] => Some([a, b, c]),
                         _ => None,
@@ -235,6 +242,18 @@ mod tests {
     }
 
     #[test]
+    fn triangles_that_repeat_a_vertex_are_left_out_and_the_uvs_stay_aligned() {
+        // A triangle written as the quad `1 2 3 3` (fans to 1 2 3 and 1 3 3), a lone collapsed
+        // face, and a real quad.
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n\
+                    f 1/1 2/2 3/3 3/3\nf 2/2 2/2 4/4\nf 2/2 4/4 3/3 1/1\n";
+        let m = parse(text).expect("parses");
+        assert_eq!(m.faces, vec![[0, 1, 2], [1, 3, 2], [1, 2, 0]]);
+        assert_eq!(m.uv_faces, vec![[0, 1, 2], [1, 3, 2], [1, 2, 0]]);
+        assert_eq!(m.positions.len(), 4, "vertices are kept, in file order");
+    }
+
+    #[test]
     fn malformed_files_are_errors() {
         // (input, what must be reported)
         type Expect = fn(&MeshError) -> bool;
@@ -247,7 +266,8 @@ mod tests {
                 matches!(e, MeshError::MalformedObj { .. } | MeshError::IndexOutOfRange { .. })
             }),
             ("v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n", |e| matches!(e, MeshError::NonFinite { vertex: 2, .. })),
-            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\n", |e| matches!(e, MeshError::RepeatedVertexInFace { .. })),
+            // Its one face repeats a vertex and is left out: nothing is left.
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\n", |e| matches!(e, MeshError::NoFaces)),
             ("v 0 zero 0\nf 1 2 3\n", |e| matches!(e, MeshError::MalformedObj { .. })),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", |e| matches!(e, MeshError::MalformedObj { .. })),
         ];

@@ -22,9 +22,8 @@ def drape_job(row):
     base, out, name = row["base"], row["out"], job.get("id") or f"job-{row['job']:06d}"
     at = lambda p: os.path.join(base, p)  # noqa: E731
     try:
-        kw = {"stages": job.get("stages", "arap+pen+refine")}
-        if "refine_iters" in job:
-            kw["refine_iters"] = job["refine_iters"]
+        # The job's settings where it has them, the package's defaults (the default drape) where not.
+        kw = {k: job[k] for k in ("stages", "refine_iters") if k in job}
         if "scene" in job:
             vertices, faces, report = gensim_rs.drape_scene(at(job["scene"]), **kw)
         else:

@@ -120,7 +120,7 @@ fn run_drape(py: Python<'_>, input: DrapeInput, stages: &str, refine_iters: usiz
 /// in another pose or shape, same faces). Each mesh is a `(vertices, faces)` pair. Returns the
 /// draped garment's vertices (its faces are the garment's) and the drape's report as a dict.
 #[pyfunction]
-#[pyo3(signature = (garment, body_template, body_target, *, fabric = "cotton", garment_type = "skirt-long", pins = None, stages = "arap+pen+refine", refine_iters = gensim_refine::DEFAULT_ITERATIONS))]
+#[pyo3(signature = (garment, body_template, body_target, *, fabric = "cotton", garment_type = "skirt-long", pins = None, stages = gensim_drape::Stages::DEFAULT_NAME, refine_iters = gensim_refine::DEFAULT_ITERATIONS))]
 #[allow(clippy::too_many_arguments)]
 fn drape<'py>(
     py: Python<'py>,
@@ -148,7 +148,7 @@ fn drape<'py>(
 /// Drapes a scene folder (as `gensim drape --scene`). Returns the draped garment's vertices,
 /// its faces and the report.
 #[pyfunction]
-#[pyo3(signature = (path, *, stages = "arap+pen+refine", refine_iters = gensim_refine::DEFAULT_ITERATIONS))]
+#[pyo3(signature = (path, *, stages = gensim_drape::Stages::DEFAULT_NAME, refine_iters = gensim_refine::DEFAULT_ITERATIONS))]
 #[allow(clippy::type_complexity)]
 fn drape_scene<'py>(
     py: Python<'py>,

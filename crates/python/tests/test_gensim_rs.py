@@ -43,7 +43,7 @@ def test_same_vertices_as_the_cli(tmp_path):
     cli, _ = gensim_rs.read_obj(out)
     assert vertices.shape == cli.shape == garment[0].shape
     assert np.abs(vertices - cli).max() <= 1e-9
-    assert report["stages"] == "arap+pen+refine" and report["metrics"]["collision_pct"] < 1.0
+    assert report["stages"] == "arap+refine" and report["metrics"]["collision_pct"] < 1.0
     # The scene folder gives the same drape (the type's pins).
     v2, f2, _ = gensim_rs.drape_scene(scene)
     assert v2.shape == vertices.shape and (f2 == garment[1]).all()

@@ -66,9 +66,9 @@ pub struct RefineConfig {
     pub weights: LossWeights,
 }
 
-/// The default K: fitted on the reference set (`docs/measurements/reference.md`) where a
-/// drape costs no more than with the energy before it became physical.
-pub const DEFAULT_ITERATIONS: usize = 75;
+/// The default K: as many as the default drape (refinement from ARAP) fits in the time the
+/// drape took with the network and 75 iterations (`docs/measurements/refinement.md`).
+pub const DEFAULT_ITERATIONS: usize = 100;
 
 /// The weights of the energy refinement minimises: the training energy's, [`LossWeights::default`].
 pub fn refinement_weights() -> LossWeights {

@@ -25,8 +25,8 @@ def drape(
     fabric: str = "cotton",
     garment_type: str = "skirt-long",
     pins: Optional[Sequence[int]] = None,
-    stages: str = "arap+pen+refine",
-    refine_iters: int = 75,
+    stages: str = "arap+refine",
+    refine_iters: int = 100,
 ) -> Tuple[Vertices, dict[str, Any]]:
     """Drapes ``garment`` (resting on ``body_template``) onto ``body_target`` (the template's
     vertices in another pose or shape, same faces). ``pins`` are garment vertex indices
@@ -34,7 +34,7 @@ def drape(
     are unchanged) and the report (as ``gensim drape --json``). Releases the GIL."""
 
 def drape_scene(
-    path: Path, *, stages: str = "arap+pen+refine", refine_iters: int = 75
+    path: Path, *, stages: str = "arap+refine", refine_iters: int = 100
 ) -> Tuple[Vertices, Faces, dict[str, Any]]:
     """Drapes a scene folder (as ``gensim drape --scene``): vertices, faces and report."""
 
