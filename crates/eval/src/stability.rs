@@ -84,7 +84,11 @@ type SceneMaker = Box<dyn Fn() -> Result<Scene, EvalError>>;
 /// iterations; `pen` is used only if those stages have the network). Every
 /// case states the bound it must reach ([`Expect`]); a panic is recorded, not propagated.
 /// `quick` leaves out the 100k-vertex case (for the test suite).
-pub fn stability_suite(pen: Option<&PenRuntime>, quick: bool, refine_iters: usize) -> Result<Vec<StabilityRow>, EvalError> {
+pub fn stability_suite(
+    pen: Option<&PenRuntime>,
+    quick: bool,
+    refine_iters: usize,
+) -> Result<Vec<StabilityRow>, EvalError> {
     let fabrics = FabricLibrary::embedded();
     // The bounds are for the default resolution, so the quick form keeps it.
     let n = 3000;
