@@ -294,6 +294,15 @@ fn hostile_files_name_the_file_the_line_and_the_reason_once() {
     fails_with(&two, "2 separate bodies");
 }
 
+/// The scene folder `from`'s garment and `scene.toml` copied into a new folder `to`, for the
+/// caller to write its own bodies there.
+fn copy_scene_but_bodies(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("dir");
+    for f in ["garment_template.obj", "scene.toml"] {
+        std::fs::copy(from.join(f), to.join(f)).expect("copy");
+    }
+}
+
 #[test]
 fn body_faces_that_repeat_a_vertex_are_left_out() {
     // Bodies written with triangles as quads `a b c c` and with collapsed faces among the
@@ -303,10 +312,7 @@ fn body_faces_that_repeat_a_vertex_are_left_out() {
     let c = clean.to_str().expect("utf-8 path");
     ok(&gensim(&["scene", "--garment", "skirt-short", "--vertices", "800", "--pose", "walk", "--out", c]));
     let padded = dir.join("padded");
-    std::fs::create_dir_all(&padded).expect("dir");
-    for f in ["garment_template.obj", "scene.toml"] {
-        std::fs::copy(clean.join(f), padded.join(f)).expect("copy");
-    }
+    copy_scene_but_bodies(&clean, &padded);
     for f in ["body_template.obj", "body_target.obj"] {
         let text = std::fs::read_to_string(clean.join(f)).expect("read");
         let mut out = String::new();
@@ -341,10 +347,7 @@ fn a_body_with_inverted_faces_drapes_as_the_body_facing_out() {
     ok(&gensim(&["scene", "--garment", "skirt-short", "--vertices", "800", "--pose", "sit", "--out", c]));
     // The same scene with every body face wound the other way.
     let inverted = dir.join("inverted");
-    std::fs::create_dir_all(&inverted).expect("dir");
-    for f in ["garment_template.obj", "scene.toml"] {
-        std::fs::copy(clean.join(f), inverted.join(f)).expect("copy");
-    }
+    copy_scene_but_bodies(&clean, &inverted);
     for f in ["body_template.obj", "body_target.obj"] {
         write_inverted_obj(&clean.join(f), &inverted.join(f));
     }
@@ -372,10 +375,7 @@ fn a_body_with_inverted_faces_drapes_as_the_body_facing_out() {
 /// The scene folder `from` copied to `to` with its bodies cut in two at x = 0
 /// ([`write_split_objs`]).
 fn split_bodies_at_the_middle(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).expect("dir");
-    for f in ["garment_template.obj", "scene.toml"] {
-        std::fs::copy(from.join(f), to.join(f)).expect("copy");
-    }
+    copy_scene_but_bodies(from, to);
     let pair = |name: &str| (from.join(name), to.join(name));
     write_split_objs(&[pair("body_template.obj"), pair("body_target.obj")]);
 }
