@@ -1,7 +1,7 @@
 //! Properties of the scene kit: the mannequin in every pose and several shapes, every garment
 //! type, scene folders.
 
-use gensim_mesh::{BodyQuery, Topology, Vec3, boundary_loops, face_areas, manifold_report};
+use gensim_mesh::{BodyQuery, Topology, Vec3, boundary_loops, face_areas, manifold_report, self_crossed_faces};
 use gensim_property_tests::mannequin;
 use gensim_scene::{
     BodyShape, FabricLibrary, GarmentType, Joint, POSE_NAMES, Pose, Scene, SceneSpec, build_garment, generate_scene,
@@ -102,6 +102,11 @@ fn every_garment_type_is_a_clean_open_surface_outside_the_rest_body() {
         assert!(!g.pins.is_empty() && g.pins.len() < g.mesh.n_vertices() / 3, "{}: {} pins", kind.name(), g.pins.len());
         assert_eq!(g.mesh.uv_faces.len(), g.mesh.n_faces(), "{}: UVs", kind.name());
         assert!(face_areas(&g.mesh).iter().all(|&a| a > 0.0), "{}: zero-area face", kind.name());
+        // The relaxation onto the iso-surface folds a few faces in the crotch of the pants and
+        // shorts at coarse resolutions (7 of 3,900 on the pants at 2,000 vertices): bounded here.
+        let crossed = self_crossed_faces(&g.mesh.positions, &g.mesh.faces, &topo.edges);
+        let bound = if matches!(kind, GarmentType::Pants | GarmentType::Shorts) { g.mesh.n_faces() / 400 } else { 0 };
+        assert!(crossed.len() <= bound, "{} crosses itself through {} faces", kind.name(), crossed.len());
     }
 }
 

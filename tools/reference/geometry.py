@@ -62,6 +62,36 @@ def mesh_edges(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.unique(e, axis=0, return_counts=True)
 
 
+def self_crossed_faces(x: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """The faces (ascending) that an edge of the same mesh, sharing none of their vertices, passes
+    through: where cloth crosses itself (gensim's `self_crossed_pct` counts the same)."""
+    from scipy.spatial import cKDTree
+
+    e, _ = mesh_edges(faces)
+    tri = x[faces]
+    c = tri.mean(1)
+    rad = np.linalg.norm(tri - c[:, None], axis=2).max(1)
+    mid = x[e].mean(1)
+    half = np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1) / 2
+    cand = cKDTree(c).query_ball_point(mid, rad.max() + half.max())
+    ei = np.repeat(np.arange(len(e)), [len(k) for k in cand])
+    fi = np.concatenate([np.asarray(k, dtype=np.int64) for k in cand]) if len(cand) else np.zeros(0, np.int64)
+    keep = ~(faces[fi][:, :, None] == e[ei][:, None, :]).any(axis=(1, 2))
+    ei, fi = ei[keep], fi[keep]
+    p0, p1 = x[e[ei, 0]], x[e[ei, 1]]
+    a, b, cc = x[faces[fi, 0]], x[faces[fi, 1]], x[faces[fi, 2]]
+    n = np.cross(b - a, cc - a)
+    d0, d1 = ((p0 - a) * n).sum(1), ((p1 - a) * n).sum(1)
+    ok = d0 * d1 < 0
+    q = p0 + (p1 - p0) * (d0 / np.where(ok, d0 - d1, 1.0))[:, None]
+
+    def left(u, v):
+        return (np.cross(v - u, q - u) * n).sum(1) > 0
+
+    hit = ok & left(a, b) & left(b, cc) & left(cc, a)
+    return np.unique(fi[hit])
+
+
 def face_frames(tri: np.ndarray) -> np.ndarray:
     """Orthonormal frames (F×3×3, columns: first edge, in-plane normal, face normal) of triangles F×3×3."""
     e1 = tri[:, 1] - tri[:, 0]

@@ -136,7 +136,8 @@ def write_markdown(path: Path, rows: list[dict], names: list[str], drape_args: s
         "(`tools/reference/simulate.py`: the body moves from the template to the target in 1 s, then the",
         "cloth settles, for up to 40 s) and by gensim. Error: mean vertex distance to the simulator's",
         "rest state; chamfer: symmetric mean vertex-to-surface distance; inside: vertices inside the body by",
-        "winding number; strain: mean |stretch| of the free edges; hem: mean height of the free",
+        "winding number; crossed: garment faces that a garment edge passes through (the cloth crossing",
+        "itself); strain: mean |stretch| of the free edges; hem: mean height of the free",
         "boundary minus the simulator's. Times on this project's 2-core CPU machine (gensim: the whole",
         *(["`gensim drape` run; the simulator: its wall time). Reproduce: `tools/reference/build_set.sh`,",
            "then `python tools/reference/report.py`."] if scenes == "scenes.txt" else
@@ -144,24 +145,28 @@ def write_markdown(path: Path, rows: list[dict], names: list[str], drape_args: s
            f"`GENSIM_REFERENCE_SCENES=tools/reference/{scenes} GENSIM_REFERENCE_DIR=DIR tools/reference/build_set.sh`,",
            f"then `python tools/reference/report.py --scenes tools/reference/{scenes} --set DIR --out OUT`."]),
         "",
-        "| stages | mean error mm | mean chamfer mm | worst inside % | mean free-edge strain | median ms |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| stages | mean error mm | mean chamfer mm | worst inside % | mean crossed % | mean free-edge strain | median ms |",
+        "|---|---:|---:|---:|---:|---:|---:|",
     ]
     for st in [st for st in STAGES if any(r["stages"] == st for r in rows)]:
         worst = max(r["inside_pct"] for r in rows if r["stages"] == st)
         lines.append(f"| {label(st)} | {mean(st, 'vertex_error_mm'):.1f} | {mean(st, 'chamfer_mm'):.1f} | {worst:.2f} | "
-                     f"{mean(st, 'free_edge_strain'):.4f} | {median(st, 'ms'):.0f} |")
+                     f"{mean(st, 'self_crossed_pct'):.2f} | {mean(st, 'free_edge_strain'):.4f} | {median(st, 'ms'):.0f} |")
     sim = statistics.median(r["sim_s"] for r in rows if r["stages"] == STAGES[0])
     ref_strain = statistics.fmean(r["reference_free_edge_strain"] for r in rows if r["stages"] == STAGES[0])
-    lines += [f"| simulator | 0 | 0 | | {ref_strain:.4f} | {1e3 * sim:.0f} |", "", "## Every scene", "",
-              "| scene | stages | error mm | chamfer mm | inside % | strain | hem mm | ms |", "|---|---|---:|---:|---:|---:|---:|---:|"]
+    ref_crossed = statistics.fmean(r["reference_self_crossed_pct"] for r in rows if r["stages"] == STAGES[0])
+    lines += [f"| simulator | 0 | 0 | | {ref_crossed:.2f} | {ref_strain:.4f} | {1e3 * sim:.0f} |", "", "## Every scene", "",
+              "| scene | stages | error mm | chamfer mm | inside % | crossed % | strain | hem mm | ms |",
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         if r["stages"] == STAGES[0]:
             how = ("settled" if r["sim_settled"] else "still moving") + f" at {r['sim_time_s']:.1f} s"
             lines.append(f"| {r['scene']} | simulator ({how}, {r['sim_drift_mm']:.1f} mm in its last 0.25 s) | | | "
-                         f"{r['sim_inside_pct']:.2f} | {r['reference_free_edge_strain']:.4f} | | {1e3 * r['sim_s']:.0f} |")
+                         f"{r['sim_inside_pct']:.2f} | {r['reference_self_crossed_pct']:.2f} | {r['reference_free_edge_strain']:.4f} | | "
+                         f"{1e3 * r['sim_s']:.0f} |")
         lines.append(f"| {r['scene']} | {label(r['stages'])} | {r['vertex_error_mm']:.1f} | {r['chamfer_mm']:.1f} | "
-                     f"{r['inside_pct']:.2f} | {r['free_edge_strain']:.4f} | {r['hem_height_diff_mm']:+.1f} | {r['ms']:.0f} |")
+                     f"{r['inside_pct']:.2f} | {r['self_crossed_pct']:.2f} | {r['free_edge_strain']:.4f} | "
+                     f"{r['hem_height_diff_mm']:+.1f} | {r['ms']:.0f} |")
     lines += ["", "## Pictures: the default drape (left) and the simulator (right)", ""]
     for n in names:
         lines.append(f"**{n}**  ")

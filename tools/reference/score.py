@@ -4,7 +4,8 @@
 
 Prints JSON: mean vertex error and symmetric chamfer distance (vertex to surface, both ways) in
 mm, the share of vertices inside the target body (winding number), the mean strain of the free
-edges (boundary edges with no pinned end), and the mean height of the free boundary (the hem)
+edges (boundary edges with no pinned end), the share of garment faces the garment crosses itself
+through (in the drape and in the reference), and the mean height of the free boundary (the hem)
 with its difference from the reference's.
 """
 
@@ -28,7 +29,7 @@ def score(scene_dir: Path, draped: np.ndarray, reference: np.ndarray, scene=None
     import warp as wp
 
     wp.config.quiet = True
-    from geometry import MeshQuery, mesh_edges
+    from geometry import MeshQuery, mesh_edges, self_crossed_faces
 
     sc = scene or read_scene(scene_dir)
     f = sc.garment_faces
@@ -60,6 +61,8 @@ def score(scene_dir: Path, draped: np.ndarray, reference: np.ndarray, scene=None
         "inside_pct": 100.0 * float(inside.mean()),
         "free_edge_strain": strain(d) if len(free_e) else 0.0,
         "reference_free_edge_strain": strain(reference) if len(free_e) else 0.0,
+        "self_crossed_pct": 100.0 * len(self_crossed_faces(d, f)) / max(len(f), 1),
+        "reference_self_crossed_pct": 100.0 * len(self_crossed_faces(reference, f)) / max(len(f), 1),
         "hem_height_m": float(d[hem, 1].mean()) if len(hem) else float("nan"),
         "hem_height_diff_mm": 1e3 * float(d[hem, 1].mean() - reference[hem, 1].mean()) if len(hem) else float("nan"),
     }

@@ -1,4 +1,4 @@
-use gensim_mesh::{BodyQuery, MeshError, Topology, TriMesh, Vec3};
+use gensim_mesh::{BodyQuery, MeshError, Topology, TriMesh, Vec3, self_crossed_faces};
 use gensim_scene::Fabric;
 use serde::Serialize;
 
@@ -18,6 +18,9 @@ pub struct DrapeMetrics {
     /// Percentage of vertices inside the body, and the deepest penetration.
     pub collision_pct: f64,
     pub penetration_mm_max: f64,
+    /// Percentage of garment faces that a garment edge sharing none of their vertices passes
+    /// through: where the cloth crosses itself.
+    pub self_crossed_pct: f64,
     /// Mean dihedral change, radians.
     pub bending: f64,
     /// Weighted sum of the six physics terms (default training weights), and the parts.
@@ -52,6 +55,7 @@ const METRIC_REACH_M: f64 = 0.05;
 /// made once to measure many drapes of it (the frames of a sequence).
 pub struct DrapeMeter {
     rest: Vec<Vec3>,
+    faces: Vec<[u32; 3]>,
     topology: Topology,
     physics: GarmentPhysics,
 }
@@ -60,7 +64,12 @@ impl DrapeMeter {
     pub fn new(rest: &TriMesh, fabric: &Fabric) -> Self {
         let topology = Topology::new(rest);
         let physics = GarmentPhysics::with_topology(rest, &topology, fabric);
-        Self { rest: rest.positions.clone(), topology, physics }
+        Self { rest: rest.positions.clone(), faces: rest.faces.clone(), topology, physics }
+    }
+
+    /// The faces of `deformed` that the garment crosses itself through ([`self_crossed_faces`]).
+    pub fn self_crossed(&self, deformed: &[Vec3]) -> Vec<u32> {
+        self_crossed_faces(deformed, &self.faces, &self.topology.edges)
     }
 
     /// The edge metrics alone of `deformed` (cheap: no body query).
@@ -123,6 +132,7 @@ impl DrapeMeter {
             smoothness: terms.smoothing,
             collision_pct: c.collision_pct,
             penetration_mm_max: c.penetration_mm_max,
+            self_crossed_pct: 100.0 * self.self_crossed(deformed).len() as f64 / self.faces.len().max(1) as f64,
             bending: self.physics.mean_dihedral_change(deformed),
             energy_total: terms.weighted_sum(&w.gamma),
             energy: terms,
