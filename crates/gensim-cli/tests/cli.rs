@@ -101,6 +101,8 @@ fn scene_then_drape_prints_the_json_report() {
         }
         assert!(v["n_vertices"].as_u64().is_some_and(|n| n > 800));
         assert!(v["metrics"]["edge_error_mm"].as_f64().is_some_and(f64::is_finite));
+        let crossed = v["metrics"]["self_crossed_pct"].as_f64().expect("self_crossed_pct");
+        assert!((0.0..=100.0).contains(&crossed), "{stages}: self_crossed_pct {crossed}");
         assert!(obj.exists());
         // The PEN guard reports what it kept whenever the network ran, and never more
         // vertices inside the body than the alignment had.
