@@ -56,6 +56,8 @@ pub struct SequenceReport {
     /// The worst frame's share of vertices inside the body, %, and deepest penetration, mm.
     pub max_collision_pct: f64,
     pub max_penetration_mm: f64,
+    /// The worst frame's share of garment faces the cloth crosses itself through, %.
+    pub max_self_crossed_pct: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub animation: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -88,6 +90,7 @@ impl SequenceReport {
             jitter_mm: None,
             max_collision_pct: 0.0,
             max_penetration_mm: 0.0,
+            max_self_crossed_pct: 0.0,
             animation: None,
             contact_sheet: None,
             error: None,
@@ -98,6 +101,7 @@ impl SequenceReport {
     pub(crate) fn push_frame(&mut self, row: FrameReport) {
         self.max_collision_pct = self.max_collision_pct.max(row.metrics.collision_pct);
         self.max_penetration_mm = self.max_penetration_mm.max(row.metrics.penetration_mm_max);
+        self.max_self_crossed_pct = self.max_self_crossed_pct.max(row.metrics.self_crossed_pct);
         self.frames.push(row);
         self.frames_done = self.frames.len();
     }

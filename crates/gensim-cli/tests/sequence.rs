@@ -285,6 +285,10 @@ fn a_cmu_clip_drapes_on_anny_and_the_mannequin_into_a_valid_animation() {
         // these poses leave 0.6-0.7 % of an 800-vertex skirt inside).
         let bound = if body == "anny" { 0.5 } else { 1.5 };
         assert!(report["max_collision_pct"].as_f64().expect("inside") < bound, "{body}: {report}");
+        let frames = report["frames"].as_array().expect("frames");
+        let worst =
+            frames.iter().map(|f| f["metrics"]["self_crossed_pct"].as_f64().expect("crossed")).fold(0.0, f64::max);
+        assert_eq!(report["max_self_crossed_pct"].as_f64(), Some(worst), "{body}: the worst frame's crossings");
         check_with_gltf_validator(&out.join("animation.glb"));
         check_with_blender(&out.join("animation.glb"), 3);
     }
