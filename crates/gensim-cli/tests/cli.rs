@@ -341,6 +341,67 @@ fn body_faces_that_repeat_a_vertex_are_left_out() {
     assert_eq!(drape(&clean), drape(&padded));
 }
 
+/// Copies a scene's bodies without the faces whose centroid on the template lies within
+/// `radius` of `centre` (the same faces of both: a scan with a hole).
+fn write_bodies_with_a_hole(from: &Path, to: &Path, centre: [f64; 3], radius: f64) {
+    copy_scene_but_bodies(from, to);
+    let template = obj_positions(&from.join("body_template.obj"));
+    let text = std::fs::read_to_string(from.join("body_template.obj")).expect("read");
+    let dropped: Vec<bool> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("f "))
+        .map(|f| {
+            let corners: Vec<usize> = f
+                .split_whitespace()
+                .map(|c| c.split('/').next().and_then(|i| i.parse().ok()).expect("index"))
+                .collect();
+            let mid = |k: usize| corners.iter().map(|&v| template[v - 1][k]).sum::<f64>() / corners.len() as f64;
+            (0..3).map(|k| (mid(k) - centre[k]).powi(2)).sum::<f64>() < radius * radius
+        })
+        .collect();
+    assert!(dropped.iter().any(|&d| d), "no face near the hole's centre");
+    for f in ["body_template.obj", "body_target.obj"] {
+        let text = std::fs::read_to_string(from.join(f)).expect("read");
+        let mut face = 0;
+        let mut out = String::new();
+        for line in text.lines() {
+            if line.starts_with("f ") {
+                face += 1;
+                if dropped[face - 1] {
+                    continue;
+                }
+            }
+            out.push_str(line);
+            out.push('\n');
+        }
+        std::fs::write(to.join(f), out).expect("write");
+    }
+}
+
+#[test]
+fn a_body_with_holes_drapes_as_the_closed_one() {
+    // Scanned bodies have holes. One far from the garment (the top of the head) changes
+    // nothing; one under it (the hip) moves the cloth by a fraction of a millimetre on average.
+    let dir = tmp("holes");
+    let closed = dir.join("closed");
+    ok(&gensim(&["scene", "--garment", "skirt-short", "--vertices", "800", "--pose", "walk", "--out", s(&closed)]));
+    let top = obj_positions(&closed.join("body_template.obj")).iter().map(|p| p[1]).fold(f64::MIN, f64::max);
+    let (head, hip) = (dir.join("head"), dir.join("hip"));
+    write_bodies_with_a_hole(&closed, &head, [0.0, top, 0.0], 0.06);
+    write_bodies_with_a_hole(&closed, &hip, [0.18, 0.95, 0.0], 0.05);
+    let drape = |scene: &Path| {
+        let out = scene.join("draped.obj");
+        let report: serde_json::Value =
+            serde_json::from_str(&ok(&gensim(&["drape", "--scene", s(scene), "--json", "-o", s(&out)]))).expect("json");
+        (obj_positions(&out), report["metrics"]["collision_pct"].as_f64().expect("collision"))
+    };
+    let (reference, _) = drape(&closed);
+    assert_eq!(drape(&head).0, reference);
+    let (holed, inside) = drape(&hip);
+    let (worst, mean) = worst_and_mean_distance(&holed, &reference);
+    assert!(mean < 2e-3 && worst < 3e-2 && inside == 0.0, "mean {mean} m, worst {worst} m, {inside} % inside");
+}
+
 #[test]
 fn a_body_with_inverted_faces_drapes_as_the_body_facing_out() {
     let dir = tmp("inverted");
