@@ -8,14 +8,20 @@ const MAX_CELLS_PER_FACE: i64 = 1 << 16;
 
 /// The faces that one of the mesh's own edges passes through, an edge sharing no vertex with
 /// the face: where cloth crosses itself. Each face once, ascending. An edge that only touches a
-/// face's plane or boundary does not count.
+/// face's plane or boundary does not count. Empty for a mesh with a non-finite position or an
+/// index out of range.
 ///
 /// # Parameters
 /// - `positions`: #V positions.
 /// - `faces`: #F triangles, `edges`: the mesh's edges (each once), indices into `positions`.
 pub fn self_crossed_faces(positions: &[Vec3], faces: &[[u32; 3]], edges: &[[u32; 2]]) -> Vec<u32> {
     let n = positions.len() as u32;
-    if faces.is_empty() || edges.is_empty() || faces.iter().flatten().chain(edges.iter().flatten()).any(|&v| v >= n) {
+    let out_of_range = faces.iter().flatten().chain(edges.iter().flatten()).any(|&v| v >= n);
+    if faces.is_empty()
+        || edges.is_empty()
+        || out_of_range
+        || !positions.iter().all(|p| p.iter().all(|c| c.is_finite()))
+    {
         return Vec::new();
     }
     let p = |v: u32| positions[v as usize];
@@ -29,7 +35,9 @@ pub fn self_crossed_faces(positions: &[Vec3], faces: &[[u32; 3]], edges: &[[u32;
         let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)));
         (key(&lo), key(&hi))
     };
-    let span = |lo: [i64; 3], hi: [i64; 3]| (0..3).map(|k| (hi[k] - lo[k] + 1).max(0)).product::<i64>();
+    let span = |lo: [i64; 3], hi: [i64; 3]| {
+        (0..3).map(|k| hi[k].saturating_sub(lo[k]).saturating_add(1).max(0)).fold(1i64, i64::saturating_mul)
+    };
     let mut grid: FxHashMap<[i64; 3], Vec<u32>> = FxHashMap::default();
     for (f, t) in faces.iter().enumerate() {
         let (lo, hi) = cells_of(&t.map(p));
@@ -128,6 +136,17 @@ mod tests {
         let sheet =
             TriMesh::new(two_squares(0.4, true).positions[..4].to_vec(), vec![[0, 2, 1], [0, 3, 2]]).expect("mesh");
         assert!(crossed(&sheet).is_empty());
+    }
+
+    #[test]
+    fn bad_input_gives_nothing_and_no_panic() {
+        let mut m = two_squares(0.4, true);
+        m.positions[5].x = f64::NAN;
+        assert!(crossed(&m).is_empty());
+        m.positions[5].x = 1e300;
+        m.positions[6].x = -1e300;
+        assert!(self_crossed_faces(&m.positions, &m.faces, &[[0, 1], [5, 6]]).len() <= 4);
+        assert!(self_crossed_faces(&m.positions, &m.faces, &[[0, 99]]).is_empty());
     }
 
     #[test]
