@@ -103,7 +103,7 @@ fn every_garment_type_is_a_clean_open_surface_outside_the_rest_body() {
         assert_eq!(g.mesh.uv_faces.len(), g.mesh.n_faces(), "{}: UVs", kind.name());
         assert!(face_areas(&g.mesh).iter().all(|&a| a > 0.0), "{}: zero-area face", kind.name());
         // The relaxation onto the iso-surface folds a few faces in the crotch of the pants and
-        // shorts at coarse resolutions (7 of 3,900 on the pants at 2,000 vertices): bounded here.
+        // shorts at coarse resolutions (docs/measurements/reference.md): bounded there.
         let crossed = self_crossed_faces(&g.mesh.positions, &g.mesh.faces, &topo.edges);
         let bound = if matches!(kind, GarmentType::Pants | GarmentType::Shorts) { g.mesh.n_faces() / 400 } else { 0 };
         assert!(crossed.len() <= bound, "{} crosses itself through {} faces", kind.name(), crossed.len());
