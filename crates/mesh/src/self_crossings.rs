@@ -89,7 +89,9 @@ fn segment_crosses_triangle(a: Vec3, b: Vec3, t: [Vec3; 3]) -> bool {
     let [p, q, r] = t;
     let n = (q - p).cross(&(r - p));
     let (da, db) = ((a - p).dot(&n), (b - p).dot(&n));
-    if !(da * db < 0.0) {
+    // (Written as a test of crossing: a NaN product crosses nothing.)
+    let crosses_plane = da * db < 0.0;
+    if !crosses_plane {
         return false;
     }
     let x = a + (b - a) * (da / (da - db));
