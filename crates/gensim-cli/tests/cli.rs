@@ -4,7 +4,9 @@ use std::path::Path;
 use std::process::Output;
 
 mod common;
-use common::{Scratch, gensim, obj_positions, ok, worst_and_mean_distance, write_inverted_obj, write_split_objs};
+use common::{
+    Scratch, gensim, obj_faces, obj_positions, ok, worst_and_mean_distance, write_inverted_obj, write_split_objs,
+};
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
@@ -346,16 +348,10 @@ fn body_faces_that_repeat_a_vertex_are_left_out() {
 fn write_bodies_with_a_hole(from: &Path, to: &Path, centre: [f64; 3], radius: f64) {
     copy_scene_but_bodies(from, to);
     let template = obj_positions(&from.join("body_template.obj"));
-    let text = std::fs::read_to_string(from.join("body_template.obj")).expect("read");
-    let dropped: Vec<bool> = text
-        .lines()
-        .filter_map(|l| l.strip_prefix("f "))
-        .map(|f| {
-            let corners: Vec<usize> = f
-                .split_whitespace()
-                .map(|c| c.split('/').next().and_then(|i| i.parse().ok()).expect("index"))
-                .collect();
-            let mid = |k: usize| corners.iter().map(|&v| template[v - 1][k]).sum::<f64>() / corners.len() as f64;
+    let dropped: Vec<bool> = obj_faces(&from.join("body_template.obj"))
+        .iter()
+        .map(|t| {
+            let mid = |k: usize| t.iter().map(|&v| template[v][k]).sum::<f64>() / 3.0;
             (0..3).map(|k| (mid(k) - centre[k]).powi(2)).sum::<f64>() < radius * radius
         })
         .collect();

@@ -74,6 +74,20 @@ pub fn obj_positions(path: &std::path::Path) -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// The `f` lines of an OBJ file as triangles of 0-based vertex indices (texture indices dropped).
+pub fn obj_faces(path: &std::path::Path) -> Vec<[usize; 3]> {
+    std::fs::read_to_string(path)
+        .expect("OBJ")
+        .lines()
+        .filter_map(|l| l.strip_prefix("f "))
+        .map(|l| {
+            let v: Vec<usize> =
+                l.split_whitespace().map(|t| t.split('/').next().expect("index").parse().expect("index")).collect();
+            [v[0] - 1, v[1] - 1, v[2] - 1]
+        })
+        .collect()
+}
+
 /// Copies an OBJ file with every face wound the other way (normals pointing in, as some
 /// exporters write them).
 pub fn write_inverted_obj(from: &std::path::Path, to: &std::path::Path) {
@@ -102,19 +116,9 @@ pub fn worst_and_mean_distance(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, f64) {
 /// the first: the faces on its +x side get their own copies of the vertices they share with the
 /// others (as files written with a seam split are), in every file alike.
 pub fn write_split_objs(pairs: &[(std::path::PathBuf, std::path::PathBuf)]) {
-    let faces = |text: &str| -> Vec<[usize; 3]> {
-        text.lines()
-            .filter_map(|l| l.strip_prefix("f "))
-            .map(|l| {
-                let v: Vec<usize> =
-                    l.split_whitespace().map(|t| t.split('/').next().expect("index").parse().expect("index")).collect();
-                [v[0] - 1, v[1] - 1, v[2] - 1]
-            })
-            .collect()
-    };
     let first = &pairs[0].0;
     let decider = obj_positions(first);
-    let tris = faces(&std::fs::read_to_string(first).expect("obj"));
+    let tris = obj_faces(first);
     let plus: Vec<bool> = tris.iter().map(|t| t.iter().map(|&v| decider[v][0]).sum::<f64>() > 0.0).collect();
     let (mut on_plus, mut on_minus) = (vec![false; decider.len()], vec![false; decider.len()]);
     for (t, &p) in tris.iter().zip(&plus) {
